@@ -1,0 +1,4 @@
+# One library per stage; each links only to the stages before it.
+add_subdirectory(core)
+add_subdirectory(mesh)
+add_subdirectory(texture)

@@ -1,0 +1,105 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Stage 1, textured mesh input: load a mesh file into one welded, triangulated, validated
+// TexturedMesh in millimetres, standing on the build plate.
+//
+// Input: a file path (OBJ+MTL, glTF 2.0 .gltf/.glb, PLY, STL, 3MF, OFF and whatever else
+// assimp reads) and LoadOptions. Output: TexturedMesh (plain arrays, no CGAL types) plus a
+// MeshReport. Throws hatch3d::InputError for files that cannot be used.
+//
+// The CGAL Surface_mesh view of the same data (halfedge UVs, face materials) is built by
+// mesh/surface_mesh.h for the stages that walk the surface.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hatch3d::mesh {
+
+using Vec2 = std::array<double, 2>;
+using Vec3 = std::array<double, 3>;
+using Rgba = std::array<double, 4>;  // linear 0..1 components as stored in the file (sRGB-encoded)
+
+// An image a material refers to: a file on disk, or bytes embedded in the mesh file (.glb).
+struct TextureRef {
+  std::string name;                  // as written in the file (for messages)
+  std::string path;                  // resolved path on disk; empty if embedded
+  std::vector<unsigned char> bytes;  // encoded image (PNG, JPEG...) when embedded
+  std::string format_hint;           // e.g. "png", "jpg" for embedded data; may be empty
+  bool exists = false;               // the file was found (or the bytes are present)
+};
+
+struct Material {
+  std::string name;
+  Rgba base_color{1.0, 1.0, 1.0, 1.0};  // OBJ Kd, glTF baseColorFactor, assimp diffuse
+  int texture = -1;                     // index into TexturedMesh::textures, -1 if none
+};
+
+enum class Unit { automatic, mm, cm, m, in };
+enum class UpAxis { automatic, y, z };
+
+struct LoadOptions {
+  Unit unit = Unit::automatic;  // automatic: metres for glTF (the spec says so), else mm
+  double scale = 1.0;           // applied after the unit conversion
+  UpAxis up = UpAxis::automatic;  // automatic: Y for glTF (the spec says so), else Z
+  bool place_on_plate = true;   // translate so that min z = 0
+  bool center = true;           // translate so that the bounding box is centred on x = y = 0
+  bool repair = true;           // remove degenerate and duplicate faces, orient outward
+  bool check_self_intersections = true;  // costs O(n log n) box intersection; off for speed
+};
+
+// What the validation found, after repairs (counts refer to the mesh as returned).
+struct MeshReport {
+  std::string format;          // "obj", "gltf", "glb", "ply", "stl", ... (from the importer)
+  std::size_t file_vertices = 0;   // vertex records in the file (before welding)
+  std::size_t file_faces = 0;      // face records in the file (polygons, before triangulation)
+  std::size_t file_triangles = 0;  // triangles after triangulating the file's polygons
+  std::size_t parts = 0;           // meshes/shapes the file declares (OBJ groups, glTF primitives)
+  std::size_t objects = 0;         // connected components of the welded surface
+  std::size_t closed_objects = 0;
+  std::size_t border_edges = 0;    // edges with one face
+  std::size_t borders = 0;         // closed border cycles (holes)
+  std::size_t non_manifold_edges = 0;     // edges with three or more faces (in the welded soup)
+  std::size_t non_manifold_vertices = 0;  // vertices whose faces do not form one fan
+  std::size_t degenerate_faces = 0;       // zero-area triangles (exactly collinear corners)
+  std::optional<bool> self_intersecting;  // empty when not checked
+  std::size_t self_intersecting_pairs = 0;
+  bool closed = false;                // every edge has two faces
+  bool manifold = false;              // no non-manifold edge or vertex
+  bool outward = false;               // every closed object bounds its volume positively
+  std::optional<double> volume_mm3;   // empty when some object is open
+  std::array<Vec3, 2> bbox_mm{};      // min, max after units and placement
+  std::vector<std::string> repairs;   // what was changed, one sentence each
+  std::vector<std::string> warnings;  // what was odd but usable
+};
+
+// A welded, triangulated surface. Vertex i is positions[i]; triangle t has corners
+// triangles[t][0..2] (counter-clockwise seen from outside after orientation). Per-corner data
+// (UVs) are stored per triangle corner, so UV seams do not split vertices.
+struct TexturedMesh {
+  std::string source_path;
+  std::vector<Vec3> positions;                       // mm
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  std::vector<std::array<Vec2, 3>> corner_uv;        // one per triangle; meaningful if has_uv
+  std::vector<std::uint8_t> has_uv;                  // per triangle: 1 if the file gave UVs
+  std::vector<std::int32_t> triangle_material;       // per triangle: index into materials, -1 none
+  std::vector<std::int32_t> triangle_part;           // per triangle: the file's part it came from
+  std::vector<Rgba> vertex_colors;                   // per vertex, empty if the file has none
+  std::vector<Material> materials;
+  std::vector<TextureRef> textures;
+  MeshReport report;
+
+  std::size_t vertex_count() const { return positions.size(); }
+  std::size_t triangle_count() const { return triangles.size(); }
+  std::size_t uv_triangle_count() const;
+};
+
+// Loads, welds, triangulates, places and validates `path`. Throws InputError.
+TexturedMesh load_mesh(const std::string& path, const LoadOptions& options = {});
+
+// Parses "mm", "cm", "m", "in", "auto" / "y", "z", "auto"; throws InputError(setting, reason).
+Unit parse_unit(const std::string& text);
+UpAxis parse_up_axis(const std::string& text);
+
+}  // namespace hatch3d::mesh

@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Stage 2, texture sampling: the lightness L in [0, 1] of any point of a TexturedMesh.
+//
+// Input: a TexturedMesh (its materials, textures, UVs, vertex colours) and ToneOptions.
+// Output: MeshTones, which holds every image once as a float tone buffer, and answers
+// tone_at(triangle, barycentric) without touching the file system again.
+// Conventions (OBJ and glTF agree once v is flipped): u right, v up, image row 0 at v = 1,
+// pixel centres at ((i + 0.5) / W, 1 - (j + 0.5) / H); bilinear, repeat wrapping outside [0, 1].
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mesh/mesh.h"
+
+namespace hatch3d::texture {
+
+// What "lightness" means: CIE L*/100 of the sRGB colour (default), Rec. 709 relative luminance
+// of the linearised colour, or one channel as stored.
+enum class ToneSource { lightness, luminance, red, green, blue, alpha };
+
+// "lightness" | "luminance" | "red" | "green" | "blue" | "alpha"; throws InputError.
+ToneSource parse_tone_source(const std::string& text);
+const char* to_string(ToneSource source);
+
+// Tone of one sRGB-encoded colour with components in [0, 1].
+double tone_of_color(const mesh::Rgba& srgb, ToneSource source);
+
+// A tone image: width * height floats in [0, 1], row-major, row 0 at the top (v = 1).
+struct ToneImage {
+  int width = 0;
+  int height = 0;
+  std::vector<float> tone;
+};
+
+// Reads an image (file or embedded bytes) with OpenImageIO and converts it to tones, each pixel's
+// colour multiplied by `tint` (a material's base colour factor) first. Throws InputError(path or
+// texture name, reason) when the image cannot be read.
+ToneImage load_tone_image(const mesh::TextureRef& texture, ToneSource source,
+                          const mesh::Rgba& tint = {1.0, 1.0, 1.0, 1.0});
+
+// Bilinear sample at (u, v) with repeat wrapping. The image must not be empty.
+double sample_bilinear(const ToneImage& image, double u, double v);
+
+struct ToneOptions {
+  ToneSource source = ToneSource::lightness;
+  double default_grey = 0.5;  // tone of faces with neither texture, vertex colour nor material
+};
+
+// Where each triangle's tone comes from, in priority order.
+enum class ToneOrigin : std::uint8_t { texture, vertex_color, base_color, default_grey };
+
+struct ToneStats {
+  std::size_t from_texture = 0;
+  std::size_t from_vertex_color = 0;
+  std::size_t from_base_color = 0;
+  std::size_t from_default_grey = 0;
+};
+
+struct TextureInfo {
+  std::string name;
+  std::string path;  // empty for embedded images
+  int width = 0;     // 0 when the image could not be read
+  int height = 0;
+  bool loaded = false;
+};
+
+// Tones of a whole mesh, prepared once: images decoded, origins decided per triangle.
+struct MeshTones {
+  ToneOptions options;
+  std::vector<ToneImage> material_images;  // per material; empty image = no usable texture
+  std::vector<double> material_tone;       // per material: tone of its base colour
+  std::vector<double> vertex_tone;         // per vertex, empty if no vertex colours
+  std::vector<ToneOrigin> origin;          // per triangle
+  std::vector<TextureInfo> textures;       // per TexturedMesh::textures entry
+  ToneStats stats;
+  std::vector<std::string> warnings;       // e.g. a missing texture: that material uses its colour
+};
+
+// Decodes every texture the mesh uses. A missing or unreadable texture is a warning: its
+// material falls back to its base colour. Never throws for image problems.
+MeshTones prepare_tones(const mesh::TexturedMesh& mesh, const ToneOptions& options = {});
+
+// Lightness at a point of triangle `t` given by barycentric coordinates (summing to 1) of its
+// three corners. UVs (or vertex tones) are interpolated with the same weights.
+double tone_at(const MeshTones& tones, const mesh::TexturedMesh& mesh, std::uint32_t t,
+               const std::array<double, 3>& barycentric);
+
+// Lightness of triangle `t` at an already interpolated UV (for stages that interpolate UVs
+// along outline segments). Non-textured triangles return their flat tone (vertex tones averaged).
+double tone_at_uv(const MeshTones& tones, const mesh::TexturedMesh& mesh, std::uint32_t t,
+                  const mesh::Vec2& uv);
+
+}  // namespace hatch3d::texture

@@ -1,0 +1,21 @@
+# GoogleTest suite. Real inputs are read from ../shared/data beside the project (as CI lays it).
+get_filename_component(HATCH3D_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+include(GoogleTest)
+
+# hatch3d_test(NAME SOURCES... LIBS ...): one test executable, its tests registered with ctest.
+function(hatch3d_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES} test_paths.h)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main hatch3d_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    HATCH3D_SHARED_DATA_DIR="${HATCH3D_SHARED_DATA_DIR}"
+    HATCH3D_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+    HATCH3D_CLI="$<TARGET_FILE:hatch3d>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+hatch3d_test(test_mesh SOURCES test_mesh_load.cpp test_mesh_validate.cpp LIBS hatch3d_mesh)
+hatch3d_test(test_texture SOURCES test_texture.cpp LIBS hatch3d_texture)
+hatch3d_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_cli hatch3d)
