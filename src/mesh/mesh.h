@@ -55,6 +55,10 @@ struct MeshReport {
   std::size_t file_vertices = 0;   // vertex records in the file (before welding)
   std::size_t file_faces = 0;      // face records in the file (polygons, before triangulation)
   std::size_t file_triangles = 0;  // triangles after triangulating the file's polygons
+  Unit unit = Unit::mm;            // the unit the file was read in
+  UpAxis up = UpAxis::z;           // the file's up axis (turned to Z)
+  double scale_to_mm = 1.0;        // factor applied to the file's coordinates
+  Vec3 translation_mm{};           // then added to place the model (centre, plate)
   std::size_t parts = 0;           // meshes/shapes the file declares (OBJ groups, glTF primitives)
   std::size_t objects = 0;         // connected components of the welded surface
   std::size_t closed_objects = 0;
@@ -101,5 +105,7 @@ TexturedMesh load_mesh(const std::string& path, const LoadOptions& options = {})
 // Parses "mm", "cm", "m", "in", "auto" / "y", "z", "auto"; throws InputError(setting, reason).
 Unit parse_unit(const std::string& text);
 UpAxis parse_up_axis(const std::string& text);
+const char* to_string(Unit unit);
+const char* to_string(UpAxis up);
 
 }  // namespace hatch3d::mesh

@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "apps/hatch3d/mesh_options.h"
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace hatch3d::cli {
+
+void add_mesh_options(CLI::App& command, MeshOptions& o) {
+  command.add_option("MESH", o.path, "Mesh file: OBJ(+MTL), glTF (.gltf/.glb), PLY, STL, 3MF, OFF, ...")->required();
+  command.add_option("--unit", o.unit, "Unit of the file's coordinates: mm, cm, m, in, auto (glTF: m, else mm)")
+      ->capture_default_str();
+  command.add_option("--scale", o.scale, "Extra scale factor applied after the unit")->capture_default_str();
+  command.add_option("--up", o.up, "The file's up axis: y, z, auto (glTF and COLLADA: y, else z)")->capture_default_str();
+  command.add_flag("--no-center", o.no_center, "Keep x and y as in the file (default: centre on x = y = 0)");
+  command.add_flag("--no-place", o.no_place, "Keep z as in the file (default: min z = 0, on the build plate)");
+  command.add_flag("--no-repair", o.no_repair, "Report problems but do not remove degenerate/duplicate faces or reorient");
+  command.add_flag("--no-self-intersections", o.no_self_intersections, "Skip the self-intersection test (faster)");
+  command.add_option("--tone-source", o.tone_source, "lightness (CIE L*), luminance, red, green, blue, alpha")
+      ->capture_default_str();
+  command.add_option("--default-grey", o.default_grey, "Lightness of faces with no texture, vertex colour or material")
+      ->capture_default_str();
+  command.add_flag("-q,--quiet", o.quiet, "Print no warnings or progress");
+}
+
+mesh::LoadOptions MeshOptions::load_options() const {
+  mesh::LoadOptions lo;
+  lo.unit = mesh::parse_unit(unit);
+  lo.up = mesh::parse_up_axis(up);
+  if (!(scale > 0) || !std::isfinite(scale)) throw InputError("--scale", "must be a positive finite number");
+  lo.scale = scale;
+  lo.center = !no_center;
+  lo.place_on_plate = !no_place;
+  lo.repair = !no_repair;
+  lo.check_self_intersections = !no_self_intersections;
+  return lo;
+}
+
+texture::ToneOptions MeshOptions::tone_options() const {
+  texture::ToneOptions to;
+  to.source = texture::parse_tone_source(tone_source);
+  if (!(default_grey >= 0 && default_grey <= 1)) throw InputError("--default-grey", "must lie in [0, 1]");
+  to.default_grey = default_grey;
+  return to;
+}
+
+}  // namespace hatch3d::cli

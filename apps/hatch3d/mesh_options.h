@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Options every command that reads a mesh shares: units, axes, placement, repair, tones.
+#pragma once
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "mesh/mesh.h"
+#include "texture/texture.h"
+
+namespace hatch3d::cli {
+
+struct MeshOptions {
+  std::string path;
+  std::string unit = "auto";
+  std::string up = "auto";
+  double scale = 1.0;
+  bool no_center = false;
+  bool no_place = false;
+  bool no_repair = false;
+  bool no_self_intersections = false;
+  std::string tone_source = "lightness";
+  double default_grey = 0.5;
+  bool quiet = false;
+
+  mesh::LoadOptions load_options() const;      // throws InputError for bad values
+  texture::ToneOptions tone_options() const;   // throws InputError for bad values
+};
+
+void add_mesh_options(CLI::App& command, MeshOptions& options);
+
+}  // namespace hatch3d::cli

@@ -1,0 +1,16 @@
+add_library(hatch3d_mesh STATIC
+  load_mesh.cpp
+  import_obj.cpp
+  import_assimp.cpp
+  import_off.cpp
+  triangulate_polygon.cpp
+  resolve_texture_path.cpp
+  place.cpp
+  weld_exact.cpp
+  remove_degenerate_and_duplicate_triangles.cpp
+  orient_and_validate.cpp
+  build_surface_mesh.cpp)
+include(CGAL_TBB_support)
+target_link_libraries(hatch3d_mesh
+  PUBLIC hatch3d_core CGAL::CGAL
+  PRIVATE tinyobjloader::tinyobjloader_double assimp::assimp CGAL::TBB_support hatch3d_warnings)

@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Internal to src/mesh: the importers and the steps of load_mesh. Each importer fills a
+// TexturedMesh "soup": triangles in file order, positions as the file gives them (not yet
+// welded, scaled or placed), per-corner UVs, materials and textures with resolved paths.
+#pragma once
+#include <string>
+
+#include "mesh/mesh.h"
+
+namespace hatch3d::mesh::detail {
+
+// The file's own unit and up axis, when the format fixes them (glTF: metres, Y up).
+struct FileConventions {
+  Unit unit = Unit::mm;
+  UpAxis up = UpAxis::z;
+};
+
+// OBJ + MTL through tinyobjloader (double precision, exact corner indices).
+FileConventions import_obj(const std::string& path, TexturedMesh& out);
+// OFF through CGAL's reader (double coordinates, comments, vertex and face colours).
+FileConventions import_off(const std::string& path, TexturedMesh& out);
+// Everything else through assimp (glTF 2.0, PLY, STL, 3MF, OFF, COLLADA, ...).
+FileConventions import_assimp(const std::string& path, TexturedMesh& out);
+
+// Appends the triangles of a simple polygon (ear clipping in its best-fitting plane, falling
+// back to a fan for self-overlapping polygons) as corner positions 0..n-1 of `polygon`.
+// Returns the number of triangles written (n - 2 for n >= 3).
+std::size_t triangulate_polygon(const std::vector<Vec3>& corners,
+                                std::vector<std::array<std::uint32_t, 3>>& out);
+
+// Finds a texture file named in a material: relative to `base_dir`, with backslashes read as
+// separators, and case-insensitively when the exact name is absent. Empty if not found.
+std::string resolve_texture_path(const std::string& base_dir, const std::string& name);
+
+// Throws InputError when a coordinate is NaN or infinite (reports the first one).
+void require_finite_positions(const TexturedMesh& mesh);
+
+// Converts to mm, turns Y-up into Z-up, then centres and drops onto the plate as asked.
+void place(TexturedMesh& mesh, const FileConventions& file, const LoadOptions& options);
+
+// Exact welding: identical coordinates become one vertex; unreferenced vertices are dropped.
+// Returns how many vertices were merged away.
+std::size_t weld_exact(TexturedMesh& mesh);
+
+// Removes triangles with a repeated vertex, keeps one of identical triangles and removes
+// both of each back-to-back pair (they cancel under the winding rule). Says what it did.
+void remove_degenerate_and_duplicate_triangles(TexturedMesh& mesh, bool repair);
+
+// CGAL part: orients the soup consistently, builds the Surface_mesh, validates (borders,
+// manifoldness, degenerate faces, self-intersections, orientation, volume) and, if asked,
+// orients every closed object outward. Fills mesh.report.
+void orient_and_validate(TexturedMesh& mesh, const LoadOptions& options);
+
+}  // namespace hatch3d::mesh::detail
