@@ -3,6 +3,8 @@
 // every corner keeps the file's own vertex and texcoord index; we triangulate them ourselves.
 #include <tiny_obj_loader.h>
 
+#include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
@@ -18,12 +20,56 @@ std::string first_line(const std::string& text) {
   return line;
 }
 
+// tinyobjloader reads "nan" and "inf" as 0 without a word. One pass over the `v` lines finds
+// them (any letter but an exponent's e in a coordinate), so they are refused, not misplaced.
+void require_numeric_vertex_lines(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return;
+  std::vector<char> buffer(1 << 16);
+  std::size_t line = 1, vertex = 0;
+  bool at_line_start = true, in_vertex_line = false, after_tag = false;
+  for (std::size_t n; (n = std::fread(buffer.data(), 1, buffer.size(), f)) > 0;) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const char c = buffer[i];
+      if (c == '\n') {
+        ++line;
+        at_line_start = true;
+        in_vertex_line = after_tag = false;
+        continue;
+      }
+      if (at_line_start) {
+        at_line_start = false;
+        in_vertex_line = c == 'v';
+        after_tag = false;
+        continue;
+      }
+      if (in_vertex_line && !after_tag) {
+        if (c == ' ' || c == '\t') {
+          after_tag = true;
+          ++vertex;
+        } else {
+          in_vertex_line = false;  // vt, vn, vp
+        }
+        continue;
+      }
+      if (in_vertex_line && c == '#') in_vertex_line = false;
+      if (in_vertex_line && std::isalpha(static_cast<unsigned char>(c)) && c != 'e' && c != 'E') {
+        std::fclose(f);
+        throw InputError(path, "vertex " + std::to_string(vertex) + " (line " + std::to_string(line) +
+                                   ") has a coordinate that is not a finite number (NaN or infinite)");
+      }
+    }
+  }
+  std::fclose(f);
+}
+
 }  // namespace
 
 FileConventions import_obj(const std::string& path, TexturedMesh& out) {
   namespace fs = std::filesystem;
   const std::string base_dir = fs::path(path).parent_path().string();
 
+  require_numeric_vertex_lines(path);
   tinyobj::ObjReaderConfig config;
   config.triangulate = false;
   config.vertex_color = false;  // fill colours only when every `v` line has them

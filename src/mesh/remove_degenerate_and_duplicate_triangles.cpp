@@ -66,9 +66,15 @@ void remove_degenerate_and_duplicate_triangles(TexturedMesh& mesh, bool repair) 
   }
   MeshReport& r = mesh.report;
   if (!repair) {
-    if (repeated) r.warnings.push_back(count_of(repeated, "triangles have a repeated vertex (not removed: repair is off)"));
-    if (identical || back_to_back) r.warnings.push_back("duplicate triangles present (not removed: repair is off)");
-    return;
+    // A halfedge mesh cannot hold a triangle with a repeated vertex: those go even now.
+    for (std::size_t t = 0; t < n; ++t) {
+      const auto& v = mesh.triangles[t];
+      keep[t] = !(v[0] == v[1] || v[1] == v[2] || v[0] == v[2]);
+    }
+    if (identical || back_to_back) {
+      r.warnings.push_back(count_of(identical + back_to_back, "duplicate triangles kept (repair is off)"));
+    }
+    identical = back_to_back = 0;
   }
   if (repeated + identical + back_to_back == 0) return;
   std::size_t out = 0;

@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The hatch3d binary as a user runs it: JSON on stdout, one-line errors with exit code 2.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "obj_text.h"
+#include "test_paths.h"
+
+namespace hatch3d {
+namespace {
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+CliRun run(const std::string& args) {
+  // ctest runs tests in parallel: name the capture files after the test and the call.
+  static int call = 0;
+  const std::string stem = ::testing::TempDir() + "cli_" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + std::to_string(call++);
+  const std::string out = stem + ".out", err = stem + ".err";
+  const std::string command = std::string(HATCH3D_CLI) + " " + args + " >" + out + " 2>" + err;
+  const int status = std::system(command.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+std::string quoted(const std::string& s) { return "'" + s + "'"; }
+
+TEST(Cli, InfoPrintsTheFieldsUsersNeed) {
+  const std::string path = test::project_data("samples/can/can.obj");
+  const CliRun r = run("info " + quoted(path));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"vertices", "faces", "objects", "materials", "textures", "uv_faces", "vertex_colors", "closed",
+                          "manifold", "self_intersecting", "degenerate_faces", "volume_mm3", "bbox_mm", "repairs"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  const auto counts = test::count_obj(path);
+  EXPECT_EQ(j["faces"].get<std::size_t>(), counts.triangles);
+  EXPECT_EQ(j["vertices"].get<std::size_t>(), counts.used_positions);
+  EXPECT_EQ(j["uv_faces"].get<std::size_t>(), counts.uv_triangles);
+  ASSERT_EQ(j["textures"].size(), 1u);
+  EXPECT_EQ(j["textures"][0]["width"].get<int>(), 448);
+  EXPECT_EQ(j["textures"][0]["height"].get<int>(), 172);
+  EXPECT_TRUE(j["closed"].get<bool>());
+  EXPECT_FALSE(j["self_intersecting"].get<bool>());
+  EXPECT_DOUBLE_EQ(j["bbox_mm"]["min"][2].get<double>(), 0.0);
+}
+
+TEST(Cli, InfoOptionsChangeUnitsAndAxes) {
+  const std::string path = test::project_data("samples/cube/cube.obj");
+  const CliRun r = run("info --unit cm --up y --no-center " + quoted(path));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j["bbox_mm"]["size"][0].get<double>(), 200.0);
+  EXPECT_EQ(j["placement"]["file_up"], "y");
+}
+
+TEST(Cli, MissingTextureIsAWarningNotAFailure) {
+  const std::string obj = test::write_temp("notex.obj", "mtllib notex.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl a\nf 1/1 2/1 3/1\n");
+  test::write_temp("notex.mtl", "newmtl a\nKd 0.2 0.2 0.2\nmap_Kd missing.png\n");
+  const CliRun r = run("info " + quoted(obj));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning:"), std::string::npos);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["tone_from"]["base_color"].get<int>(), 1);
+  EXPECT_FALSE(j["textures"][0]["loaded"].get<bool>());
+  // And --quiet silences it.
+  EXPECT_EQ(run("info -q " + quoted(obj)).err, "");
+}
+
+TEST(Cli, UnreadableImageIsAWarning) {
+  const std::string obj = test::write_temp("badimg.obj", "mtllib badimg.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl a\nf 1/1 2/1 3/1\n");
+  test::write_temp("badimg.mtl", "newmtl a\nmap_Kd fake.png\n");
+  test::write_temp("fake.png", "this is not a png");
+  const CliRun r = run("info " + quoted(obj));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("fake.png"), std::string::npos);
+}
+
+TEST(Cli, BadInputsGiveOneLineAndExitCode2) {
+  const std::string nan_obj = test::write_temp("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
+  const std::string bad_range = test::write_temp("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+  const std::string empty = test::write_temp("empty.ply", "");
+  for (const std::string& path : {std::string("/nonexistent.obj"), ::testing::TempDir(), nan_obj, bad_range, empty}) {
+    SCOPED_TRACE(path);
+    const CliRun r = run("info " + quoted(path));
+    EXPECT_EQ(r.code, 2);
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err.rfind("error: " + path + ": ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+}
+
+TEST(Cli, AbsurdSettingsGiveExitCode2) {
+  const std::string path = quoted(test::project_data("samples/cube/cube.obj"));
+  for (const std::string& args : {"--scale -3", "--scale abc", "--unit furlong", "--up x", "--tone-source hue",
+                                  "--default-grey 7", "--no-such-option"}) {
+    SCOPED_TRACE(args);
+    const CliRun r = run("info " + args + " " + path);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
+  }
+}
+
+TEST(Cli, HelpAndVersion) {
+  const CliRun help = run("--help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("info"), std::string::npos);
+  const CliRun info_help = run("info --help");
+  EXPECT_EQ(info_help.code, 0);
+  EXPECT_NE(info_help.out.find("--unit"), std::string::npos);
+  EXPECT_EQ(run("--version").code, 0);
+  EXPECT_EQ(run("").code, 2);  // a command is required
+}
+
+TEST(Cli, OutputIsDeterministic) {
+  const std::string path = quoted(test::project_data("samples/sphere/sphere.obj"));
+  EXPECT_EQ(run("info " + path).out, run("info " + path).out);
+}
+
+}  // namespace
+}  // namespace hatch3d

@@ -1,0 +1,329 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Loading: counts against an independent reading of the files, units, axes, placement,
+// UVs per corner, materials and textures, formats.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "mesh/mesh.h"
+#include "obj_text.h"
+#include "test_paths.h"
+
+namespace hatch3d {
+namespace {
+
+using mesh::load_mesh;
+using test::count_obj;
+using test::project_data;
+using test::shared_data;
+
+nlohmann::json expected_samples() {
+  std::ifstream in(project_data("samples/expected.json"));
+  return nlohmann::json::parse(in)["samples"];
+}
+
+// Every bundled sample: counts, volume and box as computed by scripts/make_samples.
+TEST(MeshLoad, BundledSamplesMatchTheirIndependentCounts) {
+  const auto samples = expected_samples();
+  ASSERT_GE(samples.size(), 4u);
+  for (const auto& [name, e] : samples.items()) {
+    SCOPED_TRACE(name);
+    const mesh::TexturedMesh m = load_mesh(project_data("samples/" + e["obj"].get<std::string>()));
+    EXPECT_EQ(m.report.file_vertices, e["v"].get<std::size_t>());
+    EXPECT_EQ(m.report.file_faces, e["f"].get<std::size_t>());
+    EXPECT_EQ(m.report.file_triangles, e["triangles"].get<std::size_t>());
+    EXPECT_EQ(m.triangle_count(), e["triangles"].get<std::size_t>());
+    EXPECT_EQ(m.vertex_count(), e["v"].get<std::size_t>());  // welded by index already: no change
+    EXPECT_EQ(m.uv_triangle_count(), m.triangle_count());
+    EXPECT_EQ(m.materials.size(), e["materials"].size());
+    EXPECT_EQ(m.textures.size(), e["textures"].size());
+    EXPECT_TRUE(m.report.closed);
+    EXPECT_TRUE(m.report.manifold);
+    EXPECT_TRUE(m.report.outward);
+    EXPECT_EQ(m.report.self_intersecting, std::optional<bool>(false));
+    EXPECT_EQ(m.report.objects, e["components"].get<std::size_t>());
+    ASSERT_TRUE(m.report.volume_mm3.has_value());
+    const double volume = e["volume_mm3"].get<double>();
+    EXPECT_NEAR(*m.report.volume_mm3, volume, 1e-6 * volume);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(m.report.bbox_mm[0][k], e["bbox_mm"]["min"][k].get<double>(), 1e-9);
+      EXPECT_NEAR(m.report.bbox_mm[1][k], e["bbox_mm"]["max"][k].get<double>(), 1e-9);
+    }
+    EXPECT_TRUE(m.report.repairs.empty()) << m.report.repairs.front();
+  }
+}
+
+// Real OBJ files: `f` lines, n-gon triangles, distinct used positions and UV faces.
+TEST(MeshLoad, RealObjFilesMatchTheirFaceLines) {
+  struct Case {
+    const char* obj;
+    const char* mtl;
+  };
+  for (const Case& c : {Case{"textured/phobos/m1phobos.obj", "textured/phobos/m1phobos.mtl"},
+                        Case{"textured/spider_obj/spider.obj", "textured/spider_obj/spider.mtl"},
+                        Case{"textured/teapot/Teapot.obj", ""},
+                        Case{"textured/testscene/Stellarium-Testscene.obj", "textured/testscene/Stellarium-Testscene.mtl"}}) {
+    const std::string path = shared_data(c.obj);
+    HATCH3D_REQUIRE_SHARED(path);
+    SCOPED_TRACE(path);
+    const auto expected = count_obj(path, c.mtl[0] ? shared_data(c.mtl) : "");
+    mesh::LoadOptions raw;
+    raw.repair = false;
+    const mesh::TexturedMesh m = load_mesh(path, raw);
+    EXPECT_EQ(m.report.file_vertices, expected.v);
+    EXPECT_EQ(m.report.file_faces, expected.f);
+    EXPECT_EQ(m.report.file_triangles, expected.triangles);
+    // With repair off only triangles with a repeated vertex go (a halfedge mesh cannot hold them).
+    EXPECT_LE(m.triangle_count(), expected.triangles);
+    if (m.report.repairs.empty()) EXPECT_EQ(m.triangle_count(), expected.triangles);
+    EXPECT_LE(m.uv_triangle_count(), expected.uv_triangles);
+    if (m.report.repairs.empty()) EXPECT_EQ(m.uv_triangle_count(), expected.uv_triangles);
+    EXPECT_EQ(m.materials.size(), expected.newmtl);
+    // Welding never merges distinct positions, never keeps two copies of one; the only extra
+    // vertices are copies made to split non-manifold vertices.
+    EXPECT_GE(m.vertex_count(), expected.used_positions);
+    if (m.report.non_manifold_vertices == 0) EXPECT_EQ(m.vertex_count(), expected.used_positions);
+  }
+}
+
+TEST(MeshLoad, PhobosIsOneClosedOutwardObject) {
+  const std::string path = shared_data("textured/phobos/m1phobos.obj");
+  HATCH3D_REQUIRE_SHARED(path);
+  const mesh::TexturedMesh m = load_mesh(path);
+  EXPECT_EQ(m.triangle_count(), 31158u);
+  EXPECT_TRUE(m.report.closed);
+  EXPECT_TRUE(m.report.manifold);
+  EXPECT_EQ(m.report.objects, 1u);
+  EXPECT_EQ(m.report.self_intersecting, std::optional<bool>(false));
+  ASSERT_TRUE(m.report.volume_mm3);
+  EXPECT_GT(*m.report.volume_mm3, 0);
+  ASSERT_EQ(m.textures.size(), 1u);
+  EXPECT_TRUE(m.textures[0].exists);
+}
+
+// Units and placement: Phobos is in km; --unit m (x1000) and --scale multiply exactly.
+TEST(MeshLoad, UnitsScaleTheBoxAndVolume) {
+  const std::string path = project_data("samples/cube/cube.obj");
+  mesh::LoadOptions cm;
+  cm.unit = mesh::Unit::cm;
+  cm.scale = 0.5;
+  const auto m = load_mesh(path, cm);
+  EXPECT_DOUBLE_EQ(m.report.bbox_mm[1][0] - m.report.bbox_mm[0][0], 100.0);  // 20 * 10 * 0.5
+  EXPECT_NEAR(*m.report.volume_mm3, 1e6, 1e-6);
+  mesh::LoadOptions in;
+  in.unit = mesh::Unit::in;
+  EXPECT_NEAR(load_mesh(path, in).report.bbox_mm[1][2], 20 * 25.4, 1e-9);
+}
+
+TEST(MeshLoad, YUpBecomesZUpAndModelStandsOnThePlate) {
+  // A box 1 wide (x), 2 high (y), 3 deep (z) in a Y-up file.
+  std::string obj;
+  for (int i = 0; i < 8; ++i) {
+    obj += "v " + std::to_string(5 + (i & 1)) + " " + std::to_string((i & 2) ? 2 : 0) + " " +
+           std::to_string((i & 4) ? 3 : 0) + "\n";
+  }
+  obj += "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+  const std::string path = test::write_temp("yup.obj", obj);
+  mesh::LoadOptions y;
+  y.up = mesh::UpAxis::y;
+  const auto m = load_mesh(path, y);
+  const auto& [lo, hi] = m.report.bbox_mm;
+  EXPECT_DOUBLE_EQ(hi[0] - lo[0], 1.0);
+  EXPECT_DOUBLE_EQ(hi[1] - lo[1], 3.0);  // depth
+  EXPECT_DOUBLE_EQ(hi[2] - lo[2], 2.0);  // height
+  EXPECT_DOUBLE_EQ(lo[2], 0.0);
+  EXPECT_DOUBLE_EQ(lo[0] + hi[0], 0.0);  // centred
+  EXPECT_NEAR(*m.report.volume_mm3, 6.0, 1e-12);  // a rotation keeps it outward
+  EXPECT_TRUE(m.report.outward);
+
+  mesh::LoadOptions keep;
+  keep.center = false;
+  keep.place_on_plate = false;
+  const auto k = load_mesh(path, keep);
+  EXPECT_DOUBLE_EQ(k.report.bbox_mm[0][0], 5.0);
+  EXPECT_DOUBLE_EQ(k.report.bbox_mm[1][2], 3.0);
+}
+
+TEST(MeshLoad, GltfIsMetresAndYUpAndHasRepeatingUvs) {
+  for (const char* file : {"textured/box_gltf/BoxTextured.gltf", "textured/box_gltf/BoxTextured.glb"}) {
+    const std::string path = shared_data(file);
+    HATCH3D_REQUIRE_SHARED(path);
+    SCOPED_TRACE(path);
+    const auto m = load_mesh(path);
+    EXPECT_EQ(m.triangle_count(), 12u);
+    EXPECT_EQ(m.report.file_vertices, 24u);  // split at UV seams in the file
+    EXPECT_EQ(m.vertex_count(), 8u);         // welded back into a closed cube
+    EXPECT_TRUE(m.report.closed);
+    EXPECT_NEAR(m.report.bbox_mm[1][0] - m.report.bbox_mm[0][0], 1000.0, 1e-3);
+    EXPECT_NEAR(*m.report.volume_mm3, 1e9, 1e3);
+    EXPECT_EQ(m.uv_triangle_count(), 12u);
+    double max_u = 0;
+    for (const auto& corners : m.corner_uv)
+      for (const auto& uv : corners) max_u = std::max(max_u, uv[0]);
+    EXPECT_GT(max_u, 1.5);  // this file relies on REPEAT wrapping
+    ASSERT_EQ(m.textures.size(), 1u);
+    EXPECT_TRUE(m.textures[0].exists);
+    if (std::string(file).find(".glb") != std::string::npos) {
+      EXPECT_FALSE(m.textures[0].bytes.empty());  // the image is embedded
+    }
+  }
+}
+
+TEST(MeshLoad, StlAndOffCountsMatchTheirHeaders) {
+  // Binary STL: the triangle count is the uint32 after the 80-byte header.
+  const std::string stl = shared_data("geometry/prusa_torus.stl");
+  HATCH3D_REQUIRE_SHARED(stl);
+  std::ifstream in(stl, std::ios::binary);
+  char header[80];
+  std::uint32_t count = 0;
+  in.read(header, 80);
+  in.read(reinterpret_cast<char*>(&count), 4);
+  const auto torus = load_mesh(stl);
+  EXPECT_EQ(torus.report.file_triangles, count);
+  EXPECT_EQ(torus.triangle_count(), count);
+  EXPECT_TRUE(torus.report.closed);
+  // Genus 1: V - E + F = 0 with E = 3F/2, so F = 2V.
+  EXPECT_EQ(2 * torus.vertex_count(), torus.triangle_count());
+
+  const std::string off = shared_data("geometry/bunny00.off");
+  HATCH3D_REQUIRE_SHARED(off);
+  std::ifstream o(off);
+  std::string magic;
+  std::size_t v = 0, f = 0;
+  o >> magic >> v >> f;
+  const auto bunny = load_mesh(off);
+  EXPECT_EQ(bunny.report.file_vertices, v);
+  EXPECT_EQ(bunny.report.file_faces, f);
+  EXPECT_EQ(bunny.vertex_count(), v);
+  EXPECT_TRUE(bunny.report.closed);
+  EXPECT_EQ(bunny.report.objects, 1u);
+}
+
+TEST(MeshLoad, CylinderVolumeIsBelowTheSmoothOne) {
+  const std::string stl = shared_data("geometry/prusa_cylinder.stl");
+  HATCH3D_REQUIRE_SHARED(stl);
+  const auto m = load_mesh(stl);
+  const auto& [lo, hi] = m.report.bbox_mm;
+  const double r = 0.5 * (hi[0] - lo[0]), h = hi[2] - lo[2];
+  const double smooth = M_PI * r * r * h;
+  ASSERT_TRUE(m.report.volume_mm3);
+  EXPECT_LT(*m.report.volume_mm3, smooth);
+  EXPECT_GT(*m.report.volume_mm3, 0.995 * smooth);
+}
+
+TEST(MeshLoad, PlyWithVertexColoursAndUvs) {
+  // Vertex colours as scans have them, and a second file with per-vertex UVs.
+  const std::string header_colors =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "property uchar red\nproperty uchar green\nproperty uchar blue\nelement face 4\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  const std::string body_colors =
+      "0 0 0 255 0 0\n10 0 0 0 255 0\n0 10 0 0 0 255\n0 0 10 255 255 255\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n";
+  const auto colored = load_mesh(test::write_temp("tetra.ply", header_colors + body_colors));
+  EXPECT_EQ(colored.triangle_count(), 4u);
+  EXPECT_EQ(colored.vertex_count(), 4u);
+  ASSERT_EQ(colored.vertex_colors.size(), 4u);
+  EXPECT_TRUE(colored.report.closed);
+  EXPECT_NEAR(*colored.report.volume_mm3, 1000.0 / 6.0, 1e-9);
+  // The white apex keeps its colour after welding and placement.
+  bool found_white = false;
+  for (std::size_t i = 0; i < 4; ++i) {
+    if (colored.positions[i][2] == 10.0) found_white = colored.vertex_colors[i][0] == 1.0 && colored.vertex_colors[i][2] == 1.0;
+  }
+  EXPECT_TRUE(found_white);
+
+  const std::string header_uv =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "property float s\nproperty float t\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string body_uv = "0 0 0 0 0\n10 0 0 1 0\n0 10 0 0 1\n0 0 10 1 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n";
+  const auto uv = load_mesh(test::write_temp("tetra_uv.ply", header_uv + body_uv));
+  EXPECT_EQ(uv.uv_triangle_count(), 4u);
+}
+
+TEST(MeshLoad, ObjNegativeIndicesQuadsAndNgons) {
+  // The same square pyramid, once with positive and once with negative (relative) indices.
+  const std::string v = "v 0 0 0\nv 4 0 0\nv 4 4 0\nv 0 4 0\nv 2 2 3\n";
+  const auto positive = load_mesh(test::write_temp("p.obj", v + "f 1 4 3 2\nf 1 2 5\nf 2 3 5\nf 3 4 5\nf 4 1 5\n"));
+  const auto negative = load_mesh(test::write_temp("n.obj", v + "f -5 -2 -3 -4\nf -5 -4 -1\nf -4 -3 -1\nf -3 -2 -1\nf -2 -5 -1\n"));
+  EXPECT_EQ(positive.triangle_count(), 6u);
+  EXPECT_EQ(negative.triangle_count(), 6u);
+  EXPECT_EQ(positive.report.file_faces, 5u);
+  EXPECT_NEAR(*positive.report.volume_mm3, 16.0, 1e-12);
+  EXPECT_NEAR(*negative.report.volume_mm3, 16.0, 1e-12);
+  EXPECT_TRUE(negative.report.closed);
+
+  // A concave 8-gon (an L outline) extruded: ear clipping must not cover the notch.
+  const std::string l =
+      "v 0 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\nv 1 2 0\nv 0 2 0\n"
+      "v 0 0 1\nv 2 0 1\nv 2 1 1\nv 1 1 1\nv 1 2 1\nv 0 2 1\n"
+      "f 6 5 4 3 2 1\nf 7 8 9 10 11 12\n"
+      "f 1 2 8 7\nf 2 3 9 8\nf 3 4 10 9\nf 4 5 11 10\nf 5 6 12 11\nf 6 1 7 12\n";
+  const auto prism = load_mesh(test::write_temp("l.obj", l));
+  EXPECT_EQ(prism.report.file_triangles, 2u * 4u + 6u * 2u);
+  EXPECT_NEAR(*prism.report.volume_mm3, 3.0, 1e-12);
+  EXPECT_EQ(prism.report.self_intersecting, std::optional<bool>(false));
+}
+
+TEST(MeshLoad, UvSeamsDoNotSplitVertices) {
+  // Two triangles sharing an edge whose corners have different UVs in each face.
+  const std::string obj =
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvt 0.5 0.5\nvt 0.25 0.25\nvt 0.75 0.75\n"
+      "f 1/1 2/2 3/3\nf 2/4 4/5 3/6\n";
+  const auto m = load_mesh(test::write_temp("seam.obj", obj));
+  EXPECT_EQ(m.vertex_count(), 4u);
+  EXPECT_EQ(m.report.border_edges, 4u);  // the shared edge is interior: welded
+  // Corner UVs stay with their corners: vertex 2 (x = 1, y = 0) has UV (1, 0) in the first face
+  // and (0.5, 0.5) in the second.
+  std::set<std::pair<double, double>> uvs_at_corner;
+  for (std::size_t t = 0; t < 2; ++t)
+    for (int c = 0; c < 3; ++c)
+      if (m.positions[m.triangles[t][c]][0] > 0 && m.positions[m.triangles[t][c]][1] < 0)
+        uvs_at_corner.insert({m.corner_uv[t][c][0], m.corner_uv[t][c][1]});
+  EXPECT_EQ(uvs_at_corner, (std::set<std::pair<double, double>>{{1.0, 0.0}, {0.5, 0.5}}));
+}
+
+TEST(MeshLoad, TexturePathsResolveAcrossSystems) {
+  // Backslashes (testscene), a Windows ".\\" prefix (spider) and a path relative to "../".
+  for (const char* file : {"textured/testscene/Stellarium-Testscene.obj", "textured/spider_obj/spider.obj"}) {
+    const std::string path = shared_data(file);
+    HATCH3D_REQUIRE_SHARED(path);
+    const auto m = load_mesh(path);
+    ASSERT_FALSE(m.textures.empty());
+    for (const auto& t : m.textures) EXPECT_TRUE(t.exists) << t.name;
+  }
+  const std::string ac = shared_data("textured/earth_sphere/AC/SphereWithLight.ac");
+  HATCH3D_REQUIRE_SHARED(ac);
+  const auto earth = load_mesh(ac);
+  ASSERT_EQ(earth.textures.size(), 1u);
+  EXPECT_TRUE(earth.textures[0].exists) << earth.textures[0].name;
+  // Case differs between the MTL and the file system.
+  const std::string dir = std::filesystem::path(test::write_temp("tex.png", "x")).parent_path().string();
+  test::write_temp("m.mtl", "newmtl a\nmap_Kd TEX.PNG\n");
+  const auto m = load_mesh(test::write_temp("m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl a\nf 1/1 2/1 3/1\n"));
+  ASSERT_EQ(m.textures.size(), 1u);
+  EXPECT_TRUE(m.textures[0].exists);
+  EXPECT_EQ(m.textures[0].path, dir + "/tex.png");
+}
+
+TEST(MeshLoad, SeveralMaterialsArePerFace) {
+  const auto m = load_mesh(project_data("samples/can/can.obj"));
+  ASSERT_EQ(m.materials.size(), 2u);
+  std::array<std::size_t, 2> per_material{};
+  for (auto id : m.triangle_material) {
+    ASSERT_GE(id, 0);
+    ++per_material[static_cast<std::size_t>(id)];
+  }
+  const auto samples = expected_samples();
+  for (const auto& e : samples["can"]["materials"]) {
+    for (std::size_t i = 0; i < m.materials.size(); ++i) {
+      if (m.materials[i].name == e["name"].get<std::string>()) EXPECT_EQ(per_material[i], e["triangles"].get<std::size_t>());
+    }
+  }
+}
+
+}  // namespace
+}  // namespace hatch3d

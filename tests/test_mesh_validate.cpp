@@ -1,0 +1,223 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Validation and repair: orientation, nesting, degenerate and duplicate faces, borders,
+// non-manifold edges, self-intersections, and the inputs that must be refused.
+#include <cmath>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "mesh/mesh.h"
+#include "obj_text.h"
+#include "test_paths.h"
+
+namespace hatch3d {
+namespace {
+
+using mesh::load_mesh;
+using test::cube_obj;
+using test::shared_data;
+using test::write_temp;
+
+mesh::TexturedMesh load_text(const std::string& name, const std::string& text, mesh::LoadOptions o = {}) {
+  return load_mesh(write_temp(name, text), o);
+}
+
+TEST(MeshValidate, InsideOutCubeIsTurnedOutward) {
+  const auto m = load_text("inv.obj", cube_obj({0, 0, 0}, 1, 1, /*inverted=*/true));
+  EXPECT_TRUE(m.report.outward);
+  EXPECT_NEAR(*m.report.volume_mm3, 8.0, 1e-12);
+  ASSERT_FALSE(m.report.repairs.empty());
+  EXPECT_NE(m.report.repairs.back().find("inside-out"), std::string::npos);
+
+  mesh::LoadOptions keep;
+  keep.repair = false;
+  const auto raw = load_text("inv2.obj", cube_obj({0, 0, 0}, 1, 1, true), keep);
+  EXPECT_FALSE(raw.report.outward);
+  EXPECT_NEAR(*raw.report.volume_mm3, -8.0, 1e-12);
+}
+
+TEST(MeshValidate, OneFlippedFaceIsMadeConsistent) {
+  std::string obj = cube_obj({0, 0, 0}, 1, 1);
+  obj.replace(obj.find("f 1 3 4 2"), 9, "f 2 4 3 1");
+  const auto m = load_text("flip.obj", obj);
+  EXPECT_TRUE(m.report.closed);
+  EXPECT_NEAR(*m.report.volume_mm3, 8.0, 1e-12);
+}
+
+TEST(MeshValidate, HollowCubeKeepsItsCavity) {
+  // Outer cube outward, inner cube also outward (wrong for a cavity): CGAL's nesting-aware
+  // orientation turns the inner one inward, so the solid's volume is 64 - 8.
+  const auto m = load_text("hollow.obj", cube_obj({0, 0, 2}, 2, 1) + cube_obj({0, 0, 2}, 1, 9));
+  EXPECT_EQ(m.report.objects, 2u);
+  EXPECT_EQ(m.report.self_intersecting, std::optional<bool>(false));
+  EXPECT_NEAR(*m.report.volume_mm3, 56.0, 1e-12);
+}
+
+TEST(MeshValidate, OpenCubeReportsItsHole) {
+  std::string obj = cube_obj({0, 0, 0}, 1, 1);
+  obj.erase(obj.find("f 1 3 4 2\n"), 10);
+  const auto m = load_text("open.obj", obj);
+  EXPECT_FALSE(m.report.closed);
+  EXPECT_EQ(m.report.border_edges, 4u);
+  EXPECT_EQ(m.report.borders, 1u);
+  EXPECT_FALSE(m.report.volume_mm3.has_value());
+  EXPECT_EQ(m.report.closed_objects, 0u);
+}
+
+TEST(MeshValidate, RepeatedVertexAndDuplicateFacesAreRemoved) {
+  std::string obj = cube_obj({0, 0, 0}, 1, 1);
+  obj += "f 1 1 2\n";      // repeated vertex: zero area
+  obj += "f 1 2 6 5\n";    // an identical copy of a face: one copy goes
+  obj += "f 1 4 2\nf 1 2 4\n";  // a back-to-back pair inside: both go
+  const auto m = load_text("dups.obj", obj);
+  EXPECT_EQ(m.triangle_count(), 12u);
+  EXPECT_TRUE(m.report.closed);
+  EXPECT_TRUE(m.report.manifold);
+  EXPECT_NEAR(*m.report.volume_mm3, 8.0, 1e-12);
+  EXPECT_EQ(m.report.repairs.size(), 3u);
+}
+
+TEST(MeshValidate, CollinearTriangleIsCountedDegenerate) {
+  // A sliver: vertex 9 lies exactly on the cube's edge 1-2 and forms a zero-area triangle.
+  std::string obj = cube_obj({0, 0, 0}, 1, 1) + "v 0 -1 -1\nf 1 9 2\n";
+  mesh::LoadOptions o;
+  o.repair = false;
+  const auto m = load_text("sliver.obj", obj, o);
+  EXPECT_EQ(m.report.degenerate_faces, 1u);
+}
+
+TEST(MeshValidate, CubesSharingAnEdgeAreNonManifold) {
+  // Two cubes touching along one edge: that edge has four faces.
+  const auto m = load_text("edge.obj", cube_obj({0, 0, 0}, 1, 1) + cube_obj({2, 2, 0}, 1, 9));
+  EXPECT_FALSE(m.report.manifold);
+  EXPECT_GE(m.report.non_manifold_edges, 1u);
+  EXPECT_TRUE(m.report.closed);  // still closed: the split keeps every face
+  EXPECT_NEAR(*m.report.volume_mm3, 16.0, 1e-12);
+}
+
+TEST(MeshValidate, OverlappingCubesSelfIntersect) {
+  const auto m = load_text("overlap.obj", cube_obj({0, 0, 0}, 1, 1) + cube_obj({1, 1, 1}, 1, 9));
+  EXPECT_EQ(m.report.self_intersecting, std::optional<bool>(true));
+  EXPECT_GT(m.report.self_intersecting_pairs, 0u);
+  mesh::LoadOptions fast;
+  fast.check_self_intersections = false;
+  EXPECT_FALSE(load_text("overlap2.obj", cube_obj({0, 0, 0}, 1, 1) + cube_obj({1, 1, 1}, 1, 9), fast)
+                   .report.self_intersecting.has_value());
+}
+
+TEST(MeshValidate, FarFromOriginStaysExact) {
+  // 1e5 mm away: centring moves it back exactly (the offsets are representable).
+  mesh::LoadOptions keep;
+  keep.center = false;
+  keep.place_on_plate = false;
+  const auto m = load_text("far.obj", cube_obj({1e5, 1e5, 1e5}, 1, 1), keep);
+  EXPECT_NEAR(*m.report.volume_mm3, 8.0, 1e-6);
+  EXPECT_DOUBLE_EQ(m.report.bbox_mm[0][0], 1e5 - 1);
+}
+
+TEST(MeshValidate, RealDegenerateFilesLoadWithTheirDefects) {
+  struct Case {
+    const char* file;
+    bool closed;
+    bool manifold;
+  };
+  for (const Case& c : {Case{"degenerate/assimp/sphereWithHole.stl", false, false},
+                        Case{"degenerate/cgal/open_cube.off", false, true},
+                        Case{"degenerate/cgal/cube-shuffled.off", true, true},
+                        Case{"degenerate/assimp/3DSMaxExport.STL", false, false},
+                        Case{"degenerate/openscad/scad_bugs_issue1580-back-to-back.stl", true, true}}) {
+    const std::string path = shared_data(c.file);
+    HATCH3D_REQUIRE_SHARED(path);
+    SCOPED_TRACE(path);
+    const auto m = load_mesh(path);
+    EXPECT_EQ(m.report.closed, c.closed);
+    EXPECT_EQ(m.report.manifold, c.manifold);
+    if (c.closed) {
+      EXPECT_TRUE(m.report.outward);
+      EXPECT_GT(*m.report.volume_mm3, 0);
+    }
+  }
+  // degtri_sliding: four exactly collinear triangles.
+  const std::string deg = shared_data("degenerate/cgal/degtri_sliding.off");
+  HATCH3D_REQUIRE_SHARED(deg);
+  EXPECT_EQ(load_mesh(deg).report.degenerate_faces, 4u);
+}
+
+// Inputs that must be refused with a reason, never a crash or a hang.
+TEST(MeshValidate, BadInputsThrowInputError) {
+  auto expect_error = [](const std::string& path, const std::string& words) {
+    SCOPED_TRACE(path);
+    try {
+      load_mesh(path);
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.path(), path);
+      EXPECT_NE(e.reason().find(words), std::string::npos) << e.reason();
+      EXPECT_EQ(e.reason().find('\n'), std::string::npos) << "one line";
+    }
+  };
+  expect_error("/nonexistent/model.obj", "no such file");
+  expect_error(::testing::TempDir(), "directory");
+  expect_error(write_temp("empty.obj", ""), "empty");
+  expect_error(write_temp("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n"), "NaN");
+  expect_error(write_temp("inf.obj", "v 0 0 0\nv inf 0 0\nv 0 1 0\nf 1 2 3\n"), "infinite");
+  expect_error(write_temp("huge.obj", "v 0 0 0\nv 1e999 0 0\nv 0 1 0\nf 1 2 3\n"), "infinite");
+  expect_error(write_temp("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n"), "refers to vertex 7");
+  expect_error(write_temp("uvrange.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/2 3/1\n"), "texture coordinate");
+  expect_error(write_temp("lines.obj", "v 0 0 0\nv 1 0 0\nl 1 2\n"), "only lines or points");
+  expect_error(write_temp("bad.stl", "solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 zz\n"), "");
+  expect_error(write_temp("bomb.off", "OFF\n3000000000 6 0\n0 0 0\n"), "more than a file");
+  const std::string glb = shared_data("textured/box_gltf/BoxTextured.glb");
+  if (std::filesystem::exists(glb)) {
+    std::ifstream in(glb, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    expect_error(write_temp("truncated.glb", bytes.substr(0, bytes.size() / 2)), "");
+  }
+  for (const char* file : {"degenerate/assimp/BoxWithInfinites.glb", "degenerate/assimp/gltf_IndexOutOfRange/IndexOutOfRange.gltf",
+                           "degenerate/assimp/gltf_MissingBin.gltf", "degenerate/assimp/gltf_RecursiveNodes.gltf",
+                           "degenerate/assimp/invalid/OutOfMemory.off", "degenerate/assimp/lines_only.obj",
+                           "degenerate/assimp/points_only.obj", "degenerate/openscad/stl_empty2.stl",
+                           "degenerate/openscad/stl_unparseable.stl", "degenerate/assimp/invalid/malformed.obj"}) {
+    const std::string path = shared_data(file);
+    if (std::filesystem::exists(path)) expect_error(path, "");
+  }
+  mesh::LoadOptions absurd;
+  absurd.scale = -1;
+  EXPECT_THROW(load_mesh(test::project_data("samples/cube/cube.obj"), absurd), InputError);
+  absurd.scale = 1e308;
+  EXPECT_THROW(load_mesh(test::project_data("samples/cube/cube.obj"), absurd), InputError);
+}
+
+// Every file of ../shared/data that a mesh reader accepts loads without crashing, and what it
+// reports is consistent: closed iff no border, volume iff closed.
+TEST(MeshValidate, EverySharedFileLoadsOrIsRefused) {
+  const std::string root = shared_data("");
+  HATCH3D_REQUIRE_SHARED(root);
+  std::size_t loaded = 0, refused = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string ext = entry.path().extension().string();
+    static const std::set<std::string> skip = {".png", ".jpg", ".tga", ".mtl", ".bin", ".txt", ".md", ".tsv", ""};
+    if (skip.count(ext) || entry.path().filename() == "SHA256SUMS") continue;
+    SCOPED_TRACE(entry.path().string());
+    try {
+      const auto m = load_mesh(entry.path().string());
+      ++loaded;
+      EXPECT_EQ(m.report.closed, m.report.border_edges == 0);
+      EXPECT_EQ(m.report.volume_mm3.has_value(), m.report.closed);
+      EXPECT_EQ(m.has_uv.size(), m.triangle_count());
+      EXPECT_EQ(m.triangle_material.size(), m.triangle_count());
+      for (const auto& t : m.triangles)
+        for (auto v : t) ASSERT_LT(v, m.vertex_count());
+      EXPECT_DOUBLE_EQ(m.report.bbox_mm[0][2], 0.0);
+    } catch (const InputError&) {
+      ++refused;
+    }
+  }
+  EXPECT_GT(loaded, 40u);
+  EXPECT_GT(refused, 10u);
+}
+
+}  // namespace
+}  // namespace hatch3d

@@ -1,0 +1,754 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Stage 2, texture sampling: tones of colours, images, and meshes.
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "test_paths.h"
+#include "texture/texture.h"
+
+namespace fs = std::filesystem;
+using hatch3d::InputError;
+using hatch3d::mesh::Rgba;
+using hatch3d::mesh::TextureRef;
+using hatch3d::mesh::TexturedMesh;
+using namespace hatch3d::texture;
+
+namespace {
+
+// Reference CIE L*/100 written out from the definitions (IEC 61966-2-1 decode, Rec. 709 Y,
+// CIE 1976 L* with the cube root / linear split at (6/29)^3, Yn = 1).
+double reference_linear(double c) {
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+double reference_y(double r, double g, double b) {
+  return 0.2126 * reference_linear(r) + 0.7152 * reference_linear(g) + 0.0722 * reference_linear(b);
+}
+double reference_lightness(double r, double g, double b) {
+  const double y = reference_y(r, g, b);
+  const double f = y > 216.0 / 24389.0 ? std::cbrt(y) : (24389.0 / 27.0 * y + 16.0) / 116.0;
+  return (116.0 * f - 16.0) / 100.0;
+}
+
+// A per-test temporary directory, removed at the end.
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = fs::temp_directory_path() /
+            ("hatch3d_test_texture_" + std::string(info->test_suite_name()) + "_" + info->name());
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  fs::path path_;
+};
+
+// Writes `pixels` (width * height * channels floats in [0, 1], row 0 at the top) with OIIO.
+void write_image(const std::string& path, int width, int height, int channels,
+                 const std::vector<float>& pixels, OIIO::TypeDesc type = OIIO::TypeDesc::UINT8) {
+  ASSERT_EQ(pixels.size(), static_cast<std::size_t>(width) * height * channels);
+  auto out = OIIO::ImageOutput::create(path);
+  ASSERT_TRUE(out) << OIIO::geterror();
+  OIIO::ImageSpec spec(width, height, channels, type);
+  if (channels == 2 || channels == 4) {
+    spec.alpha_channel = channels - 1;
+    spec.attribute("oiio:UnassociatedAlpha", 1);  // write colours as given, not divided by alpha
+  }
+  ASSERT_TRUE(out->open(path, spec)) << out->geterror();
+  ASSERT_TRUE(out->write_image(OIIO::TypeFloat, pixels.data())) << out->geterror();
+  ASSERT_TRUE(out->close());
+}
+
+std::vector<unsigned char> read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void write_bytes(const std::string& path, const std::vector<unsigned char>& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+}
+
+TextureRef file_texture(const std::string& path) {
+  TextureRef t;
+  t.name = fs::path(path).filename().string();
+  t.path = path;
+  t.exists = fs::exists(path);
+  return t;
+}
+
+double grey_level_tone(int level) {
+  const double c = level / 255.0;
+  return reference_lightness(c, c, c);
+}
+
+double tone_px(const ToneImage& image, int i, int j) {
+  return image.tone[static_cast<std::size_t>(j) * image.width + i];
+}
+
+double mean_tone(const ToneImage& image) {
+  double sum = 0.0;
+  for (float t : image.tone) sum += t;
+  return sum / static_cast<double>(image.tone.size());
+}
+
+// Expects load_tone_image to throw InputError naming `what`, with a one-line reason.
+void expect_unreadable(const TextureRef& texture, const std::string& what) {
+  try {
+    load_tone_image(texture, ToneSource::lightness);
+    ADD_FAILURE() << "no exception for " << what;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), what);
+    EXPECT_EQ(e.reason().rfind("cannot read image: ", 0), 0u) << e.reason();
+    EXPECT_GT(e.reason().size(), std::string("cannot read image: ").size());
+    EXPECT_EQ(e.reason().find('\n'), std::string::npos) << e.reason();
+  }
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// tone_of_color
+
+TEST(ToneOfColor, BlackAndWhite) {
+  for (auto source : {ToneSource::lightness, ToneSource::luminance, ToneSource::red,
+                      ToneSource::green, ToneSource::blue}) {
+    EXPECT_DOUBLE_EQ(tone_of_color({0, 0, 0, 1}, source), 0.0) << to_string(source);
+    EXPECT_NEAR(tone_of_color({1, 1, 1, 1}, source), 1.0, 1e-12) << to_string(source);
+  }
+}
+
+TEST(ToneOfColor, MidGreyIsHalfLightness) {
+  const double c = 119.0 / 255.0;
+  const double tone = tone_of_color({c, c, c, 1}, ToneSource::lightness);
+  EXPECT_NEAR(tone, reference_lightness(c, c, c), 1e-12);
+  EXPECT_NEAR(tone, 0.5003, 5e-4);  // sRGB 119 is the usual "L* = 50" grey
+  // Luminance of a grey is its linearised value (the coefficients sum to 1): about 0.1845.
+  EXPECT_NEAR(tone_of_color({c, c, c, 1}, ToneSource::luminance), reference_linear(c), 1e-12);
+  EXPECT_NEAR(tone_of_color({c, c, c, 1}, ToneSource::luminance), 0.1845, 5e-4);
+}
+
+TEST(ToneOfColor, PrimariesMatchCieValues) {
+  EXPECT_NEAR(tone_of_color({1, 0, 0, 1}, ToneSource::lightness), 0.5324, 1e-4);
+  EXPECT_NEAR(tone_of_color({0, 1, 0, 1}, ToneSource::lightness), 0.8773, 1e-4);
+  EXPECT_NEAR(tone_of_color({0, 0, 1, 1}, ToneSource::lightness), 0.3230, 1e-4);
+  EXPECT_NEAR(tone_of_color({1, 0, 0, 1}, ToneSource::luminance), 0.2126, 1e-12);
+  EXPECT_NEAR(tone_of_color({0, 1, 0, 1}, ToneSource::luminance), 0.7152, 1e-12);
+  EXPECT_NEAR(tone_of_color({0, 0, 1, 1}, ToneSource::luminance), 0.0722, 1e-12);
+}
+
+TEST(ToneOfColor, DarkColoursUseTheLinearSegment) {
+  // Y = 0.001 is below (6/29)^3: L* = 903.3 * Y.
+  const double c = 0.001 * 12.92;  // below 0.04045, so linear = c / 12.92 = 0.001
+  EXPECT_NEAR(tone_of_color({c, c, c, 1}, ToneSource::lightness), 24389.0 / 27.0 * 0.001 / 100.0,
+              1e-12);
+}
+
+TEST(ToneOfColor, ChannelsAndClamping) {
+  const Rgba c{0.1, 0.3, 0.7, 0.25};
+  EXPECT_DOUBLE_EQ(tone_of_color(c, ToneSource::red), 0.1);
+  EXPECT_DOUBLE_EQ(tone_of_color(c, ToneSource::green), 0.3);
+  EXPECT_DOUBLE_EQ(tone_of_color(c, ToneSource::blue), 0.7);
+  EXPECT_DOUBLE_EQ(tone_of_color(c, ToneSource::alpha), 0.25);
+  EXPECT_NEAR(tone_of_color(c, ToneSource::lightness), reference_lightness(0.1, 0.3, 0.7), 1e-12);
+  EXPECT_DOUBLE_EQ(tone_of_color({2.0, 2.0, 2.0, 1}, ToneSource::lightness), 1.0);
+  EXPECT_DOUBLE_EQ(tone_of_color({-1.0, -1.0, -1.0, 1}, ToneSource::lightness), 0.0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double t = tone_of_color({nan, nan, nan, nan}, ToneSource::lightness);
+  EXPECT_TRUE(t >= 0.0 && t <= 1.0);
+}
+
+TEST(ToneSource, ParseAndName) {
+  for (auto source : {ToneSource::lightness, ToneSource::luminance, ToneSource::red,
+                      ToneSource::green, ToneSource::blue, ToneSource::alpha})
+    EXPECT_EQ(parse_tone_source(to_string(source)), source);
+  try {
+    parse_tone_source("hue");
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), "--tone-source");
+    EXPECT_EQ(e.reason(),
+              "unknown tone source 'hue' (expected lightness, luminance, red, green, blue or alpha)");
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// sample_bilinear
+
+namespace {
+// 4 x 3 image whose pixel (i, j) has tone (j * 4 + i) / 11: all distinct.
+ToneImage ramp_image() {
+  ToneImage image;
+  image.width = 4;
+  image.height = 3;
+  for (int k = 0; k < 12; ++k) image.tone.push_back(static_cast<float>(k / 11.0));
+  return image;
+}
+double centre_u(const ToneImage& im, int i) { return (i + 0.5) / im.width; }
+double centre_v(const ToneImage& im, int j) { return 1.0 - (j + 0.5) / im.height; }
+}  // namespace
+
+TEST(SampleBilinear, ExactAtPixelCentres) {
+  const ToneImage im = ramp_image();
+  for (int j = 0; j < im.height; ++j)
+    for (int i = 0; i < im.width; ++i)
+      EXPECT_NEAR(sample_bilinear(im, centre_u(im, i), centre_v(im, j)), tone_px(im, i, j), 1e-12)
+          << i << "," << j;
+}
+
+TEST(SampleBilinear, HalfwayIsTheMean) {
+  const ToneImage im = ramp_image();
+  // Horizontally between (1, 1) and (2, 1).
+  EXPECT_NEAR(sample_bilinear(im, 2.0 / 4.0, centre_v(im, 1)),
+              (tone_px(im, 1, 1) + tone_px(im, 2, 1)) / 2, 1e-12);
+  // Vertically between (2, 0) and (2, 1).
+  EXPECT_NEAR(sample_bilinear(im, centre_u(im, 2), 1.0 - 1.0 / 3.0),
+              (tone_px(im, 2, 0) + tone_px(im, 2, 1)) / 2, 1e-12);
+  // A quarter of the way from (0, 2) to (1, 2).
+  EXPECT_NEAR(sample_bilinear(im, (0.5 + 0.25) / 4.0, centre_v(im, 2)),
+              0.75 * tone_px(im, 0, 2) + 0.25 * tone_px(im, 1, 2), 1e-12);
+}
+
+TEST(SampleBilinear, VIsFlipped) {
+  const ToneImage im = ramp_image();
+  // v just below 1 is the top row (row 0), v just above 0 the bottom row.
+  EXPECT_NEAR(sample_bilinear(im, centre_u(im, 1), 1.0 - 0.5 / 3.0), tone_px(im, 1, 0), 1e-12);
+  EXPECT_NEAR(sample_bilinear(im, centre_u(im, 1), 0.5 / 3.0), tone_px(im, 1, 2), 1e-12);
+  EXPECT_LT(sample_bilinear(im, 0.3, 0.9), sample_bilinear(im, 0.3, 0.1));  // tones grow downwards
+}
+
+TEST(SampleBilinear, RepeatWrapping) {
+  const ToneImage im = ramp_image();
+  for (double u : {0.0, 0.03, 0.37, 0.5, 0.81, 0.99, 1.0}) {
+    for (double v : {0.0, 0.11, 0.5, 0.93, 1.0}) {
+      const double s = sample_bilinear(im, u, v);
+      EXPECT_NEAR(sample_bilinear(im, u + 3.0, v), s, 1e-9) << u << "," << v;
+      EXPECT_NEAR(sample_bilinear(im, u - 2.0, v), s, 1e-9) << u << "," << v;
+      EXPECT_NEAR(sample_bilinear(im, u, v + 5.0), s, 1e-9) << u << "," << v;
+      EXPECT_NEAR(sample_bilinear(im, u - 7.0, v - 1.0), s, 1e-9) << u << "," << v;
+    }
+  }
+  // Far away: the sub-pixel position survives.
+  EXPECT_NEAR(sample_bilinear(im, centre_u(im, 2) + 1e6, centre_v(im, 1) - 1e6), tone_px(im, 2, 1),
+              1e-6);
+}
+
+TEST(SampleBilinear, EdgesWrapToTheOppositeSide) {
+  const ToneImage im = ramp_image();
+  // u = 0 is halfway between the first and the last column.
+  EXPECT_NEAR(sample_bilinear(im, 0.0, centre_v(im, 1)),
+              (tone_px(im, 0, 1) + tone_px(im, 3, 1)) / 2, 1e-12);
+  // v = 1 (top edge) is halfway between the top and the bottom row.
+  EXPECT_NEAR(sample_bilinear(im, centre_u(im, 2), 1.0),
+              (tone_px(im, 2, 0) + tone_px(im, 2, 2)) / 2, 1e-12);
+  // (0, 0) is the mean of the four corner pixels.
+  const double corners =
+      (tone_px(im, 0, 0) + tone_px(im, 3, 0) + tone_px(im, 0, 2) + tone_px(im, 3, 2)) / 4;
+  EXPECT_NEAR(sample_bilinear(im, 0.0, 0.0), corners, 1e-12);
+  EXPECT_NEAR(sample_bilinear(im, 1.0, 1.0), corners, 1e-12);
+  EXPECT_NEAR(sample_bilinear(im, -1e-18, -1e-18), corners, 1e-12);
+}
+
+TEST(SampleBilinear, NonFiniteReturnsFirstPixel) {
+  const ToneImage im = ramp_image();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_DOUBLE_EQ(sample_bilinear(im, nan, 0.5), tone_px(im, 0, 0));
+  EXPECT_DOUBLE_EQ(sample_bilinear(im, 0.5, -inf), tone_px(im, 0, 0));
+}
+
+TEST(SampleBilinear, OnePixelImageIsConstant) {
+  ToneImage im{1, 1, {0.25f}};
+  for (double u : {-3.7, 0.0, 0.2, 0.5, 1.0, 12.3})
+    EXPECT_NEAR(sample_bilinear(im, u, u * 0.7), 0.25, 1e-7);
+}
+
+// ---------------------------------------------------------------------------------------------
+// load_tone_image: files written here
+
+TEST(LoadToneImage, Grey8Bit) {
+  TempDir dir;
+  const std::string path = dir.file("grey.png");
+  // 3 x 2, row 0 at the top; values are exact 8-bit levels.
+  const std::vector<float> px{0.0f, 1.0f, 119 / 255.0f, 51 / 255.0f, 200 / 255.0f, 10 / 255.0f};
+  write_image(path, 3, 2, 1, px);
+  const ToneImage im = load_tone_image(file_texture(path), ToneSource::lightness);
+  ASSERT_EQ(im.width, 3);
+  ASSERT_EQ(im.height, 2);
+  ASSERT_EQ(im.tone.size(), 6u);
+  for (std::size_t k = 0; k < px.size(); ++k)
+    EXPECT_NEAR(im.tone[k], reference_lightness(px[k], px[k], px[k]), 1e-6) << k;
+  // The top row of the file is sampled at v near 1.
+  EXPECT_NEAR(sample_bilinear(im, 0.5 / 3, 0.75), 0.0, 1e-6);
+  EXPECT_NEAR(sample_bilinear(im, 0.5 / 3, 0.25), reference_lightness(0.2, 0.2, 0.2), 1e-6);
+  EXPECT_NEAR(sample_bilinear(im, 1.5 / 3, 0.25), grey_level_tone(200), 1e-6);
+  // Grey images have alpha 1.
+  const ToneImage alpha = load_tone_image(file_texture(path), ToneSource::alpha);
+  for (float t : alpha.tone) EXPECT_FLOAT_EQ(t, 1.0f);
+}
+
+TEST(LoadToneImage, Rgb8BitPrimaries) {
+  TempDir dir;
+  const std::string path = dir.file("rgb.png");
+  const std::vector<float> px{1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1};
+  write_image(path, 2, 2, 3, px);
+  const ToneImage im = load_tone_image(file_texture(path), ToneSource::lightness);
+  ASSERT_EQ(im.width, 2);
+  ASSERT_EQ(im.height, 2);
+  EXPECT_NEAR(tone_px(im, 0, 0), 0.5324, 1e-4);
+  EXPECT_NEAR(tone_px(im, 1, 0), 0.8773, 1e-4);
+  EXPECT_NEAR(tone_px(im, 0, 1), 0.3230, 1e-4);
+  EXPECT_NEAR(tone_px(im, 1, 1), 1.0, 1e-6);
+  const ToneImage green = load_tone_image(file_texture(path), ToneSource::green);
+  EXPECT_FLOAT_EQ(tone_px(green, 0, 0), 0.0f);
+  EXPECT_FLOAT_EQ(tone_px(green, 1, 0), 1.0f);
+}
+
+TEST(LoadToneImage, Rgba8BitKeepsStoredColour) {
+  TempDir dir;
+  const std::string path = dir.file("rgba.png");
+  // A half-transparent red and an opaque grey: the red must not be premultiplied by alpha.
+  const std::vector<float> px{1, 0, 0, 128 / 255.0f, 0.6f, 0.6f, 0.6f, 1};
+  write_image(path, 2, 1, 4, px);
+  const TextureRef ref = file_texture(path);
+  const ToneImage red = load_tone_image(ref, ToneSource::red);
+  EXPECT_NEAR(tone_px(red, 0, 0), 1.0, 1e-6);
+  EXPECT_NEAR(tone_px(red, 1, 0), 153 / 255.0, 1e-6);
+  const ToneImage alpha = load_tone_image(ref, ToneSource::alpha);
+  EXPECT_NEAR(tone_px(alpha, 0, 0), 128 / 255.0, 1e-6);
+  EXPECT_NEAR(tone_px(alpha, 1, 0), 1.0, 1e-6);
+  const ToneImage light = load_tone_image(ref, ToneSource::lightness);
+  EXPECT_NEAR(tone_px(light, 0, 0), 0.5324, 1e-4);
+}
+
+TEST(LoadToneImage, SixteenBitGreyAlphaAndRgb) {
+  TempDir dir;
+  // 16-bit levels that 8 bits cannot represent.
+  const float a = 30000 / 65535.0f;
+  const float b = 123 / 65535.0f;
+  const std::string grey_alpha = dir.file("ga16.png");
+  write_image(grey_alpha, 2, 1, 2, {a, 0.25f, b, 1.0f}, OIIO::TypeDesc::UINT16);
+  const ToneImage ga = load_tone_image(file_texture(grey_alpha), ToneSource::lightness);
+  ASSERT_EQ(ga.width, 2);
+  ASSERT_EQ(ga.height, 1);
+  EXPECT_NEAR(tone_px(ga, 0, 0), reference_lightness(a, a, a), 1e-6);
+  EXPECT_NEAR(tone_px(ga, 1, 0), reference_lightness(b, b, b), 1e-6);
+  const ToneImage ga_alpha = load_tone_image(file_texture(grey_alpha), ToneSource::alpha);
+  EXPECT_NEAR(tone_px(ga_alpha, 0, 0), std::round(0.25 * 65535) / 65535, 1e-6);
+
+  const std::string rgb = dir.file("rgb16.png");
+  write_image(rgb, 1, 1, 3, {a, b, a}, OIIO::TypeDesc::UINT16);
+  const ToneImage im = load_tone_image(file_texture(rgb), ToneSource::luminance);
+  EXPECT_NEAR(tone_px(im, 0, 0), reference_y(a, b, a), 1e-6);
+}
+
+TEST(LoadToneImage, TintMultipliesTheColour) {
+  TempDir dir;
+  const std::string path = dir.file("white.png");
+  write_image(path, 2, 2, 3, std::vector<float>(12, 1.0f));
+  const TextureRef ref = file_texture(path);
+  const ToneImage plain = load_tone_image(ref, ToneSource::lightness);
+  const ToneImage tinted = load_tone_image(ref, ToneSource::lightness, {0.5, 0.25, 1.0, 1.0});
+  EXPECT_NEAR(tone_px(plain, 0, 0), 1.0, 1e-6);
+  EXPECT_NEAR(tone_px(tinted, 1, 1), reference_lightness(0.5, 0.25, 1.0), 1e-6);
+  EXPECT_LT(tone_px(tinted, 1, 1), tone_px(plain, 1, 1));
+  const ToneImage alpha = load_tone_image(ref, ToneSource::alpha, {1, 1, 1, 0.4});
+  EXPECT_NEAR(tone_px(alpha, 0, 0), 0.4, 1e-6);
+}
+
+TEST(LoadToneImage, EmbeddedBytes) {
+  TempDir dir;
+  const std::string path = dir.file("src.png");
+  const std::vector<float> px{0.0f, 51 / 255.0f, 1.0f, 119 / 255.0f};
+  write_image(path, 2, 2, 1, px);
+  const ToneImage from_file = load_tone_image(file_texture(path), ToneSource::lightness);
+  for (const std::string hint : {"png", "", "image/png", ".PNG"}) {
+    TextureRef ref;
+    ref.name = "embedded #0";
+    ref.bytes = read_bytes(path);
+    ref.format_hint = hint;
+    ref.exists = true;
+    const ToneImage im = load_tone_image(ref, ToneSource::lightness);
+    ASSERT_EQ(im.width, 2) << "hint '" << hint << "'";
+    ASSERT_EQ(im.height, 2);
+    EXPECT_EQ(im.tone, from_file.tone) << "hint '" << hint << "'";
+  }
+}
+
+TEST(LoadToneImage, EmbeddedRgbaKeepsStoredColour) {
+  TempDir dir;
+  const std::string path = dir.file("rgba.png");
+  write_image(path, 1, 1, 4, {1, 0.4f, 0, 51 / 255.0f});
+  TextureRef ref;
+  ref.name = "embedded rgba";
+  ref.bytes = read_bytes(path);
+  ref.exists = true;
+  EXPECT_NEAR(load_tone_image(ref, ToneSource::red).tone[0], 1.0, 1e-6);
+  EXPECT_NEAR(load_tone_image(ref, ToneSource::green).tone[0], 102 / 255.0, 1e-6);
+  EXPECT_NEAR(load_tone_image(ref, ToneSource::alpha).tone[0], 0.2, 1e-6);
+}
+
+TEST(LoadToneImage, LargeImageKeepsEveryPixel) {
+  TempDir dir;
+  const std::string path = dir.file("large.png");
+  const int w = 2048, h = 1024;
+  std::vector<float> px(static_cast<std::size_t>(w) * h * 3);
+  for (std::size_t k = 0; k < px.size(); ++k) px[k] = static_cast<float>((k * 37 % 256) / 255.0);
+  write_image(path, w, h, 3, px);
+  const ToneImage im = load_tone_image(file_texture(path), ToneSource::lightness);
+  ASSERT_EQ(im.width, w);
+  ASSERT_EQ(im.height, h);
+  const std::size_t k = 12345;
+  EXPECT_NEAR(im.tone[k], reference_lightness(px[3 * k], px[3 * k + 1], px[3 * k + 2]), 1e-6);
+  const std::size_t last = std::size_t(w) * h - 1;
+  EXPECT_NEAR(im.tone[last], reference_lightness(px[3 * last], px[3 * last + 1], px[3 * last + 2]), 1e-6);
+}
+
+// ---------------------------------------------------------------------------------------------
+// load_tone_image: real images from ../shared/data
+
+namespace {
+// Reads pixel (i, j) as stored, independently of load_tone_image.
+Rgba stored_pixel(const std::string& path, int i, int j, int* width, int* height) {
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path, &config);
+  EXPECT_TRUE(in) << OIIO::geterror();
+  if (!in) return {0, 0, 0, 0};
+  const OIIO::ImageSpec spec = in->spec();
+  *width = spec.width;
+  *height = spec.height;
+  std::vector<float> px(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
+  EXPECT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeFloat, px.data()));
+  const float* p = px.data() + (static_cast<std::size_t>(j) * spec.width + i) * spec.nchannels;
+  switch (spec.nchannels) {
+    case 1: return {p[0], p[0], p[0], 1};
+    case 2: return {p[0], p[0], p[0], p[1]};
+    case 3: return {p[0], p[1], p[2], 1};
+    default: return {p[0], p[1], p[2], p[3]};
+  }
+}
+
+void check_real_image(const std::string& path) {
+  const ToneImage im = load_tone_image(file_texture(path), ToneSource::lightness);
+  int w = 0, h = 0;
+  const int i = 17, j = 23;
+  const Rgba c = stored_pixel(path, i, j, &w, &h);
+  ASSERT_EQ(im.width, w);
+  ASSERT_EQ(im.height, h);
+  ASSERT_EQ(im.tone.size(), static_cast<std::size_t>(w) * h);
+  EXPECT_NEAR(tone_px(im, i, j), reference_lightness(c[0], c[1], c[2]), 1e-6);
+  const auto [lo, hi] = std::minmax_element(im.tone.begin(), im.tone.end());
+  EXPECT_GE(*lo, 0.0f);
+  EXPECT_LE(*hi, 1.0f);
+  EXPECT_LT(*lo, *hi);  // a real picture is not flat
+}
+}  // namespace
+
+TEST(LoadToneImageShared, CameraPng) {
+  const std::string path = hatch3d::test::shared_data("images/camera.png");
+  HATCH3D_REQUIRE_SHARED(path);
+  const ToneImage im = load_tone_image(file_texture(path), ToneSource::lightness);
+  EXPECT_EQ(im.width, 512);
+  EXPECT_EQ(im.height, 512);
+  const double mean = mean_tone(im);
+  EXPECT_GT(mean, 0.2);
+  EXPECT_LT(mean, 0.8);
+  check_real_image(path);
+}
+
+TEST(LoadToneImageShared, SpiderJpeg) {
+  const std::string path = hatch3d::test::shared_data("textured/spider_obj/SpiderTex.jpg");
+  HATCH3D_REQUIRE_SHARED(path);
+  check_real_image(path);
+  // The same JPEG as embedded bytes without a hint: detected from its magic bytes.
+  TextureRef ref;
+  ref.name = "spider embedded";
+  ref.bytes = read_bytes(path);
+  ref.exists = true;
+  const ToneImage embedded = load_tone_image(ref, ToneSource::lightness);
+  const ToneImage from_file = load_tone_image(file_texture(path), ToneSource::lightness);
+  EXPECT_EQ(embedded.width, from_file.width);
+  EXPECT_EQ(embedded.tone, from_file.tone);
+}
+
+TEST(LoadToneImageShared, DuckTga) {
+  const std::string path = hatch3d::test::shared_data("textured/duck/duckCM.tga");
+  HATCH3D_REQUIRE_SHARED(path);
+  check_real_image(path);
+}
+
+// ---------------------------------------------------------------------------------------------
+// load_tone_image: bad inputs
+
+TEST(LoadToneImageBad, MissingFile) {
+  TempDir dir;
+  const std::string path = dir.file("nope.png");
+  expect_unreadable(file_texture(path), path);
+  TextureRef nothing;
+  nothing.name = "empty";
+  expect_unreadable(nothing, "empty");
+}
+
+TEST(LoadToneImageBad, TextFileNamedPng) {
+  TempDir dir;
+  const std::string path = dir.file("text.png");
+  std::ofstream(path) << "this is not an image\nat all\n";
+  expect_unreadable(file_texture(path), path);
+}
+
+TEST(LoadToneImageBad, TruncatedPng) {
+  TempDir dir;
+  const std::string full = dir.file("full.png");
+  std::vector<float> px(64 * 64);
+  for (std::size_t k = 0; k < px.size(); ++k) px[k] = static_cast<float>((k * 97 % 256) / 255.0);
+  write_image(full, 64, 64, 1, px);
+  std::vector<unsigned char> bytes = read_bytes(full);
+  ASSERT_GT(bytes.size(), 200u);
+  bytes.resize(100);
+  const std::string cut = dir.file("cut.png");
+  write_bytes(cut, bytes);
+  expect_unreadable(file_texture(cut), cut);
+
+  TextureRef embedded;
+  embedded.name = "cut embedded";
+  embedded.bytes = bytes;
+  embedded.format_hint = "png";
+  embedded.exists = true;
+  expect_unreadable(embedded, "cut embedded");
+  embedded.format_hint = "";
+  expect_unreadable(embedded, "cut embedded");
+}
+
+TEST(LoadToneImageBad, GarbageBytes) {
+  TextureRef ref;
+  ref.name = "garbage";
+  ref.bytes = std::vector<unsigned char>(300, 0xAB);
+  ref.exists = true;
+  expect_unreadable(ref, "garbage");
+  ref.format_hint = "jpg";
+  expect_unreadable(ref, "garbage");
+}
+
+// ---------------------------------------------------------------------------------------------
+// prepare_tones / tone_at
+
+namespace {
+
+// Two triangles sharing an edge over the unit square.
+TexturedMesh two_triangles() {
+  TexturedMesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  m.corner_uv.resize(2);
+  m.has_uv = {0, 0};
+  m.triangle_material = {-1, -1};
+  m.triangle_part = {0, 0};
+  return m;
+}
+
+// A 2 x 2 grey texture: top row 0.2, 0.4; bottom row 0.6, 0.8 (sRGB values).
+std::string write_2x2(const TempDir& dir, const std::string& name = "tex.png") {
+  const std::string path = dir.file(name);
+  write_image(path, 2, 2, 1, {51 / 255.0f, 102 / 255.0f, 153 / 255.0f, 204 / 255.0f});
+  return path;
+}
+double grey_tone(double v) { return reference_lightness(v, v, v); }
+
+}  // namespace
+
+TEST(PrepareTones, TextureAndVertexColours) {
+  TempDir dir;
+  TexturedMesh m = two_triangles();
+  m.textures = {file_texture(write_2x2(dir))};
+  m.materials = {{"painted", {1, 1, 1, 1}, 0}};
+  // Triangle 0 is textured; its corners sit on pixel centres (bottom-left, bottom-right, top-right).
+  m.has_uv = {1, 0};
+  m.triangle_material = {0, -1};
+  m.corner_uv[0] = {{{0.25, 0.25}, {0.75, 0.25}, {0.75, 0.75}}};
+  m.vertex_colors = {{0, 0, 0, 1}, {1, 1, 1, 1}, {1, 0, 0, 1}, {0, 0, 1, 1}};
+
+  const MeshTones tones = prepare_tones(m);
+  EXPECT_TRUE(tones.warnings.empty()) << tones.warnings.front();
+  ASSERT_EQ(tones.origin.size(), 2u);
+  EXPECT_EQ(tones.origin[0], ToneOrigin::texture);
+  EXPECT_EQ(tones.origin[1], ToneOrigin::vertex_color);
+  EXPECT_EQ(tones.stats.from_texture, 1u);
+  EXPECT_EQ(tones.stats.from_vertex_color, 1u);
+  EXPECT_EQ(tones.stats.from_base_color, 0u);
+  EXPECT_EQ(tones.stats.from_default_grey, 0u);
+  ASSERT_EQ(tones.textures.size(), 1u);
+  EXPECT_TRUE(tones.textures[0].loaded);
+  EXPECT_EQ(tones.textures[0].width, 2);
+  EXPECT_EQ(tones.textures[0].height, 2);
+  EXPECT_EQ(tones.textures[0].path, m.textures[0].path);
+  EXPECT_EQ(tones.textures[0].name, "tex.png");
+
+  // Texture: corners give the pixels, the centroid blends the three pixels bilinearly.
+  EXPECT_NEAR(tone_at(tones, m, 0, {1, 0, 0}), grey_tone(0.6), 1e-6);
+  EXPECT_NEAR(tone_at(tones, m, 0, {0, 1, 0}), grey_tone(0.8), 1e-6);
+  EXPECT_NEAR(tone_at(tones, m, 0, {0, 0, 1}), grey_tone(0.4), 1e-6);
+  EXPECT_NEAR(tone_at(tones, m, 0, {0.5, 0.5, 0}), (grey_tone(0.6) + grey_tone(0.8)) / 2, 1e-6);
+  EXPECT_NEAR(tone_at_uv(tones, m, 0, {0.25, 0.75}), grey_tone(0.2), 1e-6);
+
+  // Vertex colours: corners 0, 2, 3 are black, red, blue.
+  const double red = reference_lightness(1, 0, 0);
+  const double blue = reference_lightness(0, 0, 1);
+  EXPECT_NEAR(tone_at(tones, m, 1, {1, 0, 0}), 0.0, 1e-9);
+  EXPECT_NEAR(tone_at(tones, m, 1, {0, 1, 0}), red, 1e-9);
+  EXPECT_NEAR(tone_at(tones, m, 1, {0, 0.5, 0.5}), (red + blue) / 2, 1e-9);
+  EXPECT_NEAR(tone_at_uv(tones, m, 1, {0.9, 0.1}), (0.0 + red + blue) / 3, 1e-9);
+  EXPECT_THROW(tone_at(tones, m, 2, {1, 0, 0}), std::out_of_range);
+}
+
+TEST(PrepareTones, BaseColourAndDefaultGrey) {
+  TexturedMesh m = two_triangles();
+  m.materials = {{"clay", {0.2, 0.4, 0.6, 1}, -1}};
+  m.triangle_material = {0, -1};
+  m.has_uv = {1, 1};  // UVs without a texture do not matter
+  ToneOptions options;
+  options.default_grey = 0.3;
+  const MeshTones tones = prepare_tones(m, options);
+  EXPECT_TRUE(tones.warnings.empty());
+  EXPECT_EQ(tones.origin[0], ToneOrigin::base_color);
+  EXPECT_EQ(tones.origin[1], ToneOrigin::default_grey);
+  EXPECT_EQ(tones.stats.from_base_color, 1u);
+  EXPECT_EQ(tones.stats.from_default_grey, 1u);
+  EXPECT_EQ(tones.stats.from_texture + tones.stats.from_vertex_color, 0u);
+  ASSERT_EQ(tones.material_tone.size(), 1u);
+  EXPECT_NEAR(tones.material_tone[0], reference_lightness(0.2, 0.4, 0.6), 1e-12);
+  EXPECT_NEAR(tone_at(tones, m, 0, {0.2, 0.3, 0.5}), reference_lightness(0.2, 0.4, 0.6), 1e-12);
+  EXPECT_NEAR(tone_at_uv(tones, m, 0, {0.5, 0.5}), reference_lightness(0.2, 0.4, 0.6), 1e-12);
+  EXPECT_DOUBLE_EQ(tone_at(tones, m, 1, {0.2, 0.3, 0.5}), 0.3);
+  EXPECT_DOUBLE_EQ(tone_at_uv(tones, m, 1, {0.5, 0.5}), 0.3);
+  EXPECT_TRUE(tones.vertex_tone.empty());
+}
+
+TEST(PrepareTones, NothingAtAllIsDefaultGrey) {
+  const TexturedMesh m = two_triangles();
+  const MeshTones tones = prepare_tones(m);
+  EXPECT_EQ(tones.stats.from_default_grey, 2u);
+  EXPECT_DOUBLE_EQ(tone_at(tones, m, 0, {1, 0, 0}), 0.5);
+  EXPECT_DOUBLE_EQ(tone_at(tones, m, 1, {0, 0, 1}), 0.5);
+}
+
+TEST(PrepareTones, PriorityTextureOverVertexColourOverBaseColour) {
+  TempDir dir;
+  TexturedMesh m = two_triangles();
+  m.textures = {file_texture(write_2x2(dir))};
+  m.materials = {{"textured", {1, 1, 1, 1}, 0}, {"plain", {0.1, 0.1, 0.1, 1}, -1}};
+  m.has_uv = {1, 1};
+  m.triangle_material = {0, 1};
+  m.vertex_colors.assign(4, {1, 1, 1, 1});
+  const MeshTones tones = prepare_tones(m);
+  EXPECT_EQ(tones.origin[0], ToneOrigin::texture);
+  EXPECT_EQ(tones.origin[1], ToneOrigin::vertex_color);  // material without texture
+  EXPECT_NEAR(tone_at(tones, m, 1, {0.3, 0.3, 0.4}), 1.0, 1e-9);
+}
+
+TEST(PrepareTones, MissingTextureFallsBackToBaseColour) {
+  TempDir dir;
+  TexturedMesh m = two_triangles();
+  TextureRef missing = file_texture(dir.file("gone.png"));
+  ASSERT_FALSE(missing.exists);
+  const std::string garbage_path = dir.file("garbage.png");
+  std::ofstream(garbage_path) << "not a png";
+  TextureRef garbage = file_texture(garbage_path);
+  ASSERT_TRUE(garbage.exists);
+  m.textures = {missing, garbage};
+  m.materials = {{"wood", {0.8, 0.6, 0.4, 1}, 0}, {"stone", {0.3, 0.3, 0.3, 1}, 1}};
+  m.has_uv = {1, 1};
+  m.triangle_material = {0, 1};
+
+  MeshTones tones;
+  ASSERT_NO_THROW(tones = prepare_tones(m));
+  EXPECT_EQ(tones.origin[0], ToneOrigin::base_color);
+  EXPECT_EQ(tones.origin[1], ToneOrigin::base_color);
+  EXPECT_EQ(tones.stats.from_base_color, 2u);
+  EXPECT_TRUE(tones.material_images[0].tone.empty());
+  EXPECT_TRUE(tones.material_images[1].tone.empty());
+  EXPECT_NEAR(tone_at(tones, m, 0, {1, 0, 0}), reference_lightness(0.8, 0.6, 0.4), 1e-12);
+  ASSERT_EQ(tones.warnings.size(), 2u);
+  for (const auto& [w, texture, material] :
+       {std::tuple{tones.warnings[0], "gone.png", "wood"},
+        std::tuple{tones.warnings[1], "garbage.png", "stone"}}) {
+    EXPECT_EQ(w.rfind(std::string("texture ") + texture + ": ", 0), 0u) << w;
+    EXPECT_NE(w.find(std::string("; material ") + material + " uses its base colour"),
+              std::string::npos)
+        << w;
+  }
+  ASSERT_EQ(tones.textures.size(), 2u);
+  EXPECT_FALSE(tones.textures[0].loaded);
+  EXPECT_FALSE(tones.textures[1].loaded);
+  EXPECT_EQ(tones.textures[0].width, 0);
+}
+
+TEST(PrepareTones, TintDarkensAndUnusedTexturesAreReported) {
+  TempDir dir;
+  TexturedMesh m = two_triangles();
+  m.textures = {file_texture(write_2x2(dir)), file_texture(dir.file("other.png"))};
+  write_image(m.textures[1].path, 3, 5, 3, std::vector<float>(45, 0.5f));
+  m.textures[1].exists = true;
+  m.materials = {{"white", {1, 1, 1, 1}, 0}, {"dark", {0.5, 0.5, 0.5, 1}, 0}};
+  m.has_uv = {1, 1};
+  m.triangle_material = {0, 1};
+  m.corner_uv[0] = m.corner_uv[1] = {{{0.25, 0.25}, {0.75, 0.25}, {0.75, 0.75}}};
+  const MeshTones tones = prepare_tones(m);
+  EXPECT_TRUE(tones.warnings.empty());
+  EXPECT_EQ(tones.stats.from_texture, 2u);
+  for (double b : {0.0, 0.3, 1.0}) {
+    const std::array<double, 3> w{b, 1 - b, 0};
+    EXPECT_LT(tone_at(tones, m, 1, w), tone_at(tones, m, 0, w) - 0.05);
+  }
+  // The tinted pixel is the tone of the stored colour times the tint.
+  EXPECT_NEAR(tone_at(tones, m, 1, {1, 0, 0}), grey_tone(0.6 * 0.5), 1e-6);
+  EXPECT_NEAR(tone_at(tones, m, 0, {1, 0, 0}), grey_tone(0.6), 1e-6);
+  // The texture no material uses is still read, for its size.
+  ASSERT_EQ(tones.textures.size(), 2u);
+  EXPECT_TRUE(tones.textures[0].loaded);
+  EXPECT_TRUE(tones.textures[1].loaded);
+  EXPECT_EQ(tones.textures[1].width, 3);
+  EXPECT_EQ(tones.textures[1].height, 5);
+}
+
+TEST(PrepareTones, EmbeddedTextureAndToneSource) {
+  TempDir dir;
+  TexturedMesh m = two_triangles();
+  TextureRef embedded;
+  embedded.name = "image 0";
+  embedded.bytes = read_bytes(write_2x2(dir));
+  embedded.format_hint = "png";
+  embedded.exists = true;
+  m.textures = {embedded};
+  m.materials = {{"m", {1, 1, 1, 1}, 0}};
+  m.has_uv = {1, 1};
+  m.triangle_material = {0, 0};
+  m.corner_uv[0] = m.corner_uv[1] = {{{0.25, 0.25}, {0.75, 0.25}, {0.75, 0.75}}};
+  ToneOptions options;
+  options.source = ToneSource::red;
+  const MeshTones tones = prepare_tones(m, options);
+  EXPECT_EQ(tones.stats.from_texture, 2u);
+  EXPECT_TRUE(tones.textures[0].path.empty());
+  EXPECT_EQ(tones.textures[0].name, "image 0");
+  EXPECT_NEAR(tone_at(tones, m, 1, {0, 1, 0}), 204 / 255.0, 1e-6);  // red channel as stored
+}
