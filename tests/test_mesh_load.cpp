@@ -327,3 +327,46 @@ TEST(MeshLoad, SeveralMaterialsArePerFace) {
 
 }  // namespace
 }  // namespace hatch3d
+
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+namespace hatch3d {
+namespace {
+
+// 3MF: assimp writes the cube sample as 3MF, and load_mesh reads it back as the same solid.
+TEST(MeshLoad, ThreeMfRoundTrip) {
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(test::project_data("samples/cube/cube.obj"), aiProcess_Triangulate);
+  ASSERT_NE(scene, nullptr);
+  const std::string path = test::write_temp("cube.3mf", "");
+  Assimp::Exporter exporter;
+  ASSERT_EQ(exporter.Export(scene, "3mf", path), AI_SUCCESS) << exporter.GetErrorString();
+  const auto m = load_mesh(path);
+  EXPECT_EQ(m.report.format, "3mf");
+  EXPECT_EQ(m.triangle_count(), 12u);
+  EXPECT_EQ(m.vertex_count(), 8u);
+  EXPECT_TRUE(m.report.closed);
+  ASSERT_TRUE(m.report.volume_mm3.has_value());
+  EXPECT_NEAR(*m.report.volume_mm3, 8000.0, 1e-3);
+}
+
+// PLY with UVs names its image in a "comment TextureFile" line (MeshLab's convention).
+TEST(MeshLoad, PlyTextureFileComment) {
+  const std::string dir = std::filesystem::path(test::write_temp("grey.png", "")).parent_path().string();
+  std::filesystem::copy_file(test::project_data("samples/cube/cube.png"), dir + "/grey.png",
+                             std::filesystem::copy_options::overwrite_existing);
+  const std::string ply =
+      "ply\nformat ascii 1.0\ncomment TextureFile grey.png\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nproperty float s\nproperty float t\nelement face 4\nproperty list uchar int vertex_indices\n"
+      "end_header\n0 0 0 0 0\n10 0 0 1 0\n0 10 0 0 1\n0 0 10 1 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n";
+  const auto m = load_mesh(test::write_temp("tex.ply", ply));
+  EXPECT_EQ(m.uv_triangle_count(), 4u);
+  ASSERT_EQ(m.textures.size(), 1u);
+  EXPECT_TRUE(m.textures[0].exists);
+}
+
+}  // namespace
+}  // namespace hatch3d
