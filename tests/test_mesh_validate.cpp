@@ -78,13 +78,57 @@ TEST(MeshValidate, RepeatedVertexAndDuplicateFacesAreRemoved) {
   EXPECT_EQ(m.report.repairs.size(), 3u);
 }
 
-TEST(MeshValidate, CollinearTriangleIsCountedDegenerate) {
-  // A sliver: vertex 9 lies exactly on the cube's edge 1-2 and forms a zero-area triangle.
-  std::string obj = cube_obj({0, 0, 0}, 1, 1) + "v 0 -1 -1\nf 1 9 2\n";
+// A needle: vertex 9 lies exactly on the cube edge 1-2; one side of the edge is split at 9,
+// the other side closed by the zero-area triangle (2, 9, 1).
+std::string cube_with_needle() {
+  std::string obj = cube_obj({0, 0, 0}, 1, 1) + "v 0 -1 -1\n";
+  obj.replace(obj.find("f 1 2 6 5\n"), 10, "f 1 9 5\nf 9 6 5\nf 9 2 6\nf 2 9 1\n");
+  return obj;
+}
+
+TEST(MeshValidate, CollinearTriangleIsCountedWhenRepairIsOff) {
   mesh::LoadOptions o;
   o.repair = false;
-  const auto m = load_text("sliver.obj", obj, o);
+  const auto m = load_text("needle.obj", cube_with_needle(), o);
   EXPECT_EQ(m.report.degenerate_faces, 1u);
+  EXPECT_TRUE(m.report.closed);
+}
+
+TEST(MeshValidate, CollinearTriangleIsRemovedAndTheSurfaceStaysClosed) {
+  const auto m = load_text("needle.obj", cube_with_needle());
+  EXPECT_EQ(m.report.degenerate_faces, 0u);
+  EXPECT_TRUE(m.report.closed);
+  EXPECT_TRUE(m.report.manifold);
+  EXPECT_EQ(m.triangle_count(), 12u + 2u);  // the split neighbour adds one, the needle goes
+  EXPECT_NEAR(*m.report.volume_mm3, 8.0, 1e-12);
+  EXPECT_EQ(m.report.self_intersecting, std::optional<bool>(false));
+}
+
+TEST(MeshValidate, CollinearRepairInterpolatesTheNeighboursUv) {
+  // The neighbour across the long edge has UV u = x on its corners, so the new corner at the
+  // middle vertex (x = 0 in the file, 0.5 of the way along the edge) must get u = 0.5.
+  // Vertex 3 is the middle of 1-2; (1, 3, 2) is the needle, (1, 2, 4) its textured neighbour.
+  std::string obj = "v 0 0 0\nv 1 0 0\nv 0.5 0 0\nv 0.5 1 0\nv 0.5 -1 0\nvt 0 0\nvt 1 0\nvt 0.5 1\n"
+                    "f 1/1 2/2 4/3\nf 1 3 2\nf 3 1 5\nf 2 3 5\n";
+  mesh::LoadOptions keep;
+  keep.center = keep.place_on_plate = false;
+  const auto m = load_text("uvneedle.obj", obj, keep);
+  EXPECT_EQ(m.report.degenerate_faces, 0u);
+  bool found = false;
+  for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+    if (!m.has_uv[t]) continue;
+    for (int c = 0; c < 3; ++c) {
+      const auto& p = m.positions[m.triangles[t][c]];
+      if (p[0] == 0.5 && p[1] == 0.0) {
+        EXPECT_NEAR(m.corner_uv[t][c][0], 0.5, 1e-12);
+        EXPECT_NEAR(m.corner_uv[t][c][1], 0.0, 1e-12);
+        found = true;
+      }
+    }
+  }
+  EXPECT_TRUE(found);
+  EXPECT_EQ(m.uv_triangle_count(), 2u);  // the textured neighbour, split in two
+  EXPECT_EQ(m.report.border_edges, 4u);
 }
 
 TEST(MeshValidate, CubesSharingAnEdgeAreNonManifold) {
@@ -138,10 +182,13 @@ TEST(MeshValidate, RealDegenerateFilesLoadWithTheirDefects) {
       EXPECT_GT(*m.report.volume_mm3, 0);
     }
   }
-  // degtri_sliding: four exactly collinear triangles.
+  // degtri_sliding: four exactly collinear triangles, all removed by the repair.
   const std::string deg = shared_data("degenerate/cgal/degtri_sliding.off");
   HATCH3D_REQUIRE_SHARED(deg);
-  EXPECT_EQ(load_mesh(deg).report.degenerate_faces, 4u);
+  mesh::LoadOptions keep;
+  keep.repair = false;
+  EXPECT_EQ(load_mesh(deg, keep).report.degenerate_faces, 4u);
+  EXPECT_EQ(load_mesh(deg).report.degenerate_faces, 0u);
 }
 
 // Inputs that must be refused with a reason, never a crash or a hang.

@@ -15,7 +15,7 @@ void add_mesh_options(CLI::App& command, MeshOptions& o) {
   command.add_option("--up", o.up, "The file's up axis: y, z, auto (glTF and COLLADA: y, else z)")->capture_default_str();
   command.add_flag("--no-center", o.no_center, "Keep x and y as in the file (default: centre on x = y = 0)");
   command.add_flag("--no-place", o.no_place, "Keep z as in the file (default: min z = 0, on the build plate)");
-  command.add_flag("--no-repair", o.no_repair, "Report problems but do not remove degenerate/duplicate faces or reorient");
+  command.add_flag("--no-repair", o.no_repair, "Report problems but do not remove duplicate or zero-area faces or reorient");
   command.add_flag("--no-self-intersections", o.no_self_intersections, "Skip the self-intersection test (faster)");
   command.add_option("--tone-source", o.tone_source, "lightness (CIE L*), luminance, red, green, blue, alpha")
       ->capture_default_str();

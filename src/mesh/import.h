@@ -46,6 +46,10 @@ std::size_t weld_exact(TexturedMesh& mesh);
 // both of each back-to-back pair (they cancel under the winding rule). Says what it did.
 void remove_degenerate_and_duplicate_triangles(TexturedMesh& mesh, bool repair);
 
+// Removes zero-area triangles with three distinct, exactly collinear corners, splitting the
+// neighbour across the long edge at the middle corner so the surface stays closed.
+void remove_collinear_triangles(TexturedMesh& mesh);
+
 // CGAL part: orients the soup consistently, builds the Surface_mesh, validates (borders,
 // manifoldness, degenerate faces, self-intersections, orientation, volume) and, if asked,
 // orients every closed object outward. Fills mesh.report.

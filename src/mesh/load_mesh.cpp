@@ -78,6 +78,7 @@ TexturedMesh load_mesh(const std::string& path, const LoadOptions& options) {
     mesh.report.repairs.push_back("welded " + std::to_string(merged) + " vertices with identical coordinates");
   }
   detail::remove_degenerate_and_duplicate_triangles(mesh, options.repair);
+  if (options.repair) detail::remove_collinear_triangles(mesh);
   if (mesh.triangles.empty()) throw InputError(path, "no faces left: every triangle is degenerate");
   detail::orient_and_validate(mesh, options);
   compute_bbox(mesh);

@@ -1,0 +1,118 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Zero-area triangles with three distinct corners (needles and caps) are removed without
+// moving any point: for a triangle whose corner m lies exactly on the segment ab (decided by
+// CGAL's exact predicates), the neighbour across ab, (b, a, d), is split at m into (b, m, d)
+// and (m, a, d), which take over the two short edges; then the zero-area triangle goes. The
+// neighbour's UV at m is interpolated along its own edge, so texture seams stay intact.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <cmath>
+#include <unordered_map>
+
+#include "mesh/import.h"
+
+namespace hatch3d::mesh::detail {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+std::uint64_t edge_key(std::uint32_t from, std::uint32_t to) { return (std::uint64_t(from) << 32) | to; }
+
+K::Point_3 point(const TexturedMesh& m, std::uint32_t v) {
+  const Vec3& p = m.positions[v];
+  return {p[0], p[1], p[2]};
+}
+
+void append_triangle(TexturedMesh& m, std::size_t like, std::array<std::uint32_t, 3> v, std::array<Vec2, 3> uv) {
+  m.triangles.push_back(v);
+  m.corner_uv.push_back(uv);
+  m.has_uv.push_back(m.has_uv[like]);
+  m.triangle_material.push_back(m.triangle_material[like]);
+  m.triangle_part.push_back(m.triangle_part[like]);
+}
+
+}  // namespace
+
+void remove_collinear_triangles(TexturedMesh& m) {
+  std::size_t removed = 0, split = 0;
+  std::vector<std::uint8_t> alive(m.triangles.size(), 1);
+  for (int round = 0; round < 8; ++round) {
+    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> by_edge;
+    std::vector<std::uint32_t> needles;
+    for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+      if (!alive[t]) continue;
+      const auto& v = m.triangles[t];
+      for (int c = 0; c < 3; ++c) by_edge[edge_key(v[c], v[(c + 1) % 3])].push_back(static_cast<std::uint32_t>(t));
+      if (K::Collinear_3()(point(m, v[0]), point(m, v[1]), point(m, v[2]))) needles.push_back(static_cast<std::uint32_t>(t));
+    }
+    if (needles.empty()) break;
+    std::vector<std::uint8_t> touched(m.triangles.size(), 0);
+    bool changed = false;
+    for (std::uint32_t t : needles) {
+      if (touched[t]) continue;
+      const auto v = m.triangles[t];
+      // The middle corner k lies strictly between the other two (positions are distinct: welded).
+      int k = -1;
+      for (int c = 0; c < 3; ++c) {
+        if (K::Collinear_are_strictly_ordered_along_line_3()(point(m, v[(c + 1) % 3]), point(m, v[c]),
+                                                              point(m, v[(c + 2) % 3]))) {
+          k = c;
+        }
+      }
+      if (k < 0) continue;
+      const std::uint32_t mid = v[k], a = v[(k + 1) % 3], b = v[(k + 2) % 3];  // long edge a -> b
+      const auto it = by_edge.find(edge_key(b, a));
+      const std::size_t neighbours = it == by_edge.end() ? 0 : it->second.size();
+      if (neighbours > 1) continue;  // non-manifold edge: leave it to the report
+      if (neighbours == 1) {
+        const std::uint32_t n = it->second[0];
+        if (touched[n] || n == t) continue;
+        const auto w = m.triangles[n];
+        int j = 0;  // corner of n that is b (then a follows)
+        while (w[j] != b) ++j;
+        const std::uint32_t d = w[(j + 2) % 3];
+        const Vec2 uv_b = m.corner_uv[n][j], uv_a = m.corner_uv[n][(j + 1) % 3], uv_d = m.corner_uv[n][(j + 2) % 3];
+        const Vec3 &pa = m.positions[a], &pb = m.positions[b], &pm = m.positions[mid];
+        const double length = std::sqrt((pb[0] - pa[0]) * (pb[0] - pa[0]) + (pb[1] - pa[1]) * (pb[1] - pa[1]) +
+                                        (pb[2] - pa[2]) * (pb[2] - pa[2]));
+        const double s = std::sqrt((pm[0] - pa[0]) * (pm[0] - pa[0]) + (pm[1] - pa[1]) * (pm[1] - pa[1]) +
+                                   (pm[2] - pa[2]) * (pm[2] - pa[2])) / length;
+        const Vec2 uv_m{uv_a[0] + s * (uv_b[0] - uv_a[0]), uv_a[1] + s * (uv_b[1] - uv_a[1])};
+        append_triangle(m, n, {b, mid, d}, {uv_b, uv_m, uv_d});
+        append_triangle(m, n, {mid, a, d}, {uv_m, uv_a, uv_d});
+        alive.push_back(1);
+        alive.push_back(1);
+        touched.push_back(1);
+        touched.push_back(1);
+        alive[n] = 0;
+        touched[n] = 1;
+        ++split;
+      }
+      alive[t] = 0;
+      touched[t] = 1;
+      ++removed;
+      changed = true;
+    }
+    if (!changed) break;
+  }
+  if (removed == 0) return;
+  std::size_t out = 0;
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    if (!alive[t]) continue;
+    m.triangles[out] = m.triangles[t];
+    m.corner_uv[out] = m.corner_uv[t];
+    m.has_uv[out] = m.has_uv[t];
+    m.triangle_material[out] = m.triangle_material[t];
+    m.triangle_part[out] = m.triangle_part[t];
+    ++out;
+  }
+  m.triangles.resize(out);
+  m.corner_uv.resize(out);
+  m.has_uv.resize(out);
+  m.triangle_material.resize(out);
+  m.triangle_part.resize(out);
+  m.report.repairs.push_back("removed " + std::to_string(removed) + " zero-area triangles (corners exactly collinear), " +
+                             "splitting " + std::to_string(split) + " neighbours at the middle corner");
+}
+
+}  // namespace hatch3d::mesh::detail
