@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // hatch3d info MESH: what the loader sees, as one JSON object on stdout.
+#include <cstdio>
 #include <iostream>
 #include <memory>
 
@@ -83,7 +84,9 @@ Command add_info_command(CLI::App& app) {
   auto options = std::make_shared<MeshOptions>();
   CLI::App* sub = app.add_subcommand("info", "Load a mesh and print what hatch3d sees, as JSON");
   add_mesh_options(*sub, *options);
-  return {sub, [options]() {
+  auto timings = std::make_shared<bool>(false);
+  sub->add_flag("--timings", *timings, "Print the wall time of each loading step on stderr");
+  return {sub, [options, timings]() {
             const mesh::LoadOptions load = options->load_options();
             const texture::ToneOptions tone = options->tone_options();
             const mesh::TexturedMesh m = mesh::load_mesh(options->path, load);
@@ -91,6 +94,11 @@ Command add_info_command(CLI::App& app) {
             if (!options->quiet) {
               for (const auto& w : m.report.warnings) std::cerr << "warning: " << options->path << ": " << w << "\n";
               for (const auto& w : tones.warnings) std::cerr << "warning: " << options->path << ": " << w << "\n";
+            }
+            if (*timings) {
+              for (const auto& [step, seconds] : m.report.timings_s) {
+                std::fprintf(stderr, "time: %-9s %8.3f s\n", step.c_str(), seconds);
+              }
             }
             std::cout << info_json(m, tones).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
             return 0;

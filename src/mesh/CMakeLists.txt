@@ -9,6 +9,7 @@ add_library(hatch3d_mesh STATIC
   weld_exact.cpp
   remove_degenerate_and_duplicate_triangles.cpp
   remove_collinear_triangles.cpp
+  is_oriented_manifold.cpp
   orient_and_validate.cpp
   build_surface_mesh.cpp)
 include(CGAL_TBB_support)

@@ -3,11 +3,27 @@
 // TexturedMesh "soup": triangles in file order, positions as the file gives them (not yet
 // welded, scaled or placed), per-corner UVs, materials and textures with resolved paths.
 #pragma once
+#include <chrono>
 #include <string>
 
 #include "mesh/mesh.h"
 
 namespace hatch3d::mesh::detail {
+
+// Records the wall time since the previous mark under a step's name in MeshReport::timings_s.
+class StepTimer {
+ public:
+  explicit StepTimer(MeshReport& report) : report_(report), last_(std::chrono::steady_clock::now()) {}
+  void mark(const char* step) {
+    const auto now = std::chrono::steady_clock::now();
+    report_.timings_s.emplace_back(step, std::chrono::duration<double>(now - last_).count());
+    last_ = now;
+  }
+
+ private:
+  MeshReport& report_;
+  std::chrono::steady_clock::time_point last_;
+};
 
 // The file's own unit and up axis, when the format fixes them (glTF: metres, Y up).
 struct FileConventions {
@@ -46,9 +62,14 @@ std::size_t weld_exact(TexturedMesh& mesh);
 // both of each back-to-back pair (they cancel under the winding rule). Says what it did.
 void remove_degenerate_and_duplicate_triangles(TexturedMesh& mesh, bool repair);
 
-// Removes zero-area triangles with three distinct, exactly collinear corners, splitting the
-// neighbour across the long edge at the middle corner so the surface stays closed.
-void remove_collinear_triangles(TexturedMesh& mesh);
+// Counts zero-area triangles with three distinct, exactly collinear corners and, if `repair`,
+// removes them, splitting the neighbour across the long edge at the middle corner so the
+// surface stays closed. Returns how many remain.
+std::size_t remove_collinear_triangles(TexturedMesh& mesh, bool repair);
+
+// True when every directed edge is used once, its reverse at most once, and the faces around
+// each vertex form one fan: then the soup already is an oriented polygon mesh.
+bool is_oriented_manifold(const TexturedMesh& mesh);
 
 // CGAL part: orients the soup consistently, builds the Surface_mesh, validates (borders,
 // manifoldness, degenerate faces, self-intersections, orientation, volume) and, if asked,

@@ -3,6 +3,7 @@
 // exact decision (welding, degeneracy, orientation) is taken on the final coordinates.
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -61,6 +62,7 @@ TexturedMesh load_mesh(const std::string& path, const LoadOptions& options) {
   require_readable_file(path);
   TexturedMesh mesh;
   mesh.source_path = path;
+  detail::StepTimer timer(mesh.report);
   detail::FileConventions conventions;
   try {
     const std::string ext = lower_extension(path);
@@ -70,16 +72,20 @@ TexturedMesh load_mesh(const std::string& path, const LoadOptions& options) {
   } catch (const std::bad_alloc&) {
     throw InputError(path, "the file declares more data than fits in memory");
   }
+  timer.mark("import");
   detail::require_finite_positions(mesh);
   detail::place(mesh, conventions, options);
+  timer.mark("place");
 
   const std::size_t merged = detail::weld_exact(mesh);
   if (merged > 0) {
     mesh.report.repairs.push_back("welded " + std::to_string(merged) + " vertices with identical coordinates");
   }
+  timer.mark("weld");
   detail::remove_degenerate_and_duplicate_triangles(mesh, options.repair);
-  if (options.repair) detail::remove_collinear_triangles(mesh);
+  mesh.report.degenerate_faces = detail::remove_collinear_triangles(mesh, options.repair);
   if (mesh.triangles.empty()) throw InputError(path, "no faces left: every triangle is degenerate");
+  timer.mark("repair");
   detail::orient_and_validate(mesh, options);
   compute_bbox(mesh);
   return mesh;

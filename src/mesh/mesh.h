@@ -12,6 +12,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -74,6 +75,7 @@ struct MeshReport {
   bool outward = false;               // every closed object bounds its volume positively
   std::optional<double> volume_mm3;   // empty when some object is open
   std::array<Vec3, 2> bbox_mm{};      // min, max after units and placement
+  std::vector<std::pair<std::string, double>> timings_s;  // wall seconds per loading step
   std::vector<std::string> repairs;   // what was changed, one sentence each
   std::vector<std::string> warnings;  // what was odd but usable
 };

@@ -7,7 +7,6 @@
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
-#include <CGAL/Polygon_mesh_processing/shape_predicates.h>
 
 #include <map>
 #include <set>
@@ -56,6 +55,10 @@ void flip_triangle(TexturedMesh& mesh, std::size_t t) {
 // Makes the soup one consistently oriented polygon mesh; non-manifold vertices are split.
 void orient_soup(TexturedMesh& mesh) {
   MeshReport& r = mesh.report;
+  if (is_oriented_manifold(mesh)) {
+    r.non_manifold_edges = r.non_manifold_vertices = 0;
+    return;
+  }
   std::vector<Kernel::Point_3> points;
   points.reserve(mesh.positions.size());
   for (const Vec3& p : mesh.positions) points.emplace_back(p[0], p[1], p[2]);
@@ -117,8 +120,11 @@ void orient_soup(TexturedMesh& mesh) {
 
 void orient_and_validate(TexturedMesh& mesh, const LoadOptions& options) {
   MeshReport& r = mesh.report;
+  StepTimer timer(r);
   orient_soup(mesh);
+  timer.mark("orient soup");
   SurfaceMesh sm = build_surface_mesh(mesh);
+  timer.mark("build mesh");
 
   // Borders: edges with one face, and the cycles they form.
   std::size_t border_halfedges = 0, cycles = 0;
@@ -148,14 +154,13 @@ void orient_and_validate(TexturedMesh& mesh, const LoadOptions& options) {
   r.objects = components;
   r.closed_objects = static_cast<std::size_t>(std::count(component_open.begin(), component_open.end(), 0));
 
-  r.degenerate_faces = 0;
-  for (Face f : sm.faces()) r.degenerate_faces += PMP::is_degenerate_triangle_face(f, sm) ? 1 : 0;
-
+  timer.mark("components");
   if (options.check_self_intersections) {
     std::vector<std::pair<Face, Face>> pairs;
     PMP::self_intersections<CGAL::Parallel_if_available_tag>(sm.faces(), sm, std::back_inserter(pairs));
     r.self_intersecting_pairs = pairs.size();
     r.self_intersecting = !pairs.empty();
+    timer.mark("self-intersections");
   }
 
   // Orientation: per closed object, outward means positive enclosed volume. When the whole mesh
@@ -163,7 +168,8 @@ void orient_and_validate(TexturedMesh& mesh, const LoadOptions& options) {
   // inner shell of a hollow part faces inward); otherwise each closed object on its own.
   std::vector<double> volume = signed_volumes(mesh, component, components);
   std::vector<std::uint8_t> flip(mesh.triangles.size(), 0);
-  if (r.closed && r.self_intersecting == std::optional<bool>(false)) {
+  // Nesting only matters with two or more closed objects.
+  if (r.closed && components > 1 && r.self_intersecting == std::optional<bool>(false)) {
     SurfaceMesh copy = sm;
     PMP::orient_to_bound_a_volume(copy);
     for (Face f : sm.faces()) {
@@ -188,6 +194,7 @@ void orient_and_validate(TexturedMesh& mesh, const LoadOptions& options) {
                         " inside-out objects so that they face outward");
     volume = signed_volumes(mesh, component, components);
   }
+  timer.mark("orientation");
   r.outward = r.closed_objects > 0 && (to_flip == 0 || options.repair);
   if (r.closed) {
     double total = 0;

@@ -33,19 +33,29 @@ void append_triangle(TexturedMesh& m, std::size_t like, std::array<std::uint32_t
 
 }  // namespace
 
-void remove_collinear_triangles(TexturedMesh& m) {
+std::size_t remove_collinear_triangles(TexturedMesh& m, bool repair) {
   std::size_t removed = 0, split = 0;
   std::vector<std::uint8_t> alive(m.triangles.size(), 1);
-  for (int round = 0; round < 8; ++round) {
+  std::vector<std::uint32_t> needles;
+  auto find_needles = [&m, &alive, &needles]() {
+    needles.clear();
+    for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+      const auto& v = m.triangles[t];
+      if (alive[t] && K::Collinear_3()(point(m, v[0]), point(m, v[1]), point(m, v[2]))) {
+        needles.push_back(static_cast<std::uint32_t>(t));
+      }
+    }
+  };
+  find_needles();
+  for (int round = 0; repair && round < 8 && !needles.empty(); ++round) {
+    // Only meshes with needles pay for the edge map.
     std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> by_edge;
-    std::vector<std::uint32_t> needles;
+    by_edge.reserve(3 * m.triangles.size());
     for (std::size_t t = 0; t < m.triangles.size(); ++t) {
       if (!alive[t]) continue;
       const auto& v = m.triangles[t];
       for (int c = 0; c < 3; ++c) by_edge[edge_key(v[c], v[(c + 1) % 3])].push_back(static_cast<std::uint32_t>(t));
-      if (K::Collinear_3()(point(m, v[0]), point(m, v[1]), point(m, v[2]))) needles.push_back(static_cast<std::uint32_t>(t));
     }
-    if (needles.empty()) break;
     std::vector<std::uint8_t> touched(m.triangles.size(), 0);
     bool changed = false;
     for (std::uint32_t t : needles) {
@@ -94,8 +104,10 @@ void remove_collinear_triangles(TexturedMesh& m) {
       changed = true;
     }
     if (!changed) break;
+    find_needles();
   }
-  if (removed == 0) return;
+  const std::size_t remaining = needles.size();
+  if (removed == 0) return remaining;
   std::size_t out = 0;
   for (std::size_t t = 0; t < m.triangles.size(); ++t) {
     if (!alive[t]) continue;
@@ -113,6 +125,9 @@ void remove_collinear_triangles(TexturedMesh& m) {
   m.triangle_part.resize(out);
   m.report.repairs.push_back("removed " + std::to_string(removed) + " zero-area triangles (corners exactly collinear), " +
                              "splitting " + std::to_string(split) + " neighbours at the middle corner");
+  std::size_t left = 0;  // compaction renumbered the triangles: count again
+  for (const auto& v : m.triangles) left += K::Collinear_3()(point(m, v[0]), point(m, v[1]), point(m, v[2])) ? 1 : 0;
+  return left;
 }
 
 }  // namespace hatch3d::mesh::detail
