@@ -100,6 +100,15 @@ bool says_index_out_of_range(const std::string& line) {
          line.find("outside the allowed range") != std::string::npos;
 }
 
+void reserve(TexturedMesh& m, std::size_t triangles) {
+  if (triangles <= m.triangles.capacity()) return;
+  m.triangles.reserve(triangles);
+  m.corner_uv.reserve(triangles);
+  m.has_uv.reserve(triangles);
+  m.triangle_material.reserve(triangles);
+  m.triangle_part.reserve(triangles);
+}
+
 struct SceneReader {
   const std::string& path;
   const aiScene& scene;
@@ -197,6 +206,7 @@ struct SceneReader {
     const std::int32_t material =
         mesh.mMaterialIndex < material_map.size() ? material_map[mesh.mMaterialIndex] : -1;
     const auto part = static_cast<std::int32_t>(out.report.parts++);
+    reserve(out, out.triangles.size() + mesh.mNumFaces);
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
       const aiFace& face = mesh.mFaces[f];
       if (face.mNumIndices < 3) {
@@ -204,16 +214,20 @@ struct SceneReader {
         continue;
       }
       ++out.report.file_faces;
-      corners.clear();
       for (unsigned k = 0; k < face.mNumIndices; ++k) {
         if (face.mIndices[k] >= mesh.mNumVertices) {
           throw InputError(path, "a face refers to vertex " + std::to_string(face.mIndices[k]) + " of a mesh with " +
                                      std::to_string(mesh.mNumVertices) + " vertices");
         }
-        corners.push_back(out.positions[first + face.mIndices[k]]);
       }
       local.clear();
-      triangulate_polygon(corners, local);
+      if (face.mNumIndices == 3) {
+        local.push_back({0, 1, 2});
+      } else {
+        corners.clear();
+        for (unsigned k = 0; k < face.mNumIndices; ++k) corners.push_back(out.positions[first + face.mIndices[k]]);
+        triangulate_polygon(corners, local);
+      }
       out.report.file_triangles += local.size();
       for (auto tri : local) {
         if (mirrored) std::swap(tri[1], tri[2]);
