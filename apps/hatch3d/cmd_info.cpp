@@ -8,6 +8,7 @@
 
 #include "apps/hatch3d/commands.h"
 #include "apps/hatch3d/mesh_options.h"
+#include "apps/hatch3d/progress_bar.h"
 
 namespace hatch3d::cli {
 namespace {
@@ -87,10 +88,17 @@ Command add_info_command(CLI::App& app) {
   auto timings = std::make_shared<bool>(false);
   sub->add_flag("--timings", *timings, "Print the wall time of each loading step on stderr");
   return {sub, [options, timings]() {
-            const mesh::LoadOptions load = options->load_options();
+            mesh::LoadOptions load = options->load_options();
             const texture::ToneOptions tone = options->tone_options();
-            const mesh::TexturedMesh m = mesh::load_mesh(options->path, load);
-            const texture::MeshTones tones = texture::prepare_tones(m, tone);
+            mesh::TexturedMesh m;
+            texture::MeshTones tones;
+            {
+              ProgressBar bar(options->quiet);
+              load.progress = bar.callback();
+              m = mesh::load_mesh(options->path, load);
+              if (load.progress) load.progress("reading textures", 1.0);
+              tones = texture::prepare_tones(m, tone);
+            }
             if (!options->quiet) {
               for (const auto& w : m.report.warnings) std::cerr << "warning: " << options->path << ": " << w << "\n";
               for (const auto& w : tones.warnings) std::cerr << "warning: " << options->path << ": " << w << "\n";

@@ -11,17 +11,22 @@
 namespace hatch3d::mesh::detail {
 
 // Records the wall time since the previous mark under a step's name in MeshReport::timings_s.
+// With a progress callback, also says which step comes next and how far the job is.
 class StepTimer {
  public:
-  explicit StepTimer(MeshReport& report) : report_(report), last_(std::chrono::steady_clock::now()) {}
-  void mark(const char* step) {
+  StepTimer(MeshReport& report, ProgressCallback progress = {})
+      : report_(report), progress_(std::move(progress)), last_(std::chrono::steady_clock::now()) {}
+  // `step` just ended; `next` starts, `fraction` of the whole being done.
+  void mark(const char* step, const char* next = nullptr, double fraction = 0) {
     const auto now = std::chrono::steady_clock::now();
     report_.timings_s.emplace_back(step, std::chrono::duration<double>(now - last_).count());
     last_ = now;
+    if (progress_ && next) progress_(next, fraction);
   }
 
  private:
   MeshReport& report_;
+  ProgressCallback progress_;
   std::chrono::steady_clock::time_point last_;
 };
 

@@ -62,7 +62,8 @@ TexturedMesh load_mesh(const std::string& path, const LoadOptions& options) {
   require_readable_file(path);
   TexturedMesh mesh;
   mesh.source_path = path;
-  detail::StepTimer timer(mesh.report);
+  detail::StepTimer timer(mesh.report, options.progress);
+  if (options.progress) options.progress("reading", 0.0);
   detail::FileConventions conventions;
   try {
     const std::string ext = lower_extension(path);
@@ -72,20 +73,20 @@ TexturedMesh load_mesh(const std::string& path, const LoadOptions& options) {
   } catch (const std::bad_alloc&) {
     throw InputError(path, "the file declares more data than fits in memory");
   }
-  timer.mark("import");
+  timer.mark("import", "placing", 0.40);
   detail::require_finite_positions(mesh);
   detail::place(mesh, conventions, options);
-  timer.mark("place");
+  timer.mark("place", "welding", 0.42);
 
   const std::size_t merged = detail::weld_exact(mesh);
   if (merged > 0) {
     mesh.report.repairs.push_back("welded " + std::to_string(merged) + " vertices with identical coordinates");
   }
-  timer.mark("weld");
+  timer.mark("weld", "repairing", 0.48);
   detail::remove_degenerate_and_duplicate_triangles(mesh, options.repair);
   mesh.report.degenerate_faces = detail::remove_collinear_triangles(mesh, options.repair);
   if (mesh.triangles.empty()) throw InputError(path, "no faces left: every triangle is degenerate");
-  timer.mark("repair");
+  timer.mark("repair", "validating", 0.52);
   detail::orient_and_validate(mesh, options);
   compute_bbox(mesh);
   return mesh;

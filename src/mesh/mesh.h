@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "core/progress.h"
+
 namespace hatch3d::mesh {
 
 using Vec2 = std::array<double, 2>;
@@ -48,6 +50,7 @@ struct LoadOptions {
   bool center = true;           // translate so that the bounding box is centred on x = y = 0
   bool repair = true;           // remove degenerate and duplicate faces, orient outward
   bool check_self_intersections = true;  // costs O(n log n) box intersection; off for speed
+  ProgressCallback progress;             // told the step names as loading proceeds
 };
 
 // What the validation found, after repairs (counts refer to the mesh as returned).

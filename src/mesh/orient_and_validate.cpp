@@ -120,11 +120,11 @@ void orient_soup(TexturedMesh& mesh) {
 
 void orient_and_validate(TexturedMesh& mesh, const LoadOptions& options) {
   MeshReport& r = mesh.report;
-  StepTimer timer(r);
+  StepTimer timer(r, options.progress);
   orient_soup(mesh);
-  timer.mark("orient soup");
+  timer.mark("orient soup", "building the surface", 0.60);
   SurfaceMesh sm = build_surface_mesh(mesh);
-  timer.mark("build mesh");
+  timer.mark("build mesh", "finding components", 0.68);
 
   // Borders: edges with one face, and the cycles they form.
   std::size_t border_halfedges = 0, cycles = 0;
@@ -154,13 +154,13 @@ void orient_and_validate(TexturedMesh& mesh, const LoadOptions& options) {
   r.objects = components;
   r.closed_objects = static_cast<std::size_t>(std::count(component_open.begin(), component_open.end(), 0));
 
-  timer.mark("components");
+  timer.mark("components", options.check_self_intersections ? "self-intersections" : "orienting", 0.70);
   if (options.check_self_intersections) {
     std::vector<std::pair<Face, Face>> pairs;
     PMP::self_intersections<CGAL::Parallel_if_available_tag>(sm.faces(), sm, std::back_inserter(pairs));
     r.self_intersecting_pairs = pairs.size();
     r.self_intersecting = !pairs.empty();
-    timer.mark("self-intersections");
+    timer.mark("self-intersections", "orienting", 0.95);
   }
 
   // Orientation: per closed object, outward means positive enclosed volume. When the whole mesh
@@ -194,7 +194,7 @@ void orient_and_validate(TexturedMesh& mesh, const LoadOptions& options) {
                         " inside-out objects so that they face outward");
     volume = signed_volumes(mesh, component, components);
   }
-  timer.mark("orientation");
+  timer.mark("orientation", "done", 1.0);
   r.outward = r.closed_objects > 0 && (to_flip == 0 || options.repair);
   if (r.closed) {
     double total = 0;
