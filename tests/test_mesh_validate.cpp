@@ -54,6 +54,63 @@ TEST(MeshValidate, HollowCubeKeepsItsCavity) {
   EXPECT_NEAR(*m.report.volume_mm3, 56.0, 1e-12);
 }
 
+TEST(MeshValidate, HollowCubeKeepsItsCavityWithoutTheSelfIntersectionTest) {
+  mesh::LoadOptions fast;
+  fast.check_self_intersections = false;
+  // Given correctly (inner shell inward) it must stay so; given wrongly it is corrected.
+  const auto right = load_text("hollow_ok.obj", cube_obj({0, 0, 2}, 2, 1) + cube_obj({0, 0, 2}, 1, 9, true), fast);
+  EXPECT_NEAR(*right.report.volume_mm3, 56.0, 1e-12);
+  const auto wrong = load_text("hollow_bad.obj", cube_obj({0, 0, 2}, 2, 1) + cube_obj({0, 0, 2}, 1, 9), fast);
+  EXPECT_NEAR(*wrong.report.volume_mm3, 56.0, 1e-12);
+  // Beside an open object too (the open one has no inside to decide).
+  std::string open_piece = cube_obj({10, 0, 2}, 1, 17);
+  open_piece.erase(open_piece.find("f 17 19 20 18\n"), 15);
+  fast.center = false;
+  const auto mixed = load_text("hollow_mixed.obj", cube_obj({0, 0, 2}, 2, 1) + cube_obj({0, 0, 2}, 1, 9, true) + open_piece, fast);
+  EXPECT_EQ(mixed.report.closed_objects, 2u);
+  EXPECT_TRUE(mixed.report.outward);
+  // Signed volume of the two closed shells only: recompute from the triangles.
+  double volume = 0;
+  for (const auto& t : mixed.triangles) {
+    const auto &a = mixed.positions[t[0]], &b = mixed.positions[t[1]], &c = mixed.positions[t[2]];
+    if (a[0] > 5 || b[0] > 5 || c[0] > 5) continue;
+    volume += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6;
+  }
+  EXPECT_NEAR(volume, 56.0, 1e-9);
+}
+
+TEST(MeshValidate, FlipsCarryTheirUvs) {
+  // An inside-out textured triangle pair forming a closed tetrahedron: after the flip every
+  // corner still has the UV the file gave its vertex (u = x / 10, v = y / 10 here).
+  const std::string obj =
+      "v 0 0 0\nv 10 0 0\nv 0 10 0\nv 0 0 10\nvt 0 0\nvt 1 0\nvt 0 1\nvt 0 0\n"
+      "f 1/1 2/2 3/3\nf 1/1 4/4 2/2\nf 2/2 4/4 3/3\nf 1/1 3/3 4/4\n";
+  mesh::LoadOptions keep;
+  keep.center = keep.place_on_plate = false;
+  const auto m = load_text("tetra_inside_out.obj", obj, keep);
+  ASSERT_FALSE(m.report.repairs.empty());
+  EXPECT_NEAR(*m.report.volume_mm3, 1000.0 / 6, 1e-9);
+  for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+    for (int c = 0; c < 3; ++c) {
+      const auto& p = m.positions[m.triangles[t][c]];
+      EXPECT_DOUBLE_EQ(m.corner_uv[t][c][0], p[0] / 10);
+      EXPECT_DOUBLE_EQ(m.corner_uv[t][c][1], p[1] / 10);
+    }
+  }
+}
+
+TEST(MeshValidate, NeedleBesideAnInconsistentlyWoundNeighbour) {
+  // The needle's neighbour across the long edge is wound the wrong way in the file: after the
+  // soup is oriented the repair still closes the surface.
+  std::string obj = test::cube_obj({0, 0, 0}, 1, 1) + "v 0 -1 -1\n";
+  obj.replace(obj.find("f 1 2 6 5\n"), 10, "f 1 9 5\nf 9 6 5\nf 9 2 6\nf 2 9 1\n");
+  obj.replace(obj.find("f 1 3 4 2\n"), 10, "f 2 4 3 1\n");  // the quad holding edge 2 -> 1, reversed
+  const auto m = load_text("needle_flipped.obj", obj);
+  EXPECT_EQ(m.report.degenerate_faces, 0u);
+  EXPECT_TRUE(m.report.closed);
+  EXPECT_NEAR(*m.report.volume_mm3, 8.0, 1e-12);
+}
+
 TEST(MeshValidate, OpenCubeReportsItsHole) {
   std::string obj = cube_obj({0, 0, 0}, 1, 1);
   obj.erase(obj.find("f 1 3 4 2\n"), 10);

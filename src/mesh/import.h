@@ -76,9 +76,13 @@ std::size_t remove_collinear_triangles(TexturedMesh& mesh, bool repair);
 // each vertex form one fan: then the soup already is an oriented polygon mesh.
 bool is_oriented_manifold(const TexturedMesh& mesh);
 
-// CGAL part: orients the soup consistently, builds the Surface_mesh, validates (borders,
-// manifoldness, degenerate faces, self-intersections, orientation, volume) and, if asked,
-// orients every closed object outward. Fills mesh.report.
-void orient_and_validate(TexturedMesh& mesh, const LoadOptions& options);
+// Makes the soup one consistently oriented polygon mesh (CGAL's orient_polygon_soup, unless
+// is_oriented_manifold says it already is one); non-manifold vertices are split into copies.
+// Counts non-manifold edges and vertices. Throws InputError if no mesh can be made.
+void orient_soup(TexturedMesh& mesh);
+
+// Builds the Surface_mesh and validates it: borders, objects, self-intersections, orientation,
+// volume. If options.repair, turns inside-out closed objects outward. Fills mesh.report.
+void validate(TexturedMesh& mesh, const LoadOptions& options);
 
 }  // namespace hatch3d::mesh::detail

@@ -84,10 +84,15 @@ TexturedMesh load_mesh(const std::string& path, const LoadOptions& options) {
   }
   timer.mark("weld", "repairing", 0.48);
   detail::remove_degenerate_and_duplicate_triangles(mesh, options.repair);
+  if (mesh.triangles.empty()) throw InputError(path, "no faces left: every triangle is degenerate");
+  timer.mark("repair", "orienting", 0.50);
+  detail::orient_soup(mesh);
+  timer.mark("orient soup", "removing zero-area faces", 0.58);
+  // After orientation, so the neighbour across a needle's long edge runs the other way.
   mesh.report.degenerate_faces = detail::remove_collinear_triangles(mesh, options.repair);
   if (mesh.triangles.empty()) throw InputError(path, "no faces left: every triangle is degenerate");
-  timer.mark("repair", "validating", 0.52);
-  detail::orient_and_validate(mesh, options);
+  timer.mark("needles", "building the surface", 0.60);
+  detail::validate(mesh, options);
   compute_bbox(mesh);
   return mesh;
 }

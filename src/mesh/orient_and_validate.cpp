@@ -52,7 +52,8 @@ void flip_triangle(TexturedMesh& mesh, std::size_t t) {
   std::swap(mesh.corner_uv[t][1], mesh.corner_uv[t][2]);
 }
 
-// Makes the soup one consistently oriented polygon mesh; non-manifold vertices are split.
+}  // namespace
+
 void orient_soup(TexturedMesh& mesh) {
   MeshReport& r = mesh.report;
   if (is_oriented_manifold(mesh)) {
@@ -116,13 +117,53 @@ void orient_soup(TexturedMesh& mesh) {
   }
 }
 
+namespace {
+
+// Which triangles CGAL's nesting-aware orientation reverses, on the closed objects alone (the
+// only ones that bound a volume): an inner shell of a hollow part faces inward, others outward.
+std::vector<std::uint8_t> nesting_flips(const TexturedMesh& mesh, const std::vector<std::size_t>& component,
+                                        const std::vector<std::uint8_t>& component_open) {
+  TexturedMesh closed;
+  std::vector<std::size_t> original;
+  // Only the vertices of closed objects: CGAL's volume classification expects no isolated ones.
+  std::vector<std::uint32_t> index(mesh.positions.size(), UINT32_MAX);
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    if (component_open[component[t]]) continue;
+    original.push_back(t);
+    std::array<std::uint32_t, 3> v{};
+    for (int c = 0; c < 3; ++c) {
+      std::uint32_t& i = index[mesh.triangles[t][c]];
+      if (i == UINT32_MAX) {
+        i = static_cast<std::uint32_t>(closed.positions.size());
+        closed.positions.push_back(mesh.positions[mesh.triangles[t][c]]);
+      }
+      v[c] = i;
+    }
+    closed.triangles.push_back(v);
+    closed.corner_uv.push_back({});
+    closed.has_uv.push_back(0);
+    closed.triangle_material.push_back(-1);
+  }
+  SurfaceMesh sm = build_surface_mesh(closed);
+  SurfaceMesh oriented = sm;
+  PMP::orient_to_bound_a_volume(oriented);
+  std::vector<std::uint8_t> flip(mesh.triangles.size(), 0);
+  for (Face f : sm.faces()) {
+    // Same face index and corners: reversed if the corner after target(h) differs.
+    const Halfedge h = sm.halfedge(f);
+    const auto a = sm.target(h), b = sm.target(sm.next(h));
+    Halfedge k = oriented.halfedge(f);
+    while (oriented.target(k) != a) k = oriented.next(k);
+    flip[original[f]] = oriented.target(oriented.next(k)) != b ? 1 : 0;
+  }
+  return flip;
+}
+
 }  // namespace
 
-void orient_and_validate(TexturedMesh& mesh, const LoadOptions& options) {
+void validate(TexturedMesh& mesh, const LoadOptions& options) {
   MeshReport& r = mesh.report;
   StepTimer timer(r, options.progress);
-  orient_soup(mesh);
-  timer.mark("orient soup", "building the surface", 0.60);
   SurfaceMesh sm = build_surface_mesh(mesh);
   timer.mark("build mesh", "finding components", 0.68);
 
@@ -163,23 +204,12 @@ void orient_and_validate(TexturedMesh& mesh, const LoadOptions& options) {
     timer.mark("self-intersections", "orienting", 0.95);
   }
 
-  // Orientation: per closed object, outward means positive enclosed volume. When the whole mesh
-  // is closed and known not to self-intersect, CGAL's nesting-aware orientation decides (so an
-  // inner shell of a hollow part faces inward); otherwise each closed object on its own.
+  // Orientation: a closed object is outward when it bounds its volume positively. With two or
+  // more closed objects nesting matters (a cavity's shell faces inward): CGAL decides it.
   std::vector<double> volume = signed_volumes(mesh, component, components);
   std::vector<std::uint8_t> flip(mesh.triangles.size(), 0);
-  // Nesting only matters with two or more closed objects.
-  if (r.closed && components > 1 && r.self_intersecting == std::optional<bool>(false)) {
-    SurfaceMesh copy = sm;
-    PMP::orient_to_bound_a_volume(copy);
-    for (Face f : sm.faces()) {
-      const Halfedge h = sm.halfedge(f), g = copy.halfedge(f);
-      // Same face index, same corners: reversed if the corner after target(h) differs.
-      const auto a = sm.target(h), b = sm.target(sm.next(h));
-      Halfedge k = g;
-      while (copy.target(k) != a) k = copy.next(k);
-      flip[f] = copy.target(copy.next(k)) != b ? 1 : 0;
-    }
+  if (r.closed_objects >= 2) {
+    flip = nesting_flips(mesh, component, component_open);
   } else {
     for (Face f : sm.faces()) flip[f] = !component_open[fcc[f]] && volume[fcc[f]] < 0 ? 1 : 0;
   }

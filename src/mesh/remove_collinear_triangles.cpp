@@ -74,6 +74,8 @@ std::size_t remove_collinear_triangles(TexturedMesh& m, bool repair) {
       const auto it = by_edge.find(edge_key(b, a));
       const std::size_t neighbours = it == by_edge.end() ? 0 : it->second.size();
       if (neighbours > 1) continue;  // non-manifold edge: leave it to the report
+      // Another face along a -> b means the edge is not a simple border: removing would open it.
+      if (by_edge[edge_key(a, b)].size() > 1) continue;
       if (neighbours == 1) {
         const std::uint32_t n = it->second[0];
         if (touched[n] || n == t) continue;
