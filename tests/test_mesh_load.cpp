@@ -300,6 +300,12 @@ TEST(MeshLoad, TexturePathsResolveAcrossSystems) {
   const auto earth = load_mesh(ac);
   ASSERT_EQ(earth.textures.size(), 1u);
   EXPECT_TRUE(earth.textures[0].exists) << earth.textures[0].name;
+  // The MTL lives in a subfolder: its texture names are relative to it.
+  test::write_temp("sub/skin.png", "x");
+  test::write_temp("sub/skin.mtl", "newmtl s\nmap_Kd skin.png\n");
+  const auto sub = load_mesh(test::write_temp("sub.obj", "mtllib sub/skin.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl s\nf 1/1 2/1 3/1\n"));
+  ASSERT_EQ(sub.textures.size(), 1u);
+  EXPECT_TRUE(sub.textures[0].exists);
   // Case differs between the MTL and the file system.
   const std::string dir = std::filesystem::path(test::write_temp("tex.png", "x")).parent_path().string();
   test::write_temp("m.mtl", "newmtl a\nmap_Kd TEX.PNG\n");

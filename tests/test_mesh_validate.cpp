@@ -111,6 +111,30 @@ TEST(MeshValidate, NeedleBesideAnInconsistentlyWoundNeighbour) {
   EXPECT_NEAR(*m.report.volume_mm3, 8.0, 1e-12);
 }
 
+TEST(MeshValidate, HugePolygonIsTriangulatedQuickly) {
+  // One face with 50000 corners (a regular polygon: the base of a cone), more than OBJ readers
+  // expect (tinyobjloader counts corners in a byte).
+  const int n = 50000;
+  std::string obj;
+  for (int i = 0; i < n; ++i) {
+    char line[96];
+    std::snprintf(line, sizeof line, "v %.17g %.17g 0\n", std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n));
+    obj += line;
+  }
+  obj += "v 0 0 1\nf";
+  for (int i = n; i >= 1; --i) obj += " " + std::to_string(i);
+  obj += "\n";
+  for (int i = 1; i <= n; ++i) obj += "f " + std::to_string(i) + " " + std::to_string(i % n + 1) + " " + std::to_string(n + 1) + "\n";
+  mesh::LoadOptions fast;
+  fast.check_self_intersections = false;
+  const auto m = load_text("ngon.obj", obj, fast);
+  EXPECT_EQ(m.report.file_triangles, std::size_t(n - 2 + n));
+  EXPECT_EQ(m.report.file_faces, std::size_t(1 + n));
+  EXPECT_FALSE(m.report.warnings.empty());
+  EXPECT_TRUE(m.report.closed);
+  EXPECT_NEAR(*m.report.volume_mm3, M_PI / 3, 1e-3);
+}
+
 TEST(MeshValidate, OpenCubeReportsItsHole) {
   std::string obj = cube_obj({0, 0, 0}, 1, 1);
   obj.erase(obj.find("f 1 3 4 2\n"), 10);
@@ -266,6 +290,9 @@ TEST(MeshValidate, BadInputsThrowInputError) {
   expect_error(write_temp("empty.obj", ""), "empty");
   expect_error(write_temp("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n"), "NaN");
   expect_error(write_temp("inf.obj", "v 0 0 0\nv inf 0 0\nv 0 1 0\nf 1 2 3\n"), "infinite");
+  expect_error(write_temp("indented.obj", "v 0 0 0\n  v nan 0 0\nv 0 1 0\nf 1 2 3\n"), "NaN");
+  expect_error(write_temp("cr.obj", "# CR line ends\rv 0 0 0\rv nan 0 0\rv 0 1 0\rf 1 2 3\r"), "NaN");
+  expect_error(write_temp("far.obj", "v 0 0 0\nv 1e300 0 0\nv 0 1e300 0\nf 1 2 3\n"), "beyond");
   expect_error(write_temp("huge.obj", "v 0 0 0\nv 1e999 0 0\nv 0 1 0\nf 1 2 3\n"), "infinite");
   expect_error(write_temp("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n"), "refers to vertex 7");
   expect_error(write_temp("uvrange.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/2 3/1\n"), "texture coordinate");

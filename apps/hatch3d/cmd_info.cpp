@@ -9,6 +9,7 @@
 #include "apps/hatch3d/commands.h"
 #include "apps/hatch3d/mesh_options.h"
 #include "apps/hatch3d/progress_bar.h"
+#include "core/error.h"
 
 namespace hatch3d::cli {
 namespace {
@@ -79,6 +80,32 @@ ordered_json info_json(const mesh::TexturedMesh& m, const texture::MeshTones& to
   return j;
 }
 
+// Loads, prepares tones, prints. Returns the exit code.
+int run_info(const MeshOptions& options, bool timings) {
+  mesh::LoadOptions load = options.load_options();
+  const texture::ToneOptions tone = options.tone_options();
+  mesh::TexturedMesh m;
+  texture::MeshTones tones;
+  {
+    ProgressBar bar(options.quiet);
+    load.progress = bar.callback();
+    m = mesh::load_mesh(options.path, load);
+    if (load.progress) load.progress("reading textures", 1.0);
+    tones = texture::prepare_tones(m, tone);
+  }
+  if (!options.quiet) {
+    for (const auto& w : m.report.warnings) std::cerr << "warning: " << options.path << ": " << w << "\n";
+    for (const auto& w : tones.warnings) std::cerr << "warning: " << options.path << ": " << w << "\n";
+  }
+  if (timings) {
+    for (const auto& [step, seconds] : m.report.timings_s) {
+      std::fprintf(stderr, "time: %-20s %8.3f s\n", step.c_str(), seconds);
+    }
+  }
+  std::cout << info_json(m, tones).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
+  return 0;
+}
+
 }  // namespace
 
 Command add_info_command(CLI::App& app) {
@@ -87,29 +114,16 @@ Command add_info_command(CLI::App& app) {
   add_mesh_options(*sub, *options);
   auto timings = std::make_shared<bool>(false);
   sub->add_flag("--timings", *timings, "Print the wall time of each loading step on stderr");
-  return {sub, [options, timings]() {
-            mesh::LoadOptions load = options->load_options();
-            const texture::ToneOptions tone = options->tone_options();
-            mesh::TexturedMesh m;
-            texture::MeshTones tones;
-            {
-              ProgressBar bar(options->quiet);
-              load.progress = bar.callback();
-              m = mesh::load_mesh(options->path, load);
-              if (load.progress) load.progress("reading textures", 1.0);
-              tones = texture::prepare_tones(m, tone);
+  return {sub, [options, timings]() -> int {
+            try {
+              return run_info(*options, *timings);
+            } catch (const InputError&) {
+              throw;
+            } catch (const std::bad_alloc&) {
+              throw InputError(options->path, "out of memory");
+            } catch (const std::exception& e) {
+              throw InputError(options->path, std::string("internal error: ") + e.what());
             }
-            if (!options->quiet) {
-              for (const auto& w : m.report.warnings) std::cerr << "warning: " << options->path << ": " << w << "\n";
-              for (const auto& w : tones.warnings) std::cerr << "warning: " << options->path << ": " << w << "\n";
-            }
-            if (*timings) {
-              for (const auto& [step, seconds] : m.report.timings_s) {
-                std::fprintf(stderr, "time: %-9s %8.3f s\n", step.c_str(), seconds);
-              }
-            }
-            std::cout << info_json(m, tones).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
-            return 0;
           }};
 }
 

@@ -41,5 +41,8 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "error: internal error: " << e.what() << "\n";
     return 2;
+  } catch (...) {
+    std::cerr << "error: internal error\n";
+    return 2;
   }
 }

@@ -43,9 +43,11 @@ FileConventions import_off(const std::string& path, TexturedMesh& out);
 // Everything else through assimp (glTF 2.0, PLY, STL, 3MF, OFF, COLLADA, ...).
 FileConventions import_assimp(const std::string& path, TexturedMesh& out);
 
-// Appends the triangles of a simple polygon (ear clipping in its best-fitting plane, falling
-// back to a fan for self-overlapping polygons) as corner positions 0..n-1 of `polygon`.
+// Appends the triangles of a polygon as corner positions 0..n-1: ear clipping in the plane its
+// Newell normal faces most; a polygon that overlaps itself gets its remaining corners clipped
+// in order; one with more than kMaxEarClippingCorners corners becomes a fan.
 // Returns the number of triangles written (n - 2 for n >= 3).
+constexpr std::size_t kMaxEarClippingCorners = 2000;
 std::size_t triangulate_polygon(const std::vector<Vec3>& corners,
                                 std::vector<std::array<std::uint32_t, 3>>& out);
 

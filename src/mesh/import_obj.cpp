@@ -3,6 +3,7 @@
 // every corner keeps the file's own vertex and texcoord index; we triangulate them ourselves.
 #include <tiny_obj_loader.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
@@ -20,47 +21,92 @@ std::string first_line(const std::string& text) {
   return line;
 }
 
-// tinyobjloader reads "nan" and "inf" as 0 without a word. One pass over the `v` lines finds
-// them (any letter but an exponent's e in a coordinate), so they are refused, not misplaced.
-void require_numeric_vertex_lines(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return;
-  std::vector<char> buffer(1 << 16);
-  std::size_t line = 1, vertex = 0;
-  bool at_line_start = true, in_vertex_line = false, after_tag = false;
-  for (std::size_t n; (n = std::fread(buffer.data(), 1, buffer.size(), f)) > 0;) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const char c = buffer[i];
-      if (c == '\n') {
-        ++line;
-        at_line_start = true;
-        in_vertex_line = after_tag = false;
-        continue;
-      }
-      if (at_line_start) {
-        at_line_start = false;
-        in_vertex_line = c == 'v';
-        after_tag = false;
-        continue;
-      }
-      if (in_vertex_line && !after_tag) {
-        if (c == ' ' || c == '\t') {
-          after_tag = true;
-          ++vertex;
-        } else {
-          in_vertex_line = false;  // vt, vn, vp
-        }
-        continue;
-      }
-      if (in_vertex_line && c == '#') in_vertex_line = false;
-      if (in_vertex_line && std::isalpha(static_cast<unsigned char>(c)) && c != 'e' && c != 'E') {
-        std::fclose(f);
+// One pass over the file's lines, for what tinyobjloader does not say:
+// - it reads "nan" and "inf" as 0 without a word: any letter but an exponent's e in a `v`
+//   line is refused, so such vertices are not silently misplaced;
+// - texture paths are relative to their MTL file: the `mtllib` names;
+// - it counts a face's corners in a byte: the true corner count of every `f` line.
+struct ObjScan {
+  std::vector<std::string> mtllibs;
+  std::vector<std::uint32_t> face_corners;  // per `f` line with at least 3 corners, in file order
+};
+
+void scan_line(const std::string& path, const char* begin, const char* end, std::size_t line, std::size_t& vertex,
+               ObjScan& scan) {
+  while (begin < end && (*begin == ' ' || *begin == '\t')) ++begin;  // tinyobjloader skips them too
+  if (end - begin < 2) return;
+  const char tag = begin[0];
+  const bool blank_after = begin[1] == ' ' || begin[1] == '\t';
+  if (tag == 'v' && blank_after) {
+    ++vertex;
+    for (const char* c = begin + 2; c < end && *c != '#'; ++c) {
+      if (std::isalpha(static_cast<unsigned char>(*c)) && *c != 'e' && *c != 'E') {
         throw InputError(path, "vertex " + std::to_string(vertex) + " (line " + std::to_string(line) +
                                    ") has a coordinate that is not a finite number (NaN or infinite)");
       }
     }
+  } else if (tag == 'f' && blank_after) {
+    std::uint32_t corners = 0;
+    bool in_token = false;
+    for (const char* c = begin + 2; c < end && *c != '#'; ++c) {
+      const bool blank = *c == ' ' || *c == '\t';
+      if (!blank && !in_token) ++corners;
+      in_token = !blank;
+    }
+    if (corners >= 3) scan.face_corners.push_back(corners);
+  } else if (tag == 'm' && std::string(begin, std::min<std::size_t>(end - begin, 7)) == "mtllib ") {
+    std::istringstream names(std::string(begin + 7, end));
+    for (std::string name; names >> name;) scan.mtllibs.push_back(name);
+  }
+}
+
+ObjScan scan_obj(const std::string& path) {
+  ObjScan scan;
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return scan;
+  std::vector<char> buffer(1 << 20);
+  std::string carry;  // a line split across two reads
+  std::size_t line = 1, vertex = 0;
+  try {
+    for (std::size_t n; (n = std::fread(buffer.data(), 1, buffer.size(), f)) > 0;) {
+      const char* p = buffer.data();
+      const char* end = p + n;
+      while (p < end) {
+        const char* eol = p;
+        while (eol < end && *eol != '\n' && *eol != '\r') ++eol;  // CR-only files exist too
+        if (eol == end) {
+          carry.append(p, end);
+          break;
+        }
+        if (!carry.empty()) {
+          carry.append(p, eol);
+          scan_line(path, carry.data(), carry.data() + carry.size(), line, vertex, scan);
+          carry.clear();
+        } else {
+          scan_line(path, p, eol, line, vertex, scan);
+        }
+        if (*eol == '\n' || eol + 1 >= end || eol[1] != '\n') ++line;
+        p = eol + 1;
+      }
+    }
+    if (!carry.empty()) scan_line(path, carry.data(), carry.data() + carry.size(), line, vertex, scan);
+  } catch (...) {
+    std::fclose(f);
+    throw;
   }
   std::fclose(f);
+  return scan;
+}
+
+// tinyobjloader stores corner counts in an unsigned char: a face with more than 255 corners
+// leaves counts that no longer add up to the corners it read.
+bool corner_counts_add_up(const tinyobj::ObjReader& reader) {
+  for (const auto& shape : reader.GetShapes()) {
+    std::size_t sum = 0;
+    for (unsigned char n : shape.mesh.num_face_vertices) sum += n;
+    if (sum != shape.mesh.indices.size()) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -69,7 +115,16 @@ FileConventions import_obj(const std::string& path, TexturedMesh& out) {
   namespace fs = std::filesystem;
   const std::string base_dir = fs::path(path).parent_path().string();
 
-  require_numeric_vertex_lines(path);
+  // Texture names are relative to the MTL file; the OBJ's folder is tried last.
+  std::vector<std::string> texture_dirs;
+  const ObjScan scan = scan_obj(path);
+  for (const std::string& mtl : scan.mtllibs) {
+    std::string cleaned = mtl;
+    std::replace(cleaned.begin(), cleaned.end(), '\\', '/');
+    const std::string dir = (fs::path(base_dir) / fs::path(cleaned).parent_path()).lexically_normal().string();
+    if (std::find(texture_dirs.begin(), texture_dirs.end(), dir) == texture_dirs.end()) texture_dirs.push_back(dir);
+  }
+  if (std::find(texture_dirs.begin(), texture_dirs.end(), base_dir) == texture_dirs.end()) texture_dirs.push_back(base_dir);
   tinyobj::ObjReaderConfig config;
   config.triangulate = false;
   config.vertex_color = false;  // fill colours only when every `v` line has them
@@ -78,6 +133,16 @@ FileConventions import_obj(const std::string& path, TexturedMesh& out) {
   if (!reader.ParseFromFile(path, config)) {
     throw InputError(path, "cannot parse OBJ: " + first_line(reader.Error().empty() ? "unknown error" : reader.Error()));
   }
+  // Faces of more than 255 corners: the scan's counts replace tinyobjloader's byte-sized ones.
+  const bool use_scan_counts = !corner_counts_add_up(reader);
+  if (use_scan_counts) {
+    std::size_t faces = 0;
+    for (const auto& shape : reader.GetShapes()) faces += shape.mesh.num_face_vertices.size();
+    if (faces != scan.face_corners.size()) {
+      throw InputError(path, "faces with more than 255 corners that could not be matched to their lines");
+    }
+  }
+  std::size_t scan_face = 0;
   std::istringstream warnings(reader.Warning());
   for (std::string line; std::getline(warnings, line);) {
     if (!line.empty() && line != ".") out.report.warnings.push_back("OBJ: " + line);
@@ -106,7 +171,9 @@ FileConventions import_obj(const std::string& path, TexturedMesh& out) {
     if (!m.diffuse_texname.empty()) {
       TextureRef texture;
       texture.name = m.diffuse_texname;
-      texture.path = resolve_texture_path(base_dir, m.diffuse_texname);
+      for (const std::string& dir : texture_dirs) {
+        if (texture.path.empty()) texture.path = resolve_texture_path(dir, m.diffuse_texname);
+      }
       texture.exists = !texture.path.empty();
       if (!texture.exists) texture.path = (fs::path(base_dir) / m.diffuse_texname).string();
       // Materials often share an image: keep one TextureRef per resolved path.
@@ -123,7 +190,7 @@ FileConventions import_obj(const std::string& path, TexturedMesh& out) {
     out.materials.push_back(std::move(material));
   }
 
-  std::size_t lines_and_points = 0;
+  std::size_t lines_and_points = 0, huge_polygons = 0;
   std::vector<Vec3> corners;
   std::vector<std::array<std::uint32_t, 3>> local;
   const auto& shapes = reader.GetShapes();
@@ -133,7 +200,8 @@ FileConventions import_obj(const std::string& path, TexturedMesh& out) {
     if (!m.num_face_vertices.empty()) ++out.report.parts;
     std::size_t offset = 0;
     for (std::size_t f = 0; f < m.num_face_vertices.size(); ++f) {
-      const std::size_t n = m.num_face_vertices[f];
+      const std::size_t n = use_scan_counts ? scan.face_corners[scan_face++] : m.num_face_vertices[f];
+      if (offset + n > m.indices.size()) throw InputError(path, "face corners run past the end of their group");
       ++out.report.file_faces;
       bool face_has_uv = true;
       corners.clear();
@@ -157,6 +225,7 @@ FileConventions import_obj(const std::string& path, TexturedMesh& out) {
           (material_id >= 0 && static_cast<std::size_t>(material_id) < out.materials.size()) ? material_id : -1;
       local.clear();
       if (n >= 3) triangulate_polygon(corners, local);
+      if (n > kMaxEarClippingCorners) ++huge_polygons;
       out.report.file_triangles += local.size();
       for (const auto& tri : local) {
         std::array<std::uint32_t, 3> triangle{};
@@ -177,6 +246,10 @@ FileConventions import_obj(const std::string& path, TexturedMesh& out) {
       }
       offset += n;
     }
+  }
+  if (huge_polygons > 0) {
+    out.report.warnings.push_back(std::to_string(huge_polygons) + " faces with more than " +
+                                  std::to_string(kMaxEarClippingCorners) + " corners were triangulated as fans");
   }
   if (out.triangles.empty()) {
     throw InputError(path, lines_and_points > 0 ? "no faces (the file has only lines or points)" : "no faces");

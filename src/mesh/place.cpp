@@ -65,12 +65,19 @@ void place(TexturedMesh& mesh, const FileConventions& file, const LoadOptions& o
   }
   Vec3 shift{0, 0, 0};
   if (options.center) {
-    shift[0] = -(lo[0] + 0.5 * (hi[0] - lo[0]));
-    shift[1] = -(lo[1] + 0.5 * (hi[1] - lo[1]));
+    shift[0] = -(0.5 * lo[0] + 0.5 * hi[0]);  // no overflow of hi - lo near the double range
+    shift[1] = -(0.5 * lo[1] + 0.5 * hi[1]);
   }
   if (options.place_on_plate) shift[2] = -lo[2];
   if (shift[0] != 0 || shift[1] != 0 || shift[2] != 0) {
     for (Vec3& p : mesh.positions) p = {p[0] + shift[0], p[1] + shift[1], p[2] + shift[2]};
+  }
+  // Coordinates near the double range overflow when shifted (and in every later product).
+  constexpr double kLargest = 1e12;  // mm: a million kilometres
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(lo[k] + shift[k]) > kLargest || std::abs(hi[k] + shift[k]) > kLargest) {
+      throw InputError(mesh.source_path, "coordinates beyond 1e12 mm after placement; check --unit and --scale");
+    }
   }
   mesh.report.unit = unit;
   mesh.report.up = y_up ? UpAxis::y : UpAxis::z;

@@ -29,6 +29,12 @@ std::size_t triangulate_polygon(const std::vector<Vec3>& corners, std::vector<st
     out.push_back({0, 1, 2});
     return 1;
   }
+  // Ear clipping costs O(n^2) and more; a fan of a huge polygon still has the right winding
+  // number everywhere, which is all the slicer's positive-winding rule needs.
+  if (n > kMaxEarClippingCorners) {
+    for (std::uint32_t i = 1; i + 1 < n; ++i) out.push_back({0, i, i + 1});
+    return n - 2;
+  }
   // Newell normal: robust for non-convex and slightly non-planar polygons.
   Vec3 normal{0, 0, 0};
   for (std::size_t i = 0; i < n; ++i) {
