@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "mesh/edge_pairs.h"
 #include "mesh/surface_mesh.h"
 
 namespace hatch3d::mesh {
@@ -14,29 +15,11 @@ namespace {
 using Halfedge = SurfaceMesh::Halfedge_index;
 using Vertex = SurfaceMesh::Vertex_index;
 
-struct DirectedEdge {
-  std::uint64_t key;     // from << 32 | to
-  std::uint32_t corner;  // 3 * triangle + index of `from`
-  bool operator<(const DirectedEdge& o) const { return key < o.key; }
-};
-
 }  // namespace
 
 SurfaceMesh build_surface_mesh(const TexturedMesh& mesh) {
   const std::size_t n = mesh.triangles.size();
-  std::vector<DirectedEdge> edges(3 * n);
-  for (std::size_t t = 0; t < n; ++t) {
-    for (int c = 0; c < 3; ++c) {
-      const std::uint64_t from = mesh.triangles[t][c], to = mesh.triangles[t][(c + 1) % 3];
-      edges[3 * t + c] = {from << 32 | to, static_cast<std::uint32_t>(3 * t + c)};
-    }
-  }
-  std::sort(edges.begin(), edges.end());
-  for (std::size_t i = 1; i < edges.size(); ++i) {
-    if (edges[i].key == edges[i - 1].key) {
-      throw std::logic_error("build_surface_mesh: an edge is used twice in the same direction");
-    }
-  }
+  const std::vector<detail::EdgeUse> uses = detail::sorted_edge_uses(mesh.triangles);
 
   SurfaceMesh sm;
   sm.reserve(static_cast<SurfaceMesh::size_type>(mesh.positions.size()), static_cast<SurfaceMesh::size_type>(3 * n / 2 + 1),
@@ -47,17 +30,18 @@ SurfaceMesh build_surface_mesh(const TexturedMesh& mesh) {
   // to corner k + 1 of its triangle.
   std::vector<Halfedge> of_corner(3 * n);
   std::vector<Halfedge> border_out(mesh.positions.size(), SurfaceMesh::null_halfedge());
-  for (const DirectedEdge& e : edges) {
-    const auto from = static_cast<std::uint32_t>(e.key >> 32), to = static_cast<std::uint32_t>(e.key);
-    const std::uint64_t reverse = std::uint64_t(to) << 32 | from;
-    const auto it = std::lower_bound(edges.begin(), edges.end(), DirectedEdge{reverse, 0});
-    const bool paired = it != edges.end() && it->key == reverse;
-    if (paired && from > to) continue;  // made with its twin
-    const Halfedge h = sm.add_edge(Vertex(from), Vertex(to));  // h ends at `to`, its opposite at `from`
-    // add_edge(v0, v1) makes h with target v1: h runs from -> to.
+  for (std::size_t i = 0; i < uses.size();) {
+    const detail::EdgeUse& e = uses[i];
+    const bool paired = i + 1 < uses.size() && uses[i + 1].same_edge(e);
+    if (paired && (uses[i + 1].reversed() == e.reversed() || (i + 2 < uses.size() && uses[i + 2].same_edge(e)))) {
+      throw std::logic_error("build_surface_mesh: an edge is used twice in the same direction or by three faces");
+    }
+    const std::uint32_t from = e.from(), to = e.to();
+    const Halfedge h = sm.add_edge(Vertex(from), Vertex(to));  // add_edge(v0, v1): h runs v0 -> v1
     of_corner[e.corner] = h;
+    i += paired ? 2 : 1;
     if (paired) {
-      of_corner[it->corner] = sm.opposite(h);
+      of_corner[uses[i - 1].corner] = sm.opposite(h);
     } else {
       const Halfedge border = sm.opposite(h);  // runs to -> from, no face
       sm.set_face(border, SurfaceMesh::null_face());
