@@ -709,7 +709,9 @@ TEST(PrepareTones, TintDarkensAndUnusedTexturesAreReported) {
   m.textures = {file_texture(write_2x2(dir)), file_texture(dir.file("other.png"))};
   write_image(m.textures[1].path, 3, 5, 3, std::vector<float>(45, 0.5f));
   m.textures[1].exists = true;
-  m.materials = {{"white", {1, 1, 1, 1}, 0}, {"dark", {0.5, 0.5, 0.5, 1}, 0}};
+  // The tint is texture_tint (glTF's factor); base_color alone (OBJ's Kd) does not tint.
+  m.materials = {{"white", {1, 1, 1, 1}, 0, {1, 1, 1, 1}}, {"dark", {0.2, 0.2, 0.2, 1}, 0, {0.5, 0.5, 0.5, 1}},
+                 {"kd", {0.5, 0.5, 0.5, 1}, 0, {1, 1, 1, 1}}};
   m.has_uv = {1, 1};
   m.triangle_material = {0, 1};
   m.corner_uv[0] = m.corner_uv[1] = {{{0.25, 0.25}, {0.75, 0.25}, {0.75, 0.75}}};
@@ -723,6 +725,9 @@ TEST(PrepareTones, TintDarkensAndUnusedTexturesAreReported) {
   // The tinted pixel is the tone of the stored colour times the tint.
   EXPECT_NEAR(tone_at(tones, m, 1, {1, 0, 0}), grey_tone(0.6 * 0.5), 1e-6);
   EXPECT_NEAR(tone_at(tones, m, 0, {1, 0, 0}), grey_tone(0.6), 1e-6);
+  m.triangle_material = {2, 2};
+  const MeshTones untinted = prepare_tones(m);
+  EXPECT_NEAR(tone_at(untinted, m, 0, {1, 0, 0}), grey_tone(0.6), 1e-6);
   // The texture no material uses is still read, for its size.
   ASSERT_EQ(tones.textures.size(), 2u);
   EXPECT_TRUE(tones.textures[0].loaded);
@@ -752,3 +757,31 @@ TEST(PrepareTones, EmbeddedTextureAndToneSource) {
   EXPECT_EQ(tones.textures[0].name, "image 0");
   EXPECT_NEAR(tone_at(tones, m, 1, {0, 1, 0}), 204 / 255.0, 1e-6);  // red channel as stored
 }
+
+namespace hatch3d::texture {
+namespace {
+
+// Parts of a file without vertex colours get NaN colours from the loader: their faces take
+// their material's colour, not white.
+TEST(PrepareTones, UncolouredVerticesFallBackToTheMaterial) {
+  mesh::TexturedMesh m = two_triangles();
+  const double none = std::nan("");
+  m.vertex_colors.assign(m.positions.size(), mesh::Rgba{none, none, none, none});
+  m.vertex_colors[m.triangles[0][0]] = m.vertex_colors[m.triangles[0][1]] = m.vertex_colors[m.triangles[0][2]] =
+      mesh::Rgba{0, 0, 0, 1};
+  m.materials = {{"grey", {0.5, 0.5, 0.5, 1}, -1, {1, 1, 1, 1}}};
+  m.triangle_material = {0, 0};
+  m.has_uv = {0, 0};
+  // Triangle 1 shares vertices with triangle 0 only where both are coloured black.
+  bool shares_uncoloured = false;
+  for (auto v : m.triangles[1]) shares_uncoloured |= std::isnan(m.vertex_colors[v][0]);
+  ASSERT_TRUE(shares_uncoloured);
+  const MeshTones tones = prepare_tones(m);
+  EXPECT_EQ(tones.origin[0], ToneOrigin::vertex_color);
+  EXPECT_EQ(tones.origin[1], ToneOrigin::base_color);
+  EXPECT_NEAR(tone_at(tones, m, 0, {1.0 / 3, 1.0 / 3, 1.0 / 3}), 0.0, 1e-12);
+  EXPECT_NEAR(tone_at(tones, m, 1, {1.0 / 3, 1.0 / 3, 1.0 / 3}), tone_of_color({0.5, 0.5, 0.5, 1}, ToneSource::lightness), 1e-12);
+}
+
+}  // namespace
+}  // namespace hatch3d::texture

@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <limits>
 #include <filesystem>
 #include <set>
 
@@ -109,11 +111,23 @@ void reserve(TexturedMesh& m, std::size_t triangles) {
   m.triangle_part.reserve(triangles);
 }
 
+// glTF gives colours linear; images and the rest of the mesh stage are sRGB-encoded.
+double linear_to_srgb(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
+}
+
+Rgba encoded(const aiColor4D& c, bool linear) {
+  if (!linear) return {c.r, c.g, c.b, c.a};
+  return {linear_to_srgb(c.r), linear_to_srgb(c.g), linear_to_srgb(c.b), c.a};
+}
+
 struct SceneReader {
   const std::string& path;
   const aiScene& scene;
   TexturedMesh& out;
   std::string base_dir;
+  bool linear_colors = false;     // glTF: colour factors and COLOR_0 are linear
   std::vector<int> material_map;  // assimp material -> our material (-1: the importer's default)
   std::size_t skipped_primitives = 0;
   std::vector<Vec3> corners;
@@ -128,11 +142,12 @@ struct SceneReader {
       if (m.Get(AI_MATKEY_BASE_COLOR, color) != AI_SUCCESS) m.Get(AI_MATKEY_COLOR_DIFFUSE, color);
       float opacity = 1.0f;
       if (m.Get(AI_MATKEY_OPACITY, opacity) == AI_SUCCESS) color.a = std::min(color.a, opacity);
-      material.base_color = {color.r, color.g, color.b, color.a};
+      material.base_color = encoded(color, linear_colors);
       aiString texture_name;
       if (m.GetTexture(aiTextureType_BASE_COLOR, 0, &texture_name) == AI_SUCCESS ||
           m.GetTexture(aiTextureType_DIFFUSE, 0, &texture_name) == AI_SUCCESS) {
         material.texture = add_texture(texture_name.C_Str());
+        if (linear_colors) material.texture_tint = material.base_color;  // glTF: texture x factor
       }
       const bool importer_default = material.name == AI_DEFAULT_MATERIAL_NAME && material.texture < 0;
       material_map.push_back(importer_default ? -1 : static_cast<int>(out.materials.size()));
@@ -193,14 +208,13 @@ struct SceneReader {
       }
       out.positions.push_back(q);
     }
+    // Parts without colours get NaN: "no colour", so their faces fall back to their material.
+    constexpr double none = std::numeric_limits<double>::quiet_NaN();
     if (mesh.HasVertexColors(0)) {
-      out.vertex_colors.resize(first, Rgba{1, 1, 1, 1});
-      for (unsigned i = 0; i < mesh.mNumVertices; ++i) {
-        const aiColor4D& c = mesh.mColors[0][i];
-        out.vertex_colors.push_back({c.r, c.g, c.b, c.a});
-      }
+      out.vertex_colors.resize(first, Rgba{none, none, none, none});
+      for (unsigned i = 0; i < mesh.mNumVertices; ++i) out.vertex_colors.push_back(encoded(mesh.mColors[0][i], linear_colors));
     } else if (!out.vertex_colors.empty()) {
-      out.vertex_colors.resize(out.positions.size(), Rgba{1, 1, 1, 1});
+      out.vertex_colors.resize(out.positions.size(), Rgba{none, none, none, none});
     }
     const bool has_uv = mesh.HasTextureCoords(0);
     const std::int32_t material =
@@ -277,7 +291,9 @@ FileConventions import_assimp(const std::string& path, TexturedMesh& out) {
     throw InputError(path, "no faces (the file holds no complete mesh)");
   }
 
-  SceneReader reader{path, *scene, out, std::filesystem::path(path).parent_path().string(), {}, 0, {}, {}};
+  const std::string ext = lower_extension(path);
+  SceneReader reader{path, *scene, out, std::filesystem::path(path).parent_path().string(), ext == "gltf" || ext == "glb",
+                     {}, 0, {}, {}};
   reader.read_materials();
   std::set<const aiNode*> ancestors;
   Matrix identity{};
@@ -288,7 +304,6 @@ FileConventions import_assimp(const std::string& path, TexturedMesh& out) {
   }
   if (out.triangles.empty()) throw InputError(path, "no faces");
 
-  const std::string ext = lower_extension(path);
   out.report.format = ext;
   // glTF fixes metres and Y up. assimp converts COLLADA to metres and Y up, FBX to Y up.
   if (ext == "gltf" || ext == "glb") return FileConventions{Unit::m, UpAxis::y};

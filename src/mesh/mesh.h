@@ -22,7 +22,7 @@ namespace hatch3d::mesh {
 
 using Vec2 = std::array<double, 2>;
 using Vec3 = std::array<double, 3>;
-using Rgba = std::array<double, 4>;  // linear 0..1 components as stored in the file (sRGB-encoded)
+using Rgba = std::array<double, 4>;  // 0..1 components, sRGB-encoded (as in images), alpha linear
 
 // An image a material refers to: a file on disk, or bytes embedded in the mesh file (.glb).
 struct TextureRef {
@@ -35,8 +35,11 @@ struct TextureRef {
 
 struct Material {
   std::string name;
-  Rgba base_color{1.0, 1.0, 1.0, 1.0};  // OBJ Kd, glTF baseColorFactor, assimp diffuse
-  int texture = -1;                     // index into TexturedMesh::textures, -1 if none
+  Rgba base_color{1.0, 1.0, 1.0, 1.0};    // OBJ Kd, glTF baseColorFactor, assimp diffuse
+  int texture = -1;                       // index into TexturedMesh::textures, -1 if none
+  // Multiplies the texture's colours: glTF's baseColorFactor does, by the spec. OBJ's Kd
+  // does not here: exporters write Kd 0.8 beside map_Kd, which would darken every texel.
+  Rgba texture_tint{1.0, 1.0, 1.0, 1.0};
 };
 
 enum class Unit { automatic, mm, cm, m, in };
@@ -94,7 +97,8 @@ struct TexturedMesh {
   std::vector<std::uint8_t> has_uv;                  // per triangle: 1 if the file gave UVs
   std::vector<std::int32_t> triangle_material;       // per triangle: index into materials, -1 none
   std::vector<std::int32_t> triangle_part;           // per triangle: the file's part it came from
-  std::vector<Rgba> vertex_colors;                   // per vertex, empty if the file has none
+  std::vector<Rgba> vertex_colors;                   // per vertex, empty if the file has none;
+                                                     // NaN for vertices of parts without any
   std::vector<Material> materials;
   std::vector<TextureRef> textures;
   MeshReport report;

@@ -91,31 +91,43 @@ ToneImage load_tone_image(const mesh::TextureRef& texture, ToneSource source,
 
   const int channels = std::min(spec.nchannels, 4);
   const std::size_t count = static_cast<std::size_t>(spec.width) * spec.height;
-  std::vector<float> pixels(count * channels);
-  if (!input->read_image(0, 0, 0, channels, OIIO::TypeFloat, pixels.data())) {
-    std::string message = input->geterror();
-    if (message.empty()) message = OIIO::geterror();
-    fail(message);
+  // A header can claim any size: refuse what cannot be meant for a texture (512 MB of tones).
+  constexpr std::size_t kMaxPixels = std::size_t(1) << 27;
+  if (count > kMaxPixels) {
+    fail("image of " + std::to_string(spec.width) + " x " + std::to_string(spec.height) +
+         " pixels is larger than the 134 megapixels a texture may have");
   }
-  input->close();
-  OIIO::geterror();  // clear messages a successful read may have left (e.g. from probing)
-
   ToneImage image;
   image.width = spec.width;
   image.height = spec.height;
   image.tone.resize(count);
-  // Layouts: 1 = grey, 2 = grey + alpha, 3 = RGB, 4 (or more, extra ones ignored) = RGBA.
-  const float* p = pixels.data();
-  for (std::size_t k = 0; k < count; ++k, p += channels) {
-    mesh::Rgba c;
-    if (channels <= 2) {
-      c = {p[0], p[0], p[0], channels == 2 ? p[1] : 1.0};
-    } else {
-      c = {p[0], p[1], p[2], channels == 4 ? p[3] : 1.0};
+  // Read in bands of rows, so the float colours never take more than a band's memory.
+  const int band = std::max(1, static_cast<int>((std::size_t(1) << 22) / (std::size_t(spec.width) * channels)));
+  std::vector<float> pixels(std::size_t(std::min(band, spec.height)) * spec.width * channels);
+  for (int y0 = 0; y0 < spec.height; y0 += band) {
+    const int y1 = std::min(spec.height, y0 + band);
+    if (!input->read_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, 0, channels, OIIO::TypeFloat, pixels.data())) {
+      std::string message = input->geterror();
+      if (message.empty()) message = OIIO::geterror();
+      fail(message);
     }
-    for (int i = 0; i < 4; ++i) c[i] *= tint[i];
-    image.tone[k] = static_cast<float>(tone_of_color(c, source));
+    // Layouts: 1 = grey, 2 = grey + alpha, 3 = RGB, 4 (or more, extra ones ignored) = RGBA.
+    const float* p = pixels.data();
+    float* out = image.tone.data() + std::size_t(y0) * spec.width;
+    const std::size_t n = std::size_t(y1 - y0) * spec.width;
+    for (std::size_t k = 0; k < n; ++k, p += channels) {
+      mesh::Rgba c;
+      if (channels <= 2) {
+        c = {p[0], p[0], p[0], channels == 2 ? p[1] : 1.0};
+      } else {
+        c = {p[0], p[1], p[2], channels == 4 ? p[3] : 1.0};
+      }
+      for (int i = 0; i < 4; ++i) c[i] *= tint[i];
+      out[k] = static_cast<float>(tone_of_color(c, source));
+    }
   }
+  input->close();
+  OIIO::geterror();  // clear messages a successful read may have left (e.g. from probing)
   return image;
 }
 

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include <cmath>
 #include <optional>
 
 #include "core/error.h"
@@ -56,6 +57,8 @@ MeshTones prepare_tones(const mesh::TexturedMesh& mesh, const ToneOptions& optio
     } else {
       try {
         d.image = load_tone_image(ref, options.source, tint);
+      } catch (const std::bad_alloc&) {
+        d.reason = "not enough memory to decode it";
       } catch (const InputError& e) {
         d.reason = e.reason();
       }
@@ -84,7 +87,7 @@ MeshTones prepare_tones(const mesh::TexturedMesh& mesh, const ToneOptions& optio
                                std::to_string(k) + " which does not exist; it uses its base colour");
       continue;
     }
-    const Decoded& d = decode(k, material.base_color);
+    const Decoded& d = decode(k, material.texture_tint);
     if (d.image) {
       tones.material_images[m] = *d.image;
     } else {
@@ -107,8 +110,9 @@ MeshTones prepare_tones(const mesh::TexturedMesh& mesh, const ToneOptions& optio
       !mesh.vertex_colors.empty() && mesh.vertex_colors.size() == mesh.positions.size();
   if (has_vertex_colors) {
     tones.vertex_tone.reserve(mesh.vertex_colors.size());
+    // NaN marks a vertex without colour (a part of the file that had none): kept as NaN.
     for (const mesh::Rgba& c : mesh.vertex_colors)
-      tones.vertex_tone.push_back(tone_of_color(c, options.source));
+      tones.vertex_tone.push_back(std::isnan(c[0]) ? std::nan("") : tone_of_color(c, options.source));
   } else if (!mesh.vertex_colors.empty()) {
     tones.warnings.push_back("vertex colours ignored: " + std::to_string(mesh.vertex_colors.size()) +
                              " colours for " + std::to_string(mesh.positions.size()) + " vertices");
@@ -124,7 +128,9 @@ MeshTones prepare_tones(const mesh::TexturedMesh& mesh, const ToneOptions& optio
     if (has_uv && has_material && !tones.material_images[m].tone.empty()) {
       origin = ToneOrigin::texture;
       ++tones.stats.from_texture;
-    } else if (has_vertex_colors) {
+    } else if (has_vertex_colors && !std::isnan(tones.vertex_tone[mesh.triangles[t][0]]) &&
+               !std::isnan(tones.vertex_tone[mesh.triangles[t][1]]) &&
+               !std::isnan(tones.vertex_tone[mesh.triangles[t][2]])) {
       origin = ToneOrigin::vertex_color;
       ++tones.stats.from_vertex_color;
     } else if (has_material) {
