@@ -64,6 +64,8 @@ TEST(MeshLoad, RealObjFilesMatchTheirFaceLines) {
     const char* mtl;
   };
   for (const Case& c : {Case{"textured/phobos/m1phobos.obj", "textured/phobos/m1phobos.mtl"},
+                        Case{"degenerate/assimp/regr01.obj", "degenerate/assimp/regr01.mtl"},
+                        Case{"degenerate/assimp/box_longline.obj", ""},
                         Case{"textured/spider_obj/spider.obj", "textured/spider_obj/spider.mtl"},
                         Case{"textured/teapot/Teapot.obj", ""},
                         Case{"textured/testscene/Stellarium-Testscene.obj", "textured/testscene/Stellarium-Testscene.mtl"}}) {
@@ -78,8 +80,10 @@ TEST(MeshLoad, RealObjFilesMatchTheirFaceLines) {
     EXPECT_EQ(m.report.file_faces, expected.f);
     EXPECT_EQ(m.report.file_triangles, expected.triangles);
     // With repair off only triangles with a repeated vertex go (a halfedge mesh cannot hold them).
-    EXPECT_LE(m.triangle_count(), expected.triangles);
-    if (m.report.repairs.empty()) EXPECT_EQ(m.triangle_count(), expected.triangles);
+    EXPECT_EQ(m.triangle_count() + m.report.triangles_removed - m.report.triangles_added, expected.triangles);
+    const mesh::TexturedMesh repaired = load_mesh(path);
+    EXPECT_EQ(repaired.triangle_count() + repaired.report.triangles_removed - repaired.report.triangles_added,
+              expected.triangles);
     EXPECT_LE(m.uv_triangle_count(), expected.uv_triangles);
     if (m.report.repairs.empty()) EXPECT_EQ(m.uv_triangle_count(), expected.uv_triangles);
     EXPECT_EQ(m.materials.size(), expected.newmtl);
@@ -372,6 +376,44 @@ TEST(MeshLoad, PlyTextureFileComment) {
   EXPECT_EQ(m.uv_triangle_count(), 4u);
   ASSERT_EQ(m.textures.size(), 1u);
   EXPECT_TRUE(m.textures[0].exists);
+}
+
+}  // namespace
+}  // namespace hatch3d
+
+#include <regex>
+
+namespace hatch3d {
+namespace {
+
+// The data's MANIFEST.tsv notes (written by whoever gathered the files, with other tools) give
+// triangle counts, closedness and border edges: the loader must agree with every one.
+TEST(MeshLoad, SharedManifestNotesAgree) {
+  const std::string manifest = shared_data("MANIFEST.tsv");
+  HATCH3D_REQUIRE_SHARED(manifest);
+  std::ifstream in(manifest);
+  std::size_t checked = 0;
+  const std::regex tris(R"((\d+) tris)"), border(R"((\d+) boundary edges)");
+  for (std::string line; std::getline(in, line);) {
+    const auto tab = line.find('\t');
+    const std::string file = line.substr(0, tab);
+    const std::string notes = line.substr(line.rfind('\t') + 1);
+    static const std::set<std::string> meshes = {".obj", ".off", ".stl", ".gltf", ".glb", ".dae", ".smd", ".iqm", ".ac"};
+    std::smatch match;
+    if (!meshes.count(std::filesystem::path(file).extension().string()) || !std::regex_search(notes, match, tris)) continue;
+    SCOPED_TRACE(file + ": " + notes);
+    const auto m = load_mesh(shared_data(file));
+    EXPECT_EQ(m.report.file_triangles, std::stoul(match[1]));
+    if (notes.find("closed") != std::string::npos) EXPECT_TRUE(m.report.closed);
+    if (std::regex_search(notes, match, border)) EXPECT_EQ(m.report.border_edges, std::stoul(match[1]));
+    if (notes.find("self-intersecting") != std::string::npos || notes.find("parts intersect") != std::string::npos) {
+      EXPECT_EQ(m.report.self_intersecting, std::optional<bool>(true));
+    }
+    if (notes.find("no self-isect") != std::string::npos) EXPECT_EQ(m.report.self_intersecting, std::optional<bool>(false));
+    if (notes.find("1 component") != std::string::npos) EXPECT_EQ(m.report.objects, 1u);
+    ++checked;
+  }
+  EXPECT_GE(checked, 15u);
 }
 
 }  // namespace

@@ -72,7 +72,8 @@ ordered_json info_json(const mesh::TexturedMesh& m, const texture::MeshTones& to
                     {"file_up", mesh::to_string(r.up)},
                     {"scale_to_mm", r.scale_to_mm},
                     {"translation_mm", vec(r.translation_mm)}};
-  j["file_counts"] = {{"vertices", r.file_vertices}, {"faces", r.file_faces}, {"triangles", r.file_triangles}};
+  j["file_counts"] = {{"vertices", r.file_vertices}, {"faces", r.file_faces}, {"triangles", r.file_triangles},
+                      {"triangles_removed", r.triangles_removed}, {"triangles_added", r.triangles_added}};
   j["repairs"] = r.repairs;
   ordered_json warnings = r.warnings;
   for (const auto& w : tones.warnings) warnings.push_back(w);

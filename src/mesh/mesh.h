@@ -66,6 +66,8 @@ struct MeshReport {
   UpAxis up = UpAxis::z;           // the file's up axis (turned to Z)
   double scale_to_mm = 1.0;        // factor applied to the file's coordinates
   Vec3 translation_mm{};           // then added to place the model (centre, plate)
+  std::size_t triangles_removed = 0;  // by repairs (degenerate, duplicate, needle)
+  std::size_t triangles_added = 0;    // by repairs (needle neighbours split in two)
   std::size_t parts = 0;           // meshes/shapes the file declares (OBJ groups, glTF primitives)
   std::size_t objects = 0;         // connected components of the welded surface
   std::size_t closed_objects = 0;

@@ -110,6 +110,8 @@ std::size_t remove_collinear_triangles(TexturedMesh& m, bool repair) {
   }
   const std::size_t remaining = needles.size();
   if (removed == 0) return remaining;
+  m.report.triangles_removed += removed + split;  // each split neighbour is replaced by two
+  m.report.triangles_added += 2 * split;
   std::size_t out = 0;
   for (std::size_t t = 0; t < m.triangles.size(); ++t) {
     if (!alive[t]) continue;

@@ -87,6 +87,7 @@ void remove_degenerate_and_duplicate_triangles(TexturedMesh& mesh, bool repair) 
     mesh.triangle_part[out] = mesh.triangle_part[t];
     ++out;
   }
+  r.triangles_removed += n - out;
   mesh.triangles.resize(out);
   mesh.corner_uv.resize(out);
   mesh.has_uv.resize(out);
