@@ -26,7 +26,6 @@ find_package(tinyobjloader REQUIRED)
 find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(nlohmann_json REQUIRED CONFIG)
-find_package(fmt REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 # OpenImageIO's own CMake config lists an absent OpenCV include dir on Debian; pkg-config works.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
