@@ -94,6 +94,15 @@ TEST(Cli, UnreadableImageIsAWarning) {
   const CliRun r = run("info " + quoted(obj));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("fake.png"), std::string::npos);
+  // A truncated PNG: one warning line (libpng's own message does not leak to stderr).
+  std::ifstream in(test::project_data("samples/can/label.png"), std::ios::binary);
+  std::string bytes(300, '\0');
+  in.read(bytes.data(), 300);
+  test::write_temp("fake.png", bytes);
+  const CliRun t = run("info " + quoted(obj));
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_EQ(std::count(t.err.begin(), t.err.end(), '\n'), 1) << t.err;
+  EXPECT_EQ(t.err.rfind("warning: ", 0), 0u) << t.err;
 }
 
 TEST(Cli, BadInputsGiveOneLineAndExitCode2) {

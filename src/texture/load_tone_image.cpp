@@ -1,8 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cctype>
 #include <filesystem>
 #include <memory>
@@ -48,6 +52,31 @@ std::string one_line(std::string message) {
   return message.empty() ? "unknown error" : message;
 }
 
+// libpng prints its errors to stderr itself before OIIO reports them (with the same words):
+// while an image is decoded, stderr goes to /dev/null so a bad texture gives one warning line.
+class QuietStderr {
+ public:
+  QuietStderr() {
+    std::fflush(stderr);
+    saved_ = ::dup(STDERR_FILENO);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, STDERR_FILENO);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStderr() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      ::dup2(saved_, STDERR_FILENO);
+      ::close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  int saved_ = -1;
+};
+
 }  // namespace
 
 ToneImage load_tone_image(const mesh::TextureRef& texture, ToneSource source,
@@ -80,6 +109,7 @@ ToneImage load_tone_image(const mesh::TextureRef& texture, ToneSource source,
     config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &pointer);
     filename = embedded_filename(texture);
   }
+  QuietStderr quiet;
   auto input = OIIO::ImageInput::open(filename, &config);
   if (!input) fail(OIIO::geterror());
 
