@@ -2,3 +2,7 @@
 add_subdirectory(core)
 add_subdirectory(mesh)
 add_subdirectory(texture)
+add_subdirectory(slice)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/preview/CMakeLists.txt)
+  add_subdirectory(preview)
+endif()

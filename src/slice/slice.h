@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Stage 3, slicing: the closed outlines of every layer, each point knowing the mesh edge it
+// lies on and each segment the face it lies in, with that face's UVs and normal.
+//
+// Input: a TexturedMesh from load_mesh (welded, oriented, a valid polygon mesh) and
+// SliceOptions. Output: a LayerStack of plain values; later stages never look at the mesh again.
+// Exact where topology is decided: a vertex is above a plane when z >= plane (a comparison of
+// doubles, an infinitesimal downward shift of the plane), so every crossing lies inside an
+// edge or at a vertex on the plane, and loops are chained by mesh adjacency, never by
+// snapping endpoints. Coordinates of crossing points are computed once per edge, in double.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/progress.h"
+#include "mesh/mesh.h"
+
+namespace hatch3d::slice {
+
+using Vec2 = std::array<double, 2>;
+using Vec3 = std::array<double, 3>;
+
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+
+struct SliceOptions {
+  double first_layer_height = 0.1;  // mm, the first layer's top above the plate
+  double layer_height = 0.1;        // mm, every later layer
+  double plane_position = 0.5;      // where each layer's plane lies: 0 its bottom, 1 its top
+  double max_gap_mm = 0.5;          // open outlines whose ends lie closer are joined
+  ProgressCallback progress;
+};
+
+// Where a slicing plane crosses the mesh: on the edge of `halfedge` (a Surface_mesh halfedge
+// index, see mesh/surface_mesh.h) at parameter t from its source to its target. t = 1 with
+// `vertex` set means the mesh vertex itself lies on the plane.
+struct OutlinePoint {
+  Vec2 xy{};
+  std::uint32_t halfedge = kNone;
+  double t = 0;
+  std::uint32_t vertex = kNone;
+};
+
+// The piece of outline from point i to point i + 1 (of a closed loop: i + 1 modulo its size).
+struct OutlineSegment {
+  std::uint32_t triangle = kNone;  // TexturedMesh triangle; kNone for a segment that closes a gap
+  Vec2 uv_begin{}, uv_end{};       // UVs at both ends, interpolated in that triangle
+  Vec3 normal{};                   // the triangle's unit normal (outward)
+  bool has_uv = false;
+};
+
+struct Loop {
+  std::vector<OutlinePoint> points;
+  std::vector<OutlineSegment> segments;  // as many as points
+  double area = 0;                       // signed: counter-clockwise (outer) positive
+  bool closed_gap = false;               // an open mesh's ends joined across a small gap
+};
+
+// An outer loop (counter-clockwise) with the holes (clockwise) directly inside it.
+struct Polygon {
+  std::size_t outer = 0;           // index into Layer::loops
+  std::vector<std::size_t> holes;  // indices into Layer::loops
+};
+
+struct OpenOutline {
+  std::size_t points = 0;
+  double gap_mm = 0;  // distance between its two ends
+};
+
+struct Layer {
+  std::size_t index = 0;
+  double z_bottom = 0, z_top = 0, z = 0;  // the layer's extent and its slicing plane
+  std::vector<Loop> loops;
+  std::vector<Polygon> polygons;
+  std::vector<OpenOutline> skipped;  // open outlines that could not be closed
+};
+
+struct SliceReport {
+  std::size_t layers = 0;
+  std::size_t loops = 0;
+  std::size_t points = 0;
+  std::size_t closed_gaps = 0;      // open outlines joined across a gap below max_gap_mm
+  std::size_t skipped_open = 0;     // open outlines left out
+  std::size_t vertices_on_planes = 0;  // crossings exactly at a mesh vertex
+  std::vector<std::string> diagnostics;
+  std::vector<std::pair<std::string, double>> timings_s;
+};
+
+struct LayerStack {
+  std::vector<Layer> layers;
+  SliceReport report;
+};
+
+// Slices the mesh into layers from z = 0 up to its top. Throws InputError("--layer-height", ...)
+// and the like for absurd options.
+LayerStack slice_mesh(const mesh::TexturedMesh& mesh, const SliceOptions& options = {});
+
+// The layers' planes and extents for a mesh top at `z_max` (the same rule slice_mesh uses).
+std::vector<Layer> layer_planes(double z_max, const SliceOptions& options);
+
+}  // namespace hatch3d::slice

@@ -1,0 +1,361 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The face-walking slicer. For each plane, a face crosses it when its lowest vertex is below
+// (z < plane) and its highest above (z >= plane); such a face has exactly one halfedge going
+// above -> below (where the outline enters it) and one going below -> above (where it leaves),
+// and the outline continues in the face across the leaving edge. All of this is decided by
+// comparing doubles, exactly: no epsilon. Crossing points are computed once per undirected
+// edge (from its lower-numbered vertex), so both faces of an edge agree bit for bit.
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include "core/error.h"
+#include "mesh/surface_mesh.h"
+#include "slice/slice.h"
+
+namespace hatch3d::slice {
+namespace {
+
+using mesh::SurfaceMesh;
+using Face = SurfaceMesh::Face_index;
+using Halfedge = SurfaceMesh::Halfedge_index;
+using Vertex = SurfaceMesh::Vertex_index;
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+struct Context {
+  const mesh::TexturedMesh& mesh;
+  const SurfaceMesh& sm;
+  SurfaceMesh::Property_map<Halfedge, mesh::Vec2> uv;
+  std::vector<Vec3> normals;  // per face
+};
+
+// Where the plane at height z crosses the edge of h (one end above, one below).
+OutlinePoint crossing(const Context& c, Halfedge h, double z) {
+  const Vertex s = c.sm.source(h), t = c.sm.target(h);
+  const Vertex a = std::min(s, t), b = std::max(s, t);
+  const mesh::Vec3& pa = c.mesh.positions[a];
+  const mesh::Vec3& pb = c.mesh.positions[b];
+  OutlinePoint p;
+  p.halfedge = static_cast<std::uint32_t>(h);
+  if (pa[2] == z || pb[2] == z) {  // only the upper end can lie on the plane
+    const Vertex v = pa[2] == z ? a : b;
+    const mesh::Vec3& q = c.mesh.positions[v];
+    p.xy = {q[0], q[1]};
+    p.vertex = static_cast<std::uint32_t>(v);
+    p.t = v == t ? 1.0 : 0.0;
+    return p;
+  }
+  const double lambda = (z - pa[2]) / (pb[2] - pa[2]);
+  p.xy = {pa[0] + lambda * (pb[0] - pa[0]), pa[1] + lambda * (pb[1] - pa[1])};
+  p.t = s == a ? lambda : 1.0 - lambda;
+  return p;
+}
+
+// UV of a point on halfedge h, inside h's face: between the UVs of h's source and target corners.
+mesh::Vec2 uv_at(const Context& c, Halfedge h, double t) {
+  const mesh::Vec2& from = c.uv[c.sm.prev(h)];  // prev(h) ends at source(h), in the same face
+  const mesh::Vec2& to = c.uv[h];
+  return {from[0] + t * (to[0] - from[0]), from[1] + t * (to[1] - from[1])};
+}
+
+bool above(const Context& c, Vertex v, double z) { return c.mesh.positions[v][2] >= z; }
+
+// The halfedge of f going from above to below (entering) or below to above (leaving).
+Halfedge find_halfedge(const Context& c, Face f, double z, bool entering) {
+  for (Halfedge h : CGAL::halfedges_around_face(c.sm.halfedge(f), c.sm)) {
+    const bool source_above = above(c, c.sm.source(h), z), target_above = above(c, c.sm.target(h), z);
+    if (source_above != target_above && source_above == entering) return h;
+  }
+  return SurfaceMesh::null_halfedge();
+}
+
+struct Chain {
+  std::vector<OutlinePoint> points;
+  std::vector<OutlineSegment> segments;
+  bool closed = false;
+};
+
+// Walks from face f entered through h until the walk returns to f (closed) or leaves the
+// surface through a border edge (open: then the chain ends with its exit point).
+Chain walk(const Context& c, Face f, Halfedge h, double z, std::vector<std::uint32_t>& stamp, std::uint32_t layer) {
+  Chain chain;
+  const Face start = f;
+  OutlinePoint entry = crossing(c, h, z);
+  while (true) {
+    stamp[f] = layer;
+    const Halfedge out = find_halfedge(c, f, z, /*entering=*/false);
+    const OutlinePoint exit = crossing(c, out, z);
+    OutlineSegment s;
+    s.triangle = static_cast<std::uint32_t>(f);
+    s.uv_begin = uv_at(c, h, entry.t);
+    s.uv_end = uv_at(c, out, exit.t);
+    s.has_uv = c.mesh.has_uv[f] != 0;
+    s.normal = c.normals[f];
+    chain.points.push_back(entry);
+    chain.segments.push_back(s);
+    const Halfedge next = c.sm.opposite(out);
+    if (c.sm.is_border(next)) {
+      chain.points.push_back(exit);
+      return chain;
+    }
+    f = c.sm.face(next);
+    h = next;
+    if (f == start) {
+      chain.closed = true;
+      return chain;
+    }
+    if (stamp[f] == layer) return chain;  // cannot happen on a valid mesh; ends the chain safely
+    entry = crossing(c, h, z);  // the same point as `exit`, bit for bit: computed per edge
+  }
+}
+
+// Drops zero-length segments (a vertex on the plane gives several in a row). Segment i runs
+// from point i to point i + 1; a closed chain's last segment ends at point 0.
+void drop_zero_length(Chain& chain) {
+  const std::size_t n = chain.points.size();
+  const std::size_t segments = chain.segments.size();
+  std::vector<OutlinePoint> points;
+  std::vector<OutlineSegment> kept;
+  for (std::size_t i = 0; i < segments; ++i) {
+    const OutlinePoint& a = chain.points[i];
+    const OutlinePoint& b = chain.points[(i + 1) % n];
+    if (a.xy == b.xy) continue;
+    points.push_back(a);
+    kept.push_back(chain.segments[i]);
+  }
+  if (!chain.closed && !kept.empty()) points.push_back(chain.points.back());
+  chain.points = std::move(points);
+  chain.segments = std::move(kept);
+}
+
+double signed_area(const std::vector<OutlinePoint>& p) {
+  // Shoelace about the first point: smaller terms, less cancellation far from the origin.
+  double twice = 0;
+  const double x0 = p[0].xy[0], y0 = p[0].xy[1];
+  for (std::size_t i = 1; i + 1 < p.size(); ++i) {
+    twice += (p[i].xy[0] - x0) * (p[i + 1].xy[1] - y0) - (p[i + 1].xy[0] - x0) * (p[i].xy[1] - y0);
+  }
+  return 0.5 * twice;
+}
+
+double distance(const Vec2& a, const Vec2& b) { return std::hypot(a[0] - b[0], a[1] - b[1]); }
+
+// Joins open chains end to start across gaps no wider than max_gap, nearest first; a chain
+// whose end meets its own start becomes a loop. What cannot be joined is reported.
+void close_gaps(std::vector<Chain>& open, double max_gap, Layer& layer) {
+  while (!open.empty()) {
+    double best = max_gap;
+    std::size_t bi = open.size(), bj = open.size();
+    for (std::size_t i = 0; i < open.size(); ++i) {
+      for (std::size_t j = 0; j < open.size(); ++j) {
+        const double d = distance(open[i].points.back().xy, open[j].points.front().xy);
+        if (d <= best && (i == j ? open[i].points.size() >= 3 : true)) {
+          best = d;
+          bi = i;
+          bj = j;
+        }
+      }
+    }
+    if (bi == open.size()) break;
+    Chain& a = open[bi];
+    OutlineSegment gap;  // from a's end to the next start: lies in no face (triangle kNone)
+    gap.uv_begin = a.segments.back().uv_end;
+    if (bi == bj) {
+      Loop loop;
+      if (a.points.back().xy == a.points.front().xy) {
+        a.points.pop_back();  // the ends meet exactly: the last segment already ends at the start
+      } else {
+        gap.uv_end = a.segments.front().uv_begin;
+        a.segments.push_back(gap);
+      }
+      loop.area = signed_area(a.points);
+      loop.points = std::move(a.points);
+      loop.segments = std::move(a.segments);
+      loop.closed_gap = true;
+      layer.loops.push_back(std::move(loop));
+      open.erase(open.begin() + static_cast<std::ptrdiff_t>(bi));
+      continue;
+    }
+    Chain& b = open[bj];
+    gap.uv_end = b.segments.front().uv_begin;
+    a.segments.push_back(gap);  // from a's last point to b's first point
+    a.points.insert(a.points.end(), b.points.begin(), b.points.end());
+    a.segments.insert(a.segments.end(), b.segments.begin(), b.segments.end());
+    open.erase(open.begin() + static_cast<std::ptrdiff_t>(bj));
+  }
+  for (const Chain& c : open) {
+    layer.skipped.push_back({c.points.size(), distance(c.points.back().xy, c.points.front().xy)});
+  }
+}
+
+// Exact winding number of loop `l` around point p (CGAL's exact orientation predicate).
+int winding(const Loop& l, const Vec2& p) {
+  int w = 0;
+  const K::Point_2 q(p[0], p[1]);
+  const std::size_t n = l.points.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& a = l.points[i].xy;
+    const Vec2& b = l.points[(i + 1) % n].xy;
+    if (a[1] <= p[1] && b[1] > p[1]) {
+      if (CGAL::orientation(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]), q) == CGAL::LEFT_TURN) ++w;
+    } else if (b[1] <= p[1] && a[1] > p[1]) {
+      if (CGAL::orientation(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]), q) == CGAL::RIGHT_TURN) --w;
+    }
+  }
+  return w;
+}
+
+// Outer loops are the counter-clockwise ones; each clockwise loop is a hole of the smallest
+// outer loop around it (tested at one of its vertices that is not on that outer loop).
+void nest(Layer& layer) {
+  std::vector<std::size_t> outers;
+  for (std::size_t i = 0; i < layer.loops.size(); ++i)
+    if (layer.loops[i].area > 0) outers.push_back(i);
+  std::sort(outers.begin(), outers.end(),
+            [&layer](std::size_t a, std::size_t b) { return layer.loops[a].area < layer.loops[b].area; });
+  std::vector<std::array<double, 4>> box(layer.loops.size());
+  for (std::size_t i = 0; i < layer.loops.size(); ++i) {
+    box[i] = {INFINITY, INFINITY, -INFINITY, -INFINITY};
+    for (const auto& p : layer.loops[i].points) {
+      box[i] = {std::min(box[i][0], p.xy[0]), std::min(box[i][1], p.xy[1]), std::max(box[i][2], p.xy[0]),
+                std::max(box[i][3], p.xy[1])};
+    }
+  }
+  std::vector<Polygon> polygons(outers.size());
+  for (std::size_t k = 0; k < outers.size(); ++k) polygons[k].outer = outers[k];
+  for (std::size_t i = 0; i < layer.loops.size(); ++i) {
+    if (layer.loops[i].area > 0) continue;
+    for (std::size_t k = 0; k < outers.size(); ++k) {  // smallest first
+      const std::size_t o = outers[k];
+      if (box[i][0] < box[o][0] || box[i][1] < box[o][1] || box[i][2] > box[o][2] || box[i][3] > box[o][3]) continue;
+      if (winding(layer.loops[o], layer.loops[i].points.front().xy) != 0) {
+        polygons[k].holes.push_back(i);
+        break;
+      }
+    }
+  }
+  layer.polygons = std::move(polygons);
+}
+
+}  // namespace
+
+LayerStack slice_mesh(const mesh::TexturedMesh& m, const SliceOptions& options) {
+  using clock = std::chrono::steady_clock;
+  LayerStack stack;
+  auto last = clock::now();
+  auto mark = [&stack, &last](const char* step) {
+    const auto now = clock::now();
+    stack.report.timings_s.emplace_back(step, std::chrono::duration<double>(now - last).count());
+    last = now;
+  };
+  double z_max = -INFINITY;
+  for (const auto& p : m.positions) z_max = std::max(z_max, p[2]);
+  stack.layers = layer_planes(m.positions.empty() ? 0.0 : z_max, options);
+  if (options.progress) options.progress("building the surface", 0.0);
+  const SurfaceMesh sm = mesh::build_surface_mesh(m);
+  Context c{m, sm, sm.property_map<Halfedge, mesh::Vec2>("h:uv").first, {}};
+  c.normals.resize(m.triangles.size());
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    const auto& a = m.positions[m.triangles[t][0]];
+    const auto& b = m.positions[m.triangles[t][1]];
+    const auto& d = m.positions[m.triangles[t][2]];
+    const Vec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+    Vec3 n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (length > 0) n = {n[0] / length, n[1] / length, n[2] / length};
+    c.normals[t] = n;
+  }
+  mark("surface mesh");
+
+  // Faces by the layers whose plane they cross: zmin < plane <= zmax (compressed rows).
+  std::vector<double> planes(stack.layers.size());
+  for (std::size_t k = 0; k < planes.size(); ++k) planes[k] = stack.layers[k].z;
+  std::vector<std::uint32_t> first(m.triangles.size()), last_layer(m.triangles.size());
+  std::vector<std::size_t> offset(planes.size() + 1, 0);
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (auto v : m.triangles[t]) {
+      lo = std::min(lo, m.positions[v][2]);
+      hi = std::max(hi, m.positions[v][2]);
+    }
+    first[t] = static_cast<std::uint32_t>(std::upper_bound(planes.begin(), planes.end(), lo) - planes.begin());
+    last_layer[t] = static_cast<std::uint32_t>(std::upper_bound(planes.begin(), planes.end(), hi) - planes.begin());
+    for (std::uint32_t k = first[t]; k < last_layer[t]; ++k) ++offset[k + 1];
+  }
+  for (std::size_t k = 0; k < planes.size(); ++k) offset[k + 1] += offset[k];
+  std::vector<std::uint32_t> bucket(offset.back());
+  {
+    std::vector<std::size_t> fill(offset.begin(), offset.end() - 1);
+    for (std::size_t t = 0; t < m.triangles.size(); ++t)
+      for (std::uint32_t k = first[t]; k < last_layer[t]; ++k) bucket[fill[k]++] = static_cast<std::uint32_t>(t);
+  }
+  mark("buckets");
+  if (options.progress) options.progress("slicing", 0.2);
+
+  tbb::enumerable_thread_specific<std::vector<std::uint32_t>> stamps(
+      [&m]() { return std::vector<std::uint32_t>(m.triangles.size(), kNone); });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, stack.layers.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+    std::vector<std::uint32_t>& stamp = stamps.local();
+    for (std::size_t k = r.begin(); k != r.end(); ++k) {
+      Layer& layer = stack.layers[k];
+      const double z = layer.z;
+      const auto layer_id = static_cast<std::uint32_t>(k);
+      std::vector<Chain> open;
+      std::vector<Chain> chains;
+      // Open chains first: they start where the outline enters the surface through a border.
+      for (int pass = 0; pass < 2; ++pass) {
+        for (std::size_t i = offset[k]; i < offset[k + 1]; ++i) {
+          const Face f(bucket[i]);
+          if (stamp[f] == layer_id) continue;
+          const Halfedge in = find_halfedge(c, f, z, /*entering=*/true);
+          if (pass == 0 && !sm.is_border(sm.opposite(in))) continue;
+          Chain chain = walk(c, f, in, z, stamp, layer_id);
+          drop_zero_length(chain);
+          if (chain.closed) {
+            if (chain.points.size() >= 3) chains.push_back(std::move(chain));
+          } else if (chain.points.size() >= 2) {
+            open.push_back(std::move(chain));
+          }
+        }
+      }
+      for (Chain& chain : chains) {
+        Loop loop;
+        loop.area = signed_area(chain.points);
+        loop.points = std::move(chain.points);
+        loop.segments = std::move(chain.segments);
+        layer.loops.push_back(std::move(loop));
+      }
+      close_gaps(open, options.max_gap_mm, layer);
+      nest(layer);
+    }
+  });
+  mark("walk and nest");
+
+  SliceReport& r = stack.report;
+  r.layers = stack.layers.size();
+  for (const Layer& layer : stack.layers) {
+    r.loops += layer.loops.size();
+    for (const Loop& loop : layer.loops) {
+      r.points += loop.points.size();
+      r.closed_gaps += loop.closed_gap ? 1 : 0;
+      for (const OutlinePoint& p : loop.points) r.vertices_on_planes += p.vertex != kNone ? 1 : 0;
+    }
+    r.skipped_open += layer.skipped.size();
+    for (const OpenOutline& s : layer.skipped) {
+      if (r.diagnostics.size() < 100) {
+        r.diagnostics.push_back("layer " + std::to_string(layer.index) + " (z " + std::to_string(layer.z) +
+                                " mm): open outline of " + std::to_string(s.points) + " points with a gap of " +
+                                std::to_string(s.gap_mm) + " mm skipped");
+      }
+    }
+  }
+  if (options.progress) options.progress("done", 1.0);
+  return stack;
+}
+
+}  // namespace hatch3d::slice
