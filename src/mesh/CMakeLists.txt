@@ -11,7 +11,8 @@ add_library(hatch3d_mesh STATIC
   remove_collinear_triangles.cpp
   is_oriented_manifold.cpp
   orient_and_validate.cpp
-  build_surface_mesh.cpp)
+  build_surface_mesh.cpp
+  opposite_corners.cpp)
 include(CGAL_TBB_support)
 target_link_libraries(hatch3d_mesh
   PUBLIC hatch3d_core CGAL::CGAL

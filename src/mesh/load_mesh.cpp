@@ -93,6 +93,7 @@ TexturedMesh load_mesh(const std::string& path, const LoadOptions& options) {
   if (mesh.triangles.empty()) throw InputError(path, "no faces left: every triangle is degenerate");
   timer.mark("needles", "building the surface", 0.60);
   detail::validate(mesh, options);
+  mesh.opposite_corner = opposite_corners(mesh);
   compute_bbox(mesh);
   return mesh;
 }

@@ -99,6 +99,10 @@ struct TexturedMesh {
   std::vector<std::uint8_t> has_uv;                  // per triangle: 1 if the file gave UVs
   std::vector<std::int32_t> triangle_material;       // per triangle: index into materials, -1 none
   std::vector<std::int32_t> triangle_part;           // per triangle: the file's part it came from
+  // Adjacency: corner k = 3t + c names the edge (halfedge) from corner c to corner c + 1 of
+  // triangle t; opposite_corner[k] is the corner naming the same edge in the neighbouring
+  // triangle (run the other way), kBorder on a border. Filled by load_mesh.
+  std::vector<std::uint32_t> opposite_corner;
   std::vector<Rgba> vertex_colors;                   // per vertex, empty if the file has none;
                                                      // NaN for vertices of parts without any
   std::vector<Material> materials;
@@ -109,6 +113,12 @@ struct TexturedMesh {
   std::size_t triangle_count() const { return triangles.size(); }
   std::size_t uv_triangle_count() const;
 };
+
+constexpr std::uint32_t kBorder = 0xFFFFFFFFu;
+
+// The opposite_corner array of a mesh whose triangles form a valid polygon mesh (as load_mesh
+// returns them). Throws std::logic_error if an edge is used twice in one direction.
+std::vector<std::uint32_t> opposite_corners(const TexturedMesh& mesh);
 
 // Loads, welds, triangulates, places and validates `path`. Throws InputError.
 TexturedMesh load_mesh(const std::string& path, const LoadOptions& options = {});

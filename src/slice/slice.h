@@ -33,9 +33,10 @@ struct SliceOptions {
   ProgressCallback progress;
 };
 
-// Where a slicing plane crosses the mesh: on the edge of `halfedge` (a Surface_mesh halfedge
-// index, see mesh/surface_mesh.h) at parameter t from its source to its target. t = 1 with
-// `vertex` set means the mesh vertex itself lies on the plane.
+// Where a slicing plane crosses the mesh: on the edge of `halfedge`, the corner 3t + c that
+// names triangle t's edge from its corner c to corner c + 1 (see TexturedMesh::opposite_corner),
+// at parameter t from that edge's start to its end. With `vertex` set the mesh vertex itself
+// lies on the plane (t is then 0 or 1).
 struct OutlinePoint {
   Vec2 xy{};
   std::uint32_t halfedge = kNone;

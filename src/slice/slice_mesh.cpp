@@ -15,38 +15,35 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include "core/error.h"
-#include "mesh/surface_mesh.h"
 #include "slice/slice.h"
 
 namespace hatch3d::slice {
 namespace {
 
-using mesh::SurfaceMesh;
-using Face = SurfaceMesh::Face_index;
-using Halfedge = SurfaceMesh::Halfedge_index;
-using Vertex = SurfaceMesh::Vertex_index;
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
+// Corner k = 3t + c of triangle t names the halfedge from its corner c to corner c + 1.
 struct Context {
   const mesh::TexturedMesh& mesh;
-  const SurfaceMesh& sm;
-  SurfaceMesh::Property_map<Halfedge, mesh::Vec2> uv;
-  std::vector<Vec3> normals;  // per face
+  const std::vector<std::uint32_t>& opposite;  // mesh::TexturedMesh::opposite_corner
+  std::vector<Vec3> normals;                   // per triangle
+  std::uint32_t source(std::uint32_t k) const { return mesh.triangles[k / 3][k % 3]; }
+  std::uint32_t target(std::uint32_t k) const { return mesh.triangles[k / 3][(k % 3 + 1) % 3]; }
 };
 
-// Where the plane at height z crosses the edge of h (one end above, one below).
-OutlinePoint crossing(const Context& c, Halfedge h, double z) {
-  const Vertex s = c.sm.source(h), t = c.sm.target(h);
-  const Vertex a = std::min(s, t), b = std::max(s, t);
+// Where the plane at height z crosses the edge of halfedge k (one end above, one below).
+OutlinePoint crossing(const Context& c, std::uint32_t k, double z) {
+  const std::uint32_t s = c.source(k), t = c.target(k);
+  const std::uint32_t a = std::min(s, t), b = std::max(s, t);
   const mesh::Vec3& pa = c.mesh.positions[a];
   const mesh::Vec3& pb = c.mesh.positions[b];
   OutlinePoint p;
-  p.halfedge = static_cast<std::uint32_t>(h);
+  p.halfedge = k;
   if (pa[2] == z || pb[2] == z) {  // only the upper end can lie on the plane
-    const Vertex v = pa[2] == z ? a : b;
+    const std::uint32_t v = pa[2] == z ? a : b;
     const mesh::Vec3& q = c.mesh.positions[v];
     p.xy = {q[0], q[1]};
-    p.vertex = static_cast<std::uint32_t>(v);
+    p.vertex = v;
     p.t = v == t ? 1.0 : 0.0;
     return p;
   }
@@ -56,22 +53,23 @@ OutlinePoint crossing(const Context& c, Halfedge h, double z) {
   return p;
 }
 
-// UV of a point on halfedge h, inside h's face: between the UVs of h's source and target corners.
-mesh::Vec2 uv_at(const Context& c, Halfedge h, double t) {
-  const mesh::Vec2& from = c.uv[c.sm.prev(h)];  // prev(h) ends at source(h), in the same face
-  const mesh::Vec2& to = c.uv[h];
+// UV of a point on halfedge k, inside k's triangle: between its source and target corners' UVs.
+mesh::Vec2 uv_at(const Context& c, std::uint32_t k, double t) {
+  const auto& uv = c.mesh.corner_uv[k / 3];
+  const mesh::Vec2& from = uv[k % 3];
+  const mesh::Vec2& to = uv[(k % 3 + 1) % 3];
   return {from[0] + t * (to[0] - from[0]), from[1] + t * (to[1] - from[1])};
 }
 
-bool above(const Context& c, Vertex v, double z) { return c.mesh.positions[v][2] >= z; }
+bool above(const Context& c, std::uint32_t v, double z) { return c.mesh.positions[v][2] >= z; }
 
-// The halfedge of f going from above to below (entering) or below to above (leaving).
-Halfedge find_halfedge(const Context& c, Face f, double z, bool entering) {
-  for (Halfedge h : CGAL::halfedges_around_face(c.sm.halfedge(f), c.sm)) {
-    const bool source_above = above(c, c.sm.source(h), z), target_above = above(c, c.sm.target(h), z);
-    if (source_above != target_above && source_above == entering) return h;
+// The halfedge of triangle f going from above to below (entering) or below to above (leaving).
+std::uint32_t find_halfedge(const Context& c, std::uint32_t f, double z, bool entering) {
+  for (std::uint32_t k = 3 * f; k < 3 * f + 3; ++k) {
+    const bool source_above = above(c, c.source(k), z), target_above = above(c, c.target(k), z);
+    if (source_above != target_above && source_above == entering) return k;
   }
-  return SurfaceMesh::null_halfedge();
+  return kNone;
 }
 
 struct Chain {
@@ -82,28 +80,30 @@ struct Chain {
 
 // Walks from face f entered through h until the walk returns to f (closed) or leaves the
 // surface through a border edge (open: then the chain ends with its exit point).
-Chain walk(const Context& c, Face f, Halfedge h, double z, std::vector<std::uint32_t>& stamp, std::uint32_t layer) {
+Chain walk(const Context& c, std::uint32_t f, std::uint32_t h, double z, std::vector<std::uint32_t>& stamp,
+           std::uint32_t layer) {
   Chain chain;
-  const Face start = f;
+  const std::uint32_t start = f;
   OutlinePoint entry = crossing(c, h, z);
   while (true) {
     stamp[f] = layer;
-    const Halfedge out = find_halfedge(c, f, z, /*entering=*/false);
+    const std::uint32_t out = find_halfedge(c, f, z, /*entering=*/false);
+    if (out == kNone) return chain;  // not crossing: cannot happen on a valid mesh; ends safely
     const OutlinePoint exit = crossing(c, out, z);
     OutlineSegment s;
-    s.triangle = static_cast<std::uint32_t>(f);
+    s.triangle = f;
     s.uv_begin = uv_at(c, h, entry.t);
     s.uv_end = uv_at(c, out, exit.t);
     s.has_uv = c.mesh.has_uv[f] != 0;
     s.normal = c.normals[f];
     chain.points.push_back(entry);
     chain.segments.push_back(s);
-    const Halfedge next = c.sm.opposite(out);
-    if (c.sm.is_border(next)) {
+    const std::uint32_t next = c.opposite[out];
+    if (next == mesh::kBorder) {
       chain.points.push_back(exit);
       return chain;
     }
-    f = c.sm.face(next);
+    f = next / 3;
     h = next;
     if (f == start) {
       chain.closed = true;
@@ -256,9 +256,10 @@ LayerStack slice_mesh(const mesh::TexturedMesh& m, const SliceOptions& options) 
   double z_max = -INFINITY;
   for (const auto& p : m.positions) z_max = std::max(z_max, p[2]);
   stack.layers = layer_planes(m.positions.empty() ? 0.0 : z_max, options);
-  if (options.progress) options.progress("building the surface", 0.0);
-  const SurfaceMesh sm = mesh::build_surface_mesh(m);
-  Context c{m, sm, sm.property_map<Halfedge, mesh::Vec2>("h:uv").first, {}};
+  // load_mesh fills the adjacency; a mesh made by hand gets it here.
+  std::vector<std::uint32_t> computed;
+  if (m.opposite_corner.size() != 3 * m.triangles.size()) computed = mesh::opposite_corners(m);
+  Context c{m, computed.empty() ? m.opposite_corner : computed, {}};
   c.normals.resize(m.triangles.size());
   for (std::size_t t = 0; t < m.triangles.size(); ++t) {
     const auto& a = m.positions[m.triangles[t][0]];
@@ -270,7 +271,7 @@ LayerStack slice_mesh(const mesh::TexturedMesh& m, const SliceOptions& options) 
     if (length > 0) n = {n[0] / length, n[1] / length, n[2] / length};
     c.normals[t] = n;
   }
-  mark("surface mesh");
+  mark("normals");
 
   // Faces by the layers whose plane they cross: zmin < plane <= zmax (compressed rows).
   std::vector<double> planes(stack.layers.size());
@@ -310,10 +311,11 @@ LayerStack slice_mesh(const mesh::TexturedMesh& m, const SliceOptions& options) 
       // Open chains first: they start where the outline enters the surface through a border.
       for (int pass = 0; pass < 2; ++pass) {
         for (std::size_t i = offset[k]; i < offset[k + 1]; ++i) {
-          const Face f(bucket[i]);
+          const std::uint32_t f = bucket[i];
           if (stamp[f] == layer_id) continue;
-          const Halfedge in = find_halfedge(c, f, z, /*entering=*/true);
-          if (pass == 0 && !sm.is_border(sm.opposite(in))) continue;
+          const std::uint32_t in = find_halfedge(c, f, z, /*entering=*/true);
+          if (in == kNone) continue;
+          if (pass == 0 && c.opposite[in] != mesh::kBorder) continue;
           Chain chain = walk(c, f, in, z, stamp, layer_id);
           drop_zero_length(chain);
           if (chain.closed) {
