@@ -36,6 +36,10 @@ target_compile_options(hatch3d_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
 add_subdirectory(src)
 add_subdirectory(apps)
+option(HATCH3D_BUILD_BENCHMARKS "Build the benchmark targets" ON)
+if(HATCH3D_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
 
 option(HATCH3D_BUILD_TESTS "Build the GoogleTest suite" ON)
 if(HATCH3D_BUILD_TESTS)

@@ -14,5 +14,6 @@ struct Command {
 };
 
 Command add_info_command(CLI::App& app);
+Command add_slice_outlines_command(CLI::App& app);
 
 }  // namespace hatch3d::cli

@@ -1,0 +1,179 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// hatch3d slice-outlines as a user runs it: pictures and outlines.json in a folder, areas that
+// match the model, one-line errors with exit code 2 and nothing written for bad settings.
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "test_paths.h"
+
+namespace fs = std::filesystem;
+
+namespace hatch3d {
+namespace {
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// As in test_cli.cpp.
+CliRun run(const std::string& args) {
+  // ctest runs tests in parallel: name the capture files after the test and the call.
+  static int call = 0;
+  const std::string stem = ::testing::TempDir() + "cli_slice_" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + std::to_string(call++);
+  const std::string out = stem + ".out", err = stem + ".err";
+  const std::string command = std::string(HATCH3D_CLI) + " " + args + " >" + out + " 2>" + err;
+  const int status = std::system(command.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+std::string quoted(const std::string& s) { return "'" + s + "'"; }
+
+// A fresh output folder per test (it does not exist yet: the command creates it).
+std::string out_dir(const std::string& suffix = "") {
+  const fs::path dir = fs::path(::testing::TempDir()) /
+                       ("hatch3d_cli_slice_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + suffix);
+  fs::remove_all(dir);
+  return dir.string();
+}
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+const std::string can = test::project_data("samples/can/can.obj");
+
+TEST(CliSlice, CanLayersHaveTheCrossSection) {
+  const std::string dir = out_dir() + "/sub";
+  const CliRun r = run("slice-outlines " + quoted(can) + " -o " + quoted(dir));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(dir + "/outlines.json"));
+  const std::size_t layers = j["layers"].size();
+  EXPECT_EQ(j["layer_count"].get<std::size_t>(), layers);
+  EXPECT_GE(layers, 399u);  // 40 mm at 0.1 mm
+  EXPECT_LE(layers, 401u);
+  const double section = M_PI * 16.5 * 16.5;
+  for (std::size_t i = 1; i + 1 < layers; ++i) {
+    const auto& l = j["layers"][i];
+    EXPECT_EQ(l["index"].get<std::size_t>(), i);
+    EXPECT_EQ(l["loops"].get<int>(), 1) << "layer " << i;
+    EXPECT_NEAR(l["area_mm2"].get<double>(), section, 0.01 * section) << "layer " << i;
+    EXPECT_GT(l["z_top"].get<double>(), l["z_bottom"].get<double>());
+  }
+  EXPECT_EQ(j["totals"]["skipped_open"].get<int>(), 0);
+  const double volume = j["totals"]["volume_from_layers_mm3"].get<double>();
+  EXPECT_NEAR(volume, j["totals"]["mesh_volume_mm3"].get<double>(), 0.01 * volume);
+  const std::string html = slurp(dir + "/outlines.html");
+  EXPECT_EQ(count(html, "<svg"), layers);
+  EXPECT_EQ(count(html, "</svg>"), layers);
+  EXPECT_LT(html.size(), 20u << 20) << "HTML larger than 20 MB";
+  EXPECT_FALSE(fs::exists(dir + "/layer_0000.svg"));  // only with --svg
+}
+
+TEST(CliSlice, LayerRangeAndSvgFiles) {
+  const std::string dir = out_dir();
+  const CliRun r = run("slice-outlines -q --layers 10:12 --svg --layer-height 0.2 " + quoted(can) + " -o " + quoted(dir));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const auto j = nlohmann::json::parse(slurp(dir + "/outlines.json"));
+  ASSERT_EQ(j["layers"].size(), 3u);
+  EXPECT_EQ(j["layers"][0]["index"].get<int>(), 10);
+  EXPECT_EQ(j["layers"][2]["index"].get<int>(), 12);
+  EXPECT_NEAR(j["layers"][0]["z_top"].get<double>() - j["layers"][0]["z_bottom"].get<double>(), 0.2, 1e-9);
+  EXPECT_DOUBLE_EQ(j["settings"]["first_layer_height_mm"].get<double>(), 0.2);  // follows --layer-height
+  std::size_t svgs = 0;
+  for (const auto& e : fs::directory_iterator(dir)) svgs += e.path().extension() == ".svg" ? 1 : 0;
+  EXPECT_EQ(svgs, 3u);
+  for (const char* name : {"layer_0010.svg", "layer_0011.svg", "layer_0012.svg"}) {
+    const std::string svg = slurp(dir + "/" + name);
+    EXPECT_EQ(count(svg, "<svg"), 1u) << name;
+    EXPECT_EQ(count(svg, "</svg>"), 1u) << name;
+  }
+}
+
+TEST(CliSlice, OutputIsDeterministic) {
+  const std::string a = out_dir("_a"), b = out_dir("_b");
+  ASSERT_EQ(run("slice-outlines -q --layers 0:30 --svg " + quoted(can) + " -o " + quoted(a)).code, 0);
+  ASSERT_EQ(run("slice-outlines -q --layers 0:30 --svg " + quoted(can) + " -o " + quoted(b)).code, 0);
+  for (const char* name : {"outlines.json", "outlines.html", "layer_0000.svg", "layer_0030.svg"}) {
+    EXPECT_EQ(slurp(a + "/" + name), slurp(b + "/" + name)) << name;
+  }
+}
+
+TEST(CliSlice, BadSettingsGiveOneLineAndWriteNothing) {
+  const struct {
+    const char* args;
+    const char* name;  // what the error line names, or "" for CLI11's own parse errors
+  } cases[] = {
+      {"--layer-height 0", "--layer-height"},       {"--layer-height -0.1", "--layer-height"},
+      {"--layer-height 11", "--layer-height"},      {"--layer-height nan", "--layer-height"},
+      {"--first-layer-height 0", "--first-layer-height"}, {"--first-layer-height 20", "--first-layer-height"},
+      {"--plane-position 1.5", "--plane-position"}, {"--plane-position -0.1", "--plane-position"},
+      {"--max-gap -1", "--max-gap"},                {"--layers 400:9999", "--layers"},
+      {"--layers 5000", "--layers"},                {"--layers 3:2", "--layers"},
+      {"--layers abc", "--layers"},                 {"--layers -1:3", "--layers"},
+      {"--layer-height abc", ""},                   {"--scale -1", "--scale"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.args);
+    const std::string dir = out_dir();
+    const CliRun r = run("slice-outlines " + std::string(c.args) + " " + quoted(can) + " -o " + quoted(dir));
+    EXPECT_EQ(r.code, 2);
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err.rfind(std::string("error: ") + c.name, 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(dir + "/outlines.json"));
+  }
+}
+
+TEST(CliSlice, MissingInputsGiveExitCode2) {
+  const std::string dir = out_dir();
+  const CliRun no_out = run("slice-outlines " + quoted(can));
+  EXPECT_EQ(no_out.code, 2);
+  EXPECT_EQ(no_out.err.rfind("error: ", 0), 0u) << no_out.err;
+  const CliRun no_mesh = run("slice-outlines /nonexistent.obj -o " + quoted(dir));
+  EXPECT_EQ(no_mesh.code, 2);
+  EXPECT_EQ(no_mesh.err.rfind("error: /nonexistent.obj: ", 0), 0u) << no_mesh.err;
+  EXPECT_FALSE(fs::exists(dir));
+  // A file where the folder should be.
+  std::ofstream(dir) << "x";
+  const CliRun file = run("slice-outlines -q " + quoted(can) + " -o " + quoted(dir));
+  EXPECT_EQ(file.code, 2);
+  EXPECT_EQ(file.err.rfind("error: " + dir + ": ", 0), 0u) << file.err;
+  fs::remove(dir);
+}
+
+TEST(CliSlice, HelpListsTheCommand) {
+  EXPECT_NE(run("--help").out.find("slice-outlines"), std::string::npos);
+  const CliRun help = run("slice-outlines --help");
+  EXPECT_EQ(help.code, 0);
+  for (const char* option : {"--layer-height", "--first-layer-height", "--plane-position", "--max-gap", "--layers", "--svg", "--unit"}) {
+    EXPECT_NE(help.out.find(option), std::string::npos) << option;
+  }
+}
+
+}  // namespace
+}  // namespace hatch3d
