@@ -4,6 +4,7 @@
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
@@ -27,6 +28,8 @@ std::string first_line(const std::string& text) {
 // - texture paths are relative to their MTL file: the `mtllib` names;
 // - it counts a face's corners in a byte: the true corner count of every `f` line.
 struct ObjScan {
+  std::vector<Vec3> positions;  // every `v` line, parsed with correct rounding
+  bool positions_ok = true;     // false if some `v` line did not hold three numbers
   std::vector<std::string> mtllibs;
   std::vector<std::uint32_t> face_corners;  // per `f` line with at least 3 corners, in file order
 };
@@ -39,12 +42,29 @@ void scan_line(const std::string& path, const char* begin, const char* end, std:
   const bool blank_after = begin[1] == ' ' || begin[1] == '\t';
   if (tag == 'v' && blank_after) {
     ++vertex;
-    for (const char* c = begin + 2; c < end && *c != '#'; ++c) {
+    const char* stop = begin + 2;
+    while (stop < end && *stop != '#') ++stop;
+    for (const char* c = begin + 2; c < stop; ++c) {
       if (std::isalpha(static_cast<unsigned char>(*c)) && *c != 'e' && *c != 'E') {
         throw InputError(path, "vertex " + std::to_string(vertex) + " (line " + std::to_string(line) +
                                    ") has a coordinate that is not a finite number (NaN or infinite)");
       }
     }
+    // tinyobjloader's own number parser is not correctly rounded ("0.75" can come out one ulp
+    // off), which would move vertices off the planes a user put them on: parse exactly here.
+    Vec3 p{};
+    const char* c = begin + 2;
+    for (int k = 0; k < 3; ++k) {
+      while (c < stop && (*c == ' ' || *c == '\t')) ++c;
+      if (c < stop && *c == '+') ++c;
+      const auto result = std::from_chars(c, stop, p[k]);
+      if (result.ec != std::errc()) {
+        scan.positions_ok = false;
+        break;
+      }
+      c = result.ptr;
+    }
+    scan.positions.push_back(p);
   } else if (tag == 'f' && blank_after) {
     std::uint32_t corners = 0;
     bool in_token = false;
@@ -150,12 +170,17 @@ FileConventions import_obj(const std::string& path, TexturedMesh& out) {
 
   const tinyobj::attrib_t& attrib = reader.GetAttrib();
   const std::size_t vertex_count = attrib.vertices.size() / 3;
+  const bool exact = scan.positions_ok && scan.positions.size() == vertex_count;
   const std::size_t texcoord_count = attrib.texcoords.size() / 2;
   out.report.format = "obj";
   out.report.file_vertices = vertex_count;
   out.positions.resize(vertex_count);
-  for (std::size_t i = 0; i < vertex_count; ++i) {
-    out.positions[i] = {attrib.vertices[3 * i], attrib.vertices[3 * i + 1], attrib.vertices[3 * i + 2]};
+  if (exact) {
+    out.positions = scan.positions;
+  } else {
+    for (std::size_t i = 0; i < vertex_count; ++i) {
+      out.positions[i] = {attrib.vertices[3 * i], attrib.vertices[3 * i + 1], attrib.vertices[3 * i + 2]};
+    }
   }
   if (attrib.colors.size() == attrib.vertices.size() && vertex_count > 0) {
     out.vertex_colors.resize(vertex_count);

@@ -183,7 +183,11 @@ void close_gaps(std::vector<Chain>& open, double max_gap, Layer& layer) {
     }
     Chain& b = open[bj];
     gap.uv_end = b.segments.front().uv_begin;
-    a.segments.push_back(gap);  // from a's last point to b's first point
+    if (a.points.back().xy == b.points.front().xy) {
+      a.points.pop_back();  // the ends meet exactly: b's first segment starts where a ended
+    } else {
+      a.segments.push_back(gap);  // from a's last point to b's first point
+    }
     a.points.insert(a.points.end(), b.points.begin(), b.points.end());
     a.segments.insert(a.segments.end(), b.segments.begin(), b.segments.end());
     open.erase(open.begin() + static_cast<std::ptrdiff_t>(bj));
