@@ -10,39 +10,17 @@
 #include <nlohmann/json.hpp>
 
 #include "obj_text.h"
+#include "cli_run.h"
 #include "test_paths.h"
 
 namespace hatch3d {
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using test::CliRun;
+using test::quoted;
+using test::slurp;
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-CliRun run(const std::string& args) {
-  // ctest runs tests in parallel: name the capture files after the test and the call.
-  static int call = 0;
-  const std::string stem = ::testing::TempDir() + "cli_" +
-                           ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + std::to_string(call++);
-  const std::string out = stem + ".out", err = stem + ".err";
-  const std::string command = std::string(HATCH3D_CLI) + " " + args + " >" + out + " 2>" + err;
-  const int status = std::system(command.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
-
-std::string quoted(const std::string& s) { return "'" + s + "'"; }
+CliRun run(const std::string& args) { return test::run_cli(args); }
 
 TEST(Cli, InfoPrintsTheFieldsUsersNeed) {
   const std::string path = test::project_data("samples/can/can.obj");
@@ -121,7 +99,7 @@ TEST(Cli, BadInputsGiveOneLineAndExitCode2) {
 
 TEST(Cli, AbsurdSettingsGiveExitCode2) {
   const std::string path = quoted(test::project_data("samples/cube/cube.obj"));
-  for (const std::string& args : {"--scale -3", "--scale abc", "--unit furlong", "--up x", "--tone-source hue",
+  for (const char* args : {"--scale -3", "--scale abc", "--unit furlong", "--up x", "--tone-source hue",
                                   "--default-grey 7", "--no-such-option"}) {
     SCOPED_TRACE(args);
     const CliRun r = run("info " + args + " " + path);

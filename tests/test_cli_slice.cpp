@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_run.h"
 #include "test_paths.h"
 
 namespace fs = std::filesystem;
@@ -20,35 +21,11 @@ namespace fs = std::filesystem;
 namespace hatch3d {
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using test::CliRun;
+using test::quoted;
+using test::slurp;
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// As in test_cli.cpp.
-CliRun run(const std::string& args) {
-  // ctest runs tests in parallel: name the capture files after the test and the call.
-  static int call = 0;
-  const std::string stem = ::testing::TempDir() + "cli_slice_" +
-                           ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + std::to_string(call++);
-  const std::string out = stem + ".out", err = stem + ".err";
-  const std::string command = std::string(HATCH3D_CLI) + " " + args + " >" + out + " 2>" + err;
-  const int status = std::system(command.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
-
-std::string quoted(const std::string& s) { return "'" + s + "'"; }
+CliRun run(const std::string& args) { return test::run_cli(args); }
 
 // A fresh output folder per test (it does not exist yet: the command creates it).
 std::string out_dir(const std::string& suffix = "") {

@@ -116,15 +116,7 @@ Command add_info_command(CLI::App& app) {
   auto timings = std::make_shared<bool>(false);
   sub->add_flag("--timings", *timings, "Print the wall time of each loading step on stderr");
   return {sub, [options, timings]() -> int {
-            try {
-              return run_info(*options, *timings);
-            } catch (const InputError&) {
-              throw;
-            } catch (const std::bad_alloc&) {
-              throw InputError(options->path, "out of memory");
-            } catch (const std::exception& e) {
-              throw InputError(options->path, std::string("internal error: ") + e.what());
-            }
+            return run_reporting_errors_for(options->path, [&]() { return run_info(*options, *timings); });
           }};
 }
 

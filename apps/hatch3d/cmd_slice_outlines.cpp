@@ -158,15 +158,7 @@ Command add_slice_outlines_command(CLI::App& app) {
   sub->add_flag("--svg", o->svg, "Also write DIR/layer_NNNN.svg for every layer drawn");
   sub->add_flag("--timings", o->timings, "Print the wall time of each loading and slicing step on stderr");
   return {sub, [mesh, o]() -> int {
-            try {
-              return run_slice_outlines(*mesh, *o);
-            } catch (const InputError&) {
-              throw;
-            } catch (const std::bad_alloc&) {
-              throw InputError(mesh->path, "out of memory");
-            } catch (const std::exception& e) {
-              throw InputError(mesh->path, std::string("internal error: ") + e.what());
-            }
+            return run_reporting_errors_for(mesh->path, [&]() { return run_slice_outlines(*mesh, *o); });
           }};
 }
 

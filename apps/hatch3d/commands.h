@@ -3,6 +3,7 @@
 // action to run after parsing; actions return the process exit code.
 #pragma once
 #include <functional>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -12,6 +13,10 @@ struct Command {
   CLI::App* app = nullptr;   // the subcommand, to know whether it was given
   std::function<int()> run;  // runs after parsing; returns the exit code
 };
+
+// Runs a command's work; failures other than InputError become InputError(path, reason), so
+// every error reaches the user as one line naming the file it concerns.
+int run_reporting_errors_for(const std::string& path, const std::function<int()>& work);
 
 Command add_info_command(CLI::App& app);
 Command add_slice_outlines_command(CLI::App& app);

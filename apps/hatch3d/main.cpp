@@ -8,6 +8,22 @@
 #include "apps/hatch3d/commands.h"
 #include "core/error.h"
 
+namespace hatch3d::cli {
+
+int run_reporting_errors_for(const std::string& path, const std::function<int()>& work) {
+  try {
+    return work();
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    throw InputError(path, "out of memory");
+  } catch (const std::exception& e) {
+    throw InputError(path, std::string("internal error: ") + e.what());
+  }
+}
+
+}  // namespace hatch3d::cli
+
 int main(int argc, char** argv) {
   CLI::App app{"hatch3d: print textured 3D models in grey tones on a dual-nozzle FDM printer (3D hatching)"};
   app.name("hatch3d");

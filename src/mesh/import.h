@@ -65,6 +65,9 @@ void place(TexturedMesh& mesh, const FileConventions& file, const LoadOptions& o
 // Returns how many vertices were merged away.
 std::size_t weld_exact(TexturedMesh& mesh);
 
+// Keeps the triangles whose `keep` flag is set, with all their per-triangle data, in order.
+void keep_triangles(TexturedMesh& mesh, const std::vector<std::uint8_t>& keep);
+
 // Removes triangles with a repeated vertex, keeps one of identical triangles and removes
 // both of each back-to-back pair (they cancel under the winding rule). Says what it did.
 void remove_degenerate_and_duplicate_triangles(TexturedMesh& mesh, bool repair);

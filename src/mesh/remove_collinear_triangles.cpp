@@ -112,21 +112,7 @@ std::size_t remove_collinear_triangles(TexturedMesh& m, bool repair) {
   if (removed == 0) return remaining;
   m.report.triangles_removed += removed + split;  // each split neighbour is replaced by two
   m.report.triangles_added += 2 * split;
-  std::size_t out = 0;
-  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
-    if (!alive[t]) continue;
-    m.triangles[out] = m.triangles[t];
-    m.corner_uv[out] = m.corner_uv[t];
-    m.has_uv[out] = m.has_uv[t];
-    m.triangle_material[out] = m.triangle_material[t];
-    m.triangle_part[out] = m.triangle_part[t];
-    ++out;
-  }
-  m.triangles.resize(out);
-  m.corner_uv.resize(out);
-  m.has_uv.resize(out);
-  m.triangle_material.resize(out);
-  m.triangle_part.resize(out);
+  keep_triangles(m, alive);
   m.report.repairs.push_back("removed " + std::to_string(removed) + " zero-area triangles (corners exactly collinear), " +
                              "splitting " + std::to_string(split) + " neighbours at the middle corner");
   std::size_t left = 0;  // compaction renumbered the triangles: count again

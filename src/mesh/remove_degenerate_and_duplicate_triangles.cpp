@@ -20,6 +20,24 @@ std::string count_of(std::size_t n, const char* what) { return std::to_string(n)
 
 }  // namespace
 
+void keep_triangles(TexturedMesh& mesh, const std::vector<std::uint8_t>& keep) {
+  std::size_t out = 0;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    if (!keep[t]) continue;
+    mesh.triangles[out] = mesh.triangles[t];
+    mesh.corner_uv[out] = mesh.corner_uv[t];
+    mesh.has_uv[out] = mesh.has_uv[t];
+    mesh.triangle_material[out] = mesh.triangle_material[t];
+    mesh.triangle_part[out] = mesh.triangle_part[t];
+    ++out;
+  }
+  mesh.triangles.resize(out);
+  mesh.corner_uv.resize(out);
+  mesh.has_uv.resize(out);
+  mesh.triangle_material.resize(out);
+  mesh.triangle_part.resize(out);
+}
+
 void remove_degenerate_and_duplicate_triangles(TexturedMesh& mesh, bool repair) {
   const std::size_t n = mesh.triangles.size();
   std::vector<std::uint8_t> keep(n, 1);
@@ -77,22 +95,8 @@ void remove_degenerate_and_duplicate_triangles(TexturedMesh& mesh, bool repair) 
     identical = back_to_back = 0;
   }
   if (repeated + identical + back_to_back == 0) return;
-  std::size_t out = 0;
-  for (std::size_t t = 0; t < n; ++t) {
-    if (!keep[t]) continue;
-    mesh.triangles[out] = mesh.triangles[t];
-    mesh.corner_uv[out] = mesh.corner_uv[t];
-    mesh.has_uv[out] = mesh.has_uv[t];
-    mesh.triangle_material[out] = mesh.triangle_material[t];
-    mesh.triangle_part[out] = mesh.triangle_part[t];
-    ++out;
-  }
-  r.triangles_removed += n - out;
-  mesh.triangles.resize(out);
-  mesh.corner_uv.resize(out);
-  mesh.has_uv.resize(out);
-  mesh.triangle_material.resize(out);
-  mesh.triangle_part.resize(out);
+  keep_triangles(mesh, keep);
+  r.triangles_removed += n - mesh.triangles.size();
   if (repeated) r.repairs.push_back("removed " + count_of(repeated, "triangles with a repeated vertex (zero area)"));
   if (identical) r.repairs.push_back("removed " + count_of(identical, "duplicate copies of triangles"));
   if (back_to_back) r.repairs.push_back("removed " + count_of(back_to_back, "back-to-back triangle pairs"));

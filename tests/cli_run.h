@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Runs the hatch3d binary as a user would, capturing its exit code, stdout and stderr.
+#pragma once
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace hatch3d::test {
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+inline std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// `args` are appended to the binary's path as a shell command line.
+inline CliRun run_cli(const std::string& args) {
+  // ctest runs tests in parallel: name the capture files after the test and the call.
+  static int call = 0;
+  const std::string stem = ::testing::TempDir() + "cli_" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->test_suite_name() + "_" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + std::to_string(call++);
+  const std::string out = stem + ".out", err = stem + ".err";
+  const std::string command = std::string(HATCH3D_CLI) + " " + args + " >" + out + " 2>" + err;
+  const int status = std::system(command.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+inline std::string quoted(const std::string& s) { return "'" + s + "'"; }
+
+}  // namespace hatch3d::test
