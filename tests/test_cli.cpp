@@ -102,7 +102,7 @@ TEST(Cli, AbsurdSettingsGiveExitCode2) {
   for (const char* args : {"--scale -3", "--scale abc", "--unit furlong", "--up x", "--tone-source hue",
                                   "--default-grey 7", "--no-such-option"}) {
     SCOPED_TRACE(args);
-    const CliRun r = run("info " + args + " " + path);
+    const CliRun r = run(std::string("info ") + args + " " + path);
     EXPECT_EQ(r.code, 2);
     EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
   }
