@@ -2,5 +2,6 @@
 add_subdirectory(core)
 add_subdirectory(mesh)
 add_subdirectory(texture)
+add_subdirectory(polygon)
 add_subdirectory(slice)
 add_subdirectory(preview)
