@@ -376,6 +376,9 @@ inline void expect_clean(const slice::LayerStack& stack, const mesh::TexturedMes
       }
       if (prov) {
         for (std::size_t j = 0; j < loop.points.size(); ++j) {
+          // Where the outlines of overlapping shells cross (a resolved layer) a point lies on no
+          // mesh edge; it must still lie on both segments it joins (checked by simplicity above).
+          if (layer.resolved && loop.points[j].halfedge == kNone) continue;
           if (const auto r = prov->point(loop.points[j], layer.z); !r) fail(k, i, "point " + std::to_string(j) + ": " + r.message());
           if (const auto r = prov->segment(loop, j, layer.z); !r) fail(k, i, r.message());
         }

@@ -203,8 +203,8 @@ SliceOptions planes(double first, double h, double position) {
 // Independent oracle for convex solids: the section at `plane`, decided as the slicer does (a
 // vertex is above when z >= plane), is the convex hull of the crossings of the mesh edges.
 // Only triangles whose first corner satisfies `keep` count (to pick one of several solids).
-double convex_section_area(const mesh::TexturedMesh& m, double plane,
-                           const std::function<bool(const Vec3&)>& keep = [](const Vec3&) { return true; }) {
+std::vector<std::array<double, 2>> convex_section(const mesh::TexturedMesh& m, double plane,
+                                                  const std::function<bool(const Vec3&)>& keep) {
   std::vector<std::array<double, 2>> pts;
   for (const auto& t : m.triangles) {
     if (!keep(m.positions[t[0]])) continue;
@@ -218,7 +218,7 @@ double convex_section_area(const mesh::TexturedMesh& m, double plane,
       pts.push_back({lo[0] + s * (hi[0] - lo[0]), lo[1] + s * (hi[1] - lo[1])});
     }
   }
-  if (pts.size() < 3) return 0;
+  if (pts.size() < 3) return {};
   std::sort(pts.begin(), pts.end());
   pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
   auto cross = [](const std::array<double, 2>& o, const std::array<double, 2>& a, const std::array<double, 2>& b) {
@@ -235,9 +235,43 @@ double convex_section_area(const mesh::TexturedMesh& m, double plane,
     hull[k++] = pts[i];
   }
   hull.resize(k - 1);
+  return hull;
+}
+
+double polygon_area(const std::vector<std::array<double, 2>>& p) {
   double twice = 0;
-  for (std::size_t i = 1; i + 1 < hull.size(); ++i) twice += cross(hull[0], hull[i], hull[i + 1]);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto& a = p[i];
+    const auto& b = p[(i + 1) % p.size()];
+    twice += a[0] * b[1] - a[1] * b[0];
+  }
   return twice / 2;
+}
+
+[[maybe_unused]] double convex_section_area(const mesh::TexturedMesh& m, double plane,
+                                            const std::function<bool(const Vec3&)>& keep = [](const Vec3&) { return true; }) {
+  return polygon_area(convex_section(m, plane, keep));
+}
+
+// Sutherland-Hodgman: the intersection of two counter-clockwise convex polygons.
+std::vector<std::array<double, 2>> clip_convex(std::vector<std::array<double, 2>> subject,
+                                               const std::vector<std::array<double, 2>>& clip) {
+  for (std::size_t i = 0; i < clip.size() && !subject.empty(); ++i) {
+    const auto a = clip[i], b = clip[(i + 1) % clip.size()];
+    auto side = [&](const std::array<double, 2>& p) { return (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]); };
+    std::vector<std::array<double, 2>> out;
+    for (std::size_t j = 0; j < subject.size(); ++j) {
+      const auto p = subject[j], q = subject[(j + 1) % subject.size()];
+      const double sp = side(p), sq = side(q);
+      if (sp >= 0) out.push_back(p);
+      if ((sp >= 0) != (sq >= 0)) {
+        const double t = sp / (sp - sq);
+        out.push_back({p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])});
+      }
+    }
+    subject = std::move(out);
+  }
+  return subject;
 }
 
 // The index of the layer whose plane is exactly z (the tests that need planes through vertices
@@ -728,12 +762,10 @@ TEST(SliceDegenerate, CubesSharingOnlyAnEdge) {
   expect_clean(s, m);
 }
 
-TEST(SliceDegenerate, OverlappingSpheres) {
+TEST(SliceDegenerate, OverlappingSpheresUnite) {
   // Two spheres of radius 5 whose centres are 4 mm apart: each section is two overlapping
-  // circles. slice.h promises closed simple loops per shell, not their union: each layer has
-  // exactly two loops, each with the area of its own sphere's section (convex-section oracle).
-  // The positive-winding union (one region per layer) comes with the polygon stage; when the
-  // slicer itself resolves it, this expectation becomes one loop per layer.
+  // convex polygons, and the layer is their union by the positive winding rule: one loop
+  // whose area is A + B - |A n B| (the lens computed here by clipping, independently).
   Soup spheres = uv_sphere({0, 0, 5}, 5, 32, 16);
   spheres.append(uv_sphere({4, 0, 5}, 5, 32, 16));
   mesh::LoadOptions o = as_written();
@@ -742,19 +774,26 @@ TEST(SliceDegenerate, OverlappingSpheres) {
   ASSERT_EQ(m.report.self_intersecting, std::optional<bool>(true));
   const LayerStack s = slice::slice_mesh(m);
   ASSERT_EQ(s.layers.size(), 100u);
-  EXPECT_EQ(test::loop_count(s), 2 * s.layers.size());
+  std::size_t overlapping = 0;
   for (const auto& layer : s.layers) {
     SCOPED_TRACE(layer.z);
-    ASSERT_EQ(layer.loops.size(), 2u);
-    // Which sphere a triangle belongs to: its corners lie on that sphere.
     auto near_left = [](const Vec3& p) { return std::abs(std::hypot(p[0], p[1], p[2] - 5) - 5) < 1e-9; };
-    const double a = convex_section_area(m, layer.z, near_left);
-    const double b = convex_section_area(m, layer.z, [&](const Vec3& p) { return !near_left(p); });
-    const double got0 = layer.loops[0].area, got1 = layer.loops[1].area;
-    const bool matched = (std::abs(got0 - a) < 1e-9 * a && std::abs(got1 - b) < 1e-9 * b) ||
-                         (std::abs(got0 - b) < 1e-9 * b && std::abs(got1 - a) < 1e-9 * a);
-    EXPECT_TRUE(matched) << "loops " << got0 << " and " << got1 << ", spheres " << a << " and " << b;
+    const auto a = convex_section(m, layer.z, near_left);
+    const auto b = convex_section(m, layer.z, [&](const Vec3& p) { return !near_left(p); });
+    const double lens = polygon_area(clip_convex(a, b));
+    const double expected = polygon_area(a) + polygon_area(b) - lens;
+    EXPECT_NEAR(layer_area(layer), expected, 1e-9 * expected);
+    // Near the poles the two sections are apart: two loops; elsewhere one.
+    ASSERT_EQ(layer.loops.size(), lens > 0 ? 1u : 2u);
+    if (lens == 0) continue;
+    ++overlapping;
+    // Points where the two outlines cross lie on no mesh edge; all others keep theirs.
+    std::size_t crossings = 0;
+    for (const auto& p : layer.loops[0].points) crossings += p.halfedge == slice::kNone ? 1 : 0;
+    EXPECT_EQ(crossings, 2u);
   }
+  EXPECT_GT(overlapping, 80u);
+  EXPECT_EQ(s.report.resolved_layers, overlapping);
   expect_clean(s, m);
 }
 

@@ -2,4 +2,5 @@ add_library(hatch3d_slice STATIC slice_mesh.cpp layer_planes.cpp)
 include(CGAL_TBB_support)
 target_link_libraries(hatch3d_slice
   PUBLIC hatch3d_mesh hatch3d_core
+  PRIVATE hatch3d_polygon
   PRIVATE CGAL::CGAL TBB::tbb hatch3d_warnings)

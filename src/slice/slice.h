@@ -36,7 +36,8 @@ struct SliceOptions {
 // Where a slicing plane crosses the mesh: on the edge of `halfedge`, the corner 3t + c that
 // names triangle t's edge from its corner c to corner c + 1 (see TexturedMesh::opposite_corner),
 // at parameter t from that edge's start to its end. With `vertex` set the mesh vertex itself
-// lies on the plane (t is then 0 or 1).
+// lies on the plane (t is then 0 or 1). Where outlines of overlapping shells cross (after their
+// positive-winding union) a point lies inside a face, on no edge: halfedge is kNone.
 struct OutlinePoint {
   Vec2 xy{};
   std::uint32_t halfedge = kNone;
@@ -59,7 +60,9 @@ struct Loop {
   bool closed_gap = false;               // an open mesh's ends joined across a small gap
 };
 
-// An outer loop (counter-clockwise) with the holes (clockwise) directly inside it.
+// An outer loop (counter-clockwise) with the holes (clockwise) directly inside it. A layer's
+// loops are the boundary of the region where the winding number of the sliced outlines is
+// positive: overlapping shells and self-intersecting meshes give one clean region.
 struct Polygon {
   std::size_t outer = 0;           // index into Layer::loops
   std::vector<std::size_t> holes;  // indices into Layer::loops
@@ -76,6 +79,7 @@ struct Layer {
   std::vector<Loop> loops;
   std::vector<Polygon> polygons;
   std::vector<OpenOutline> skipped;  // open outlines that could not be closed
+  bool resolved = false;             // outlines crossed: replaced by their positive-winding union
 };
 
 struct SliceReport {
@@ -85,6 +89,7 @@ struct SliceReport {
   std::size_t closed_gaps = 0;      // open outlines joined across a gap below max_gap_mm
   std::size_t skipped_open = 0;     // open outlines left out
   std::size_t vertices_on_planes = 0;  // crossings exactly at a mesh vertex
+  std::size_t resolved_layers = 0;     // layers whose outlines crossed and were united
   std::vector<std::string> diagnostics;
   std::vector<std::pair<std::string, double>> timings_s;
 };

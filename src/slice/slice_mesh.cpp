@@ -12,9 +12,12 @@
 #include <chrono>
 #include <cmath>
 
+#include <CGAL/Box_intersection_d/Box_with_handle_d.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/box_intersection_d.h>
 
 #include "core/error.h"
+#include "polygon/polygon.h"
 #include "slice/slice.h"
 
 namespace hatch3d::slice {
@@ -214,6 +217,128 @@ int winding(const Loop& l, const Vec2& p) {
   return w;
 }
 
+// Do any two segments of the layer's loops meet, other than consecutive segments of one loop
+// at their shared point? Decided exactly (CGAL's do_intersect), after a box filter.
+bool loops_meet(const Layer& layer) {
+  struct Ref {
+    std::uint32_t loop, segment;
+  };
+  using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 2, Ref>;
+  std::vector<Box> boxes;
+  for (std::uint32_t l = 0; l < layer.loops.size(); ++l) {
+    const auto& pts = layer.loops[l].points;
+    for (std::uint32_t i = 0; i < pts.size(); ++i) {
+      const Vec2& a = pts[i].xy;
+      const Vec2& b = pts[(i + 1) % pts.size()].xy;
+      double lo[2] = {std::min(a[0], b[0]), std::min(a[1], b[1])};
+      double hi[2] = {std::max(a[0], b[0]), std::max(a[1], b[1])};
+      boxes.emplace_back(lo, hi, Ref{l, i});
+    }
+  }
+  bool meet = false;
+  auto segment = [&layer](const Ref& r) {
+    const auto& pts = layer.loops[r.loop].points;
+    const Vec2& a = pts[r.segment].xy;
+    const Vec2& b = pts[(r.segment + 1) % pts.size()].xy;
+    return K::Segment_2(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]));
+  };
+  auto check = [&](const Box& x, const Box& y) {
+    if (meet) return;
+    const Ref &a = x.info(), &b = y.info();
+    if (a.loop == b.loop) {
+      const std::uint32_t n = static_cast<std::uint32_t>(layer.loops[a.loop].points.size());
+      const std::uint32_t d = (a.segment + n - b.segment) % n;
+      if (d == 1 || d == n - 1) {
+        // Neighbours share a point; they meet elsewhere only when the outline folds back.
+        const K::Segment_2 s = segment(a), t = segment(b);
+        if (CGAL::collinear(s.source(), s.target(), t.source()) && CGAL::collinear(s.source(), s.target(), t.target()) &&
+            (s.target() - s.source()) * (t.target() - t.source()) < 0) {
+          meet = true;
+        }
+        return;
+      }
+    }
+    if (CGAL::do_intersect(segment(a), segment(b))) meet = true;
+  };
+  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), check);
+  return meet;
+}
+
+// With no two loops meeting, a loop bounds the positive-winding region only when the winding
+// number just inside it and just outside it differ in being positive (a shell inside another
+// shell of the same orientation does not). Exact: winding numbers at a loop's vertex, which
+// lies on no other loop.
+void drop_interior_loops(Layer& layer) {
+  std::vector<std::uint8_t> boundary(layer.loops.size(), 0);
+  for (std::size_t i = 0; i < layer.loops.size(); ++i) {
+    const Vec2& p = layer.loops[i].points.front().xy;
+    int outside = 0;
+    for (std::size_t j = 0; j < layer.loops.size(); ++j)
+      if (j != i) outside += winding(layer.loops[j], p);
+    const int inside = outside + (layer.loops[i].area > 0 ? 1 : -1);
+    boundary[i] = (inside > 0) != (outside > 0);
+  }
+  std::vector<Loop> kept;
+  for (std::size_t i = 0; i < layer.loops.size(); ++i)
+    if (boundary[i]) kept.push_back(std::move(layer.loops[i]));
+  layer.loops = std::move(kept);
+}
+
+// Loops that cross or overlap (intersecting shells, a scan in pieces, a self-intersecting mesh)
+// are replaced by the boundary of their positive-winding region. Edges keep the provenance of
+// the segment they lie on; points where outlines cross get halfedge kNone.
+void resolve_crossing_loops(Layer& layer) {
+  std::vector<polygon::Ring> rings;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> origin;  // ring edge id -> (loop, segment)
+  for (std::uint32_t l = 0; l < layer.loops.size(); ++l) {
+    polygon::Ring ring;
+    for (std::uint32_t i = 0; i < layer.loops[l].points.size(); ++i) {
+      ring.points.push_back(layer.loops[l].points[i].xy);
+      ring.ids.push_back(static_cast<std::uint32_t>(origin.size()));
+      origin.emplace_back(l, i);
+    }
+    rings.push_back(std::move(ring));
+  }
+  std::vector<Loop> loops;
+  for (const polygon::Ring& ring : polygon::resolve_positive_winding(rings)) {
+    Loop loop;
+    const std::size_t n = ring.points.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto [l, s] = origin[ring.ids[i]];
+      const Loop& from = layer.loops[l];
+      const Vec2& a = from.points[s].xy;
+      const Vec2& b = from.points[(s + 1) % from.points.size()].xy;
+      const Vec2& p = ring.points[i];
+      const Vec2& q = ring.points[(i + 1) % n];
+      OutlinePoint point;
+      if (p == a) {
+        point = from.points[s];
+      } else if (p == b) {
+        point = from.points[(s + 1) % from.points.size()];
+      } else {
+        point.xy = p;  // where two outlines cross: inside a face, on no mesh edge
+      }
+      auto along = [&a, &b](const Vec2& x) {
+        const double dx = b[0] - a[0], dy = b[1] - a[1];
+        return ((x[0] - a[0]) * dx + (x[1] - a[1]) * dy) / (dx * dx + dy * dy);
+      };
+      OutlineSegment segment = from.segments[s];
+      const OutlineSegment& source = from.segments[s];
+      const double t0 = along(p), t1 = along(q);
+      segment.uv_begin = {source.uv_begin[0] + t0 * (source.uv_end[0] - source.uv_begin[0]),
+                          source.uv_begin[1] + t0 * (source.uv_end[1] - source.uv_begin[1])};
+      segment.uv_end = {source.uv_begin[0] + t1 * (source.uv_end[0] - source.uv_begin[0]),
+                        source.uv_begin[1] + t1 * (source.uv_end[1] - source.uv_begin[1])};
+      loop.closed_gap = loop.closed_gap || from.closed_gap;
+      loop.points.push_back(point);
+      loop.segments.push_back(segment);
+    }
+    loop.area = signed_area(loop.points);
+    loops.push_back(std::move(loop));
+  }
+  layer.loops = std::move(loops);
+}
+
 // Outer loops are the counter-clockwise ones; each clockwise loop is a hole of the smallest
 // outer loop around it (tested at one of its vertices that is not on that outer loop).
 void nest(Layer& layer) {
@@ -302,6 +427,8 @@ LayerStack slice_mesh(const mesh::TexturedMesh& m, const SliceOptions& options) 
   mark("buckets");
   if (options.progress) options.progress("slicing", 0.2);
 
+  // A mesh the loader found free of self-intersections has outlines that never cross.
+  const bool known_simple = m.report.self_intersecting == std::optional<bool>(false);
   tbb::enumerable_thread_specific<std::vector<std::uint32_t>> stamps(
       [&m]() { return std::vector<std::uint32_t>(m.triangles.size(), kNone); });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, stack.layers.size()), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -337,6 +464,18 @@ LayerStack slice_mesh(const mesh::TexturedMesh& m, const SliceOptions& options) 
         layer.loops.push_back(std::move(loop));
       }
       close_gaps(open, options.max_gap_mm, layer);
+      // Outlines can only cross where the mesh intersects itself, or across a joined gap.
+      bool gap = false;
+      for (const Loop& loop : layer.loops) gap = gap || loop.closed_gap;
+      const bool may_cross = !known_simple || gap;
+      if (may_cross && !layer.loops.empty() && loops_meet(layer)) {
+        resolve_crossing_loops(layer);
+        layer.resolved = true;
+      } else if (layer.loops.size() > 1) {
+        drop_interior_loops(layer);
+      } else if (layer.loops.size() == 1 && layer.loops[0].area < 0) {
+        layer.loops.clear();  // a lone clockwise loop bounds nothing of positive winding
+      }
       nest(layer);
     }
   });
@@ -352,6 +491,7 @@ LayerStack slice_mesh(const mesh::TexturedMesh& m, const SliceOptions& options) 
       for (const OutlinePoint& p : loop.points) r.vertices_on_planes += p.vertex != kNone ? 1 : 0;
     }
     r.skipped_open += layer.skipped.size();
+    r.resolved_layers += layer.resolved ? 1 : 0;
     for (const OpenOutline& s : layer.skipped) {
       if (r.diagnostics.size() < 100) {
         r.diagnostics.push_back("layer " + std::to_string(layer.index) + " (z " + std::to_string(layer.z) +
