@@ -248,6 +248,7 @@ class Provenance {
     const slice::OutlineSegment& seg = loop.segments[i];
     if (seg.triangle == kNone) {
       for (const auto* p : {&a, &b}) {
+        if (p->halfedge == kNone) continue;  // where it crosses another outline (a resolved layer)
         if (p->halfedge >= 3 * m_.triangle_count() || !on_border(p->halfedge)) {
           return ::testing::AssertionFailure() << "gap-closing segment " << i << " starts or ends off the mesh border";
         }
@@ -292,7 +293,10 @@ class Provenance {
       }
       const double q1 = dot(q, e1), q2 = dot(q, e2);
       const double w1 = (d22 * q1 - d12 * q2) / det, w2 = (d11 * q2 - d12 * q1) / det, w0 = 1 - w1 - w2;
-      if (std::min({w0, w1, w2}) < -1e-9) {
+      // A point where two outlines cross was rounded to double once: allow for that rounding,
+      // amplified in thin triangles.
+      const double tolerance = p.halfedge == kNone ? 1e-6 : 1e-9;
+      if (std::min({w0, w1, w2}) < -tolerance) {
         return ::testing::AssertionFailure() << "segment " << i << ": end " << end << " " << xy_text(p.xy)
                                              << " lies outside triangle " << seg.triangle << " (barycentric " << w0 << ", "
                                              << w1 << ", " << w2 << ")";
@@ -380,6 +384,8 @@ inline void expect_clean(const slice::LayerStack& stack, const mesh::TexturedMes
           // mesh edge; it must still lie on both segments it joins (checked by simplicity above).
           if (layer.resolved && loop.points[j].halfedge == kNone) continue;
           if (const auto r = prov->point(loop.points[j], layer.z); !r) fail(k, i, "point " + std::to_string(j) + ": " + r.message());
+          // After a union, a gap segment may coincide with (and share the ends of) another edge.
+          if (layer.resolved && loop.segments[j].triangle == kNone) continue;
           if (const auto r = prov->segment(loop, j, layer.z); !r) fail(k, i, r.message());
         }
       }

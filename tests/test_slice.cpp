@@ -14,6 +14,9 @@
 #include <vector>
 
 #include <gtest/gtest-spi.h>
+#include <filesystem>
+#include <set>
+
 #include <gtest/gtest.h>
 
 #include "core/error.h"
@@ -1060,16 +1063,61 @@ TEST(SliceRealModels, Cylinder) {
 TEST(SliceRealModels, SphereSample) { expect_real_model("samples/sphere/sphere.obj", fast(), /*shared=*/false); }
 
 TEST(SliceRealModels, TestsceneOfIntersectingParts) {
-  // Twelve closed parts that intersect each other: per loop only closed and simple (and on its
-  // mesh edges); their nesting and union are not the slicer's to decide.
+  // Twelve closed parts that intersect each other: the layers are their union, so every loop
+  // is clean and the polygons are properly nested.
   const std::string path = test::shared_data("textured/testscene/Stellarium-Testscene.obj");
   HATCH3D_REQUIRE_SHARED(path);
   const auto m = mesh::load_mesh(path, fast());
   ASSERT_EQ(m.report.closed_objects, 12u);
-  test::CheckOptions checks;
-  checks.polygons = false;
-  const RealResult r = slice_whole(m, checks);
+  const RealResult r = slice_whole(m, {});
   std::printf("  testscene: %zu triangles, sliced in %.3f s\n", m.triangle_count(), r.seconds);
+}
+
+// Every model of ../shared/data that loads, scaled to 20 mm high: loops clean and properly
+// nested in every layer; for closed, outward models free of self-intersections the layers'
+// areas give the mesh's volume within 0.5 %.
+TEST(SliceRealModels, EverySharedModel) {
+  const std::string root = test::shared_data("");
+  HATCH3D_REQUIRE_SHARED(root);
+  std::size_t sliced = 0, volume_checked = 0;
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+    static const std::set<std::string> meshes = {".obj", ".off", ".stl", ".STL", ".gltf", ".glb", ".dae",
+                                                 ".smd", ".iqm", ".ac", ".lwo", ".ply", ".amf", ".3mf"};
+    if (entry.is_regular_file() && meshes.count(entry.path().extension().string())) files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  for (const std::string& path : files) {
+    SCOPED_TRACE(path);
+    mesh::LoadOptions o;
+    double height = 0;
+    try {
+      const auto probe = mesh::load_mesh(path, fast());
+      height = probe.report.bbox_mm[1][2] - probe.report.bbox_mm[0][2];
+    } catch (const InputError&) {
+      continue;  // refused inputs have their own tests
+    }
+    if (!(height > 0)) continue;  // flat: nothing to slice
+    o.scale = 20.0 / height;
+    const auto m = mesh::load_mesh(path, o);
+    const LayerStack s = slice::slice_mesh(m);
+    // The broken files' slivers amplify a crossing point's rounding beyond the provenance
+    // checks' 1e-9 barycentric tolerance; their loops must still be clean and nested.
+    test::CheckOptions checks;
+    checks.provenance = path.find("/degenerate/") == std::string::npos;
+    expect_clean(s, m, checks);
+    ++sliced;
+    const bool exact_volume = m.report.closed && m.report.outward && m.report.self_intersecting == std::optional<bool>(false);
+    if (exact_volume) {
+      double estimate = 0;
+      for (const auto& layer : s.layers) estimate += layer_area(layer) * (layer.z_top - layer.z_bottom);
+      EXPECT_NEAR(estimate, *m.report.volume_mm3, 0.005 * *m.report.volume_mm3);
+      ++volume_checked;
+    }
+  }
+  EXPECT_GT(sliced, 35u);
+  EXPECT_GT(volume_checked, 10u);
+  std::printf("  %zu models sliced, %zu checked against their volume\n", sliced, volume_checked);
 }
 
 }  // namespace
