@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The variable offset of one outline (DESIGN.md, "Sample points along outline segments every
+// 0.1 mm, displaced along the outward normal of their segment", and the corner rules of eq. 3).
+// Collinearity of a corner is decided exactly (CGAL's orientation predicate); everything else
+// is a construction in double.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "hatch/displace.h"
+
+namespace hatch3d::hatch {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+struct Segment {
+  Vec2 from, direction, normal;  // unit direction; outward (right-hand) unit normal
+  double length = 0;
+  double drop_start = 0, drop_end = 0;  // lengths at either end whose samples a shortcut drops
+};
+
+void note_offset(DisplaceStats& stats, double d) {
+  stats.min_offset = stats.offsets_seen == 0 ? d : std::min(stats.min_offset, d);
+  stats.max_offset = stats.offsets_seen == 0 ? d : std::max(stats.max_offset, d);
+  ++stats.offsets_seen;
+}
+
+}  // namespace
+
+DisplacedLoop displace_ring(const std::vector<Vec2>& points, const OffsetAt& offset, const HatchSettings& settings,
+                            DisplaceStats& stats) {
+  DisplacedLoop out;
+  const std::size_t n = points.size();
+  if (n < 3) return out;
+  std::vector<Segment> seg(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& a = points[i];
+    const Vec2& b = points[(i + 1) % n];
+    Segment& s = seg[i];
+    s.from = a;
+    s.length = std::hypot(b[0] - a[0], b[1] - a[1]);
+    if (s.length > 0) s.direction = {(b[0] - a[0]) / s.length, (b[1] - a[1]) / s.length};
+    s.normal = {s.direction[1], -s.direction[0]};
+  }
+  // Corners: eq. 3 with the offsets of both segments at the vertex.
+  std::vector<std::vector<Vec2>> corner(n);
+  const double bevel_run = std::sqrt(settings.bevel_ratio * settings.bevel_ratio - 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t p = (i + n - 1) % n;
+    const Vec2& a = points[p];
+    const Vec2& b = points[i];
+    const Vec2& c = points[(i + 1) % n];
+    const double d_in = offset(p, 1.0), d_out = offset(i, 0.0);
+    note_offset(stats, d_in);
+    note_offset(stats, d_out);
+    const bool collinear = seg[p].length == 0 || seg[i].length == 0 ||
+                           CGAL::collinear(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]), K::Point_2(c[0], c[1]));
+    if (collinear) {
+      // Straight on (or folding back): the average of the two normal offsets.
+      const Vec2& nrm = seg[i].length > 0 ? seg[i].normal : seg[p].normal;
+      const double d = 0.5 * (d_in + d_out);
+      corner[i].push_back({b[0] + d * nrm[0], b[1] + d * nrm[1]});
+      continue;
+    }
+    const Vec2 shift = corner_offset(a, b, c, d_in, d_out);
+    // Along BA and BC (unit vectors -direction_in and direction_out).
+    const double back = -(shift[0] * seg[p].direction[0] + shift[1] * seg[p].direction[1]);
+    const double ahead = shift[0] * seg[i].direction[0] + shift[1] * seg[i].direction[1];
+    const double reach = std::hypot(shift[0], shift[1]);
+    if (back > 0 || ahead > 0) {
+      // Inward (shortcut) corner: samples that the moved corner passes are dropped, not moved.
+      seg[p].drop_end = std::max(seg[p].drop_end, back);
+      seg[i].drop_start = std::max(seg[i].drop_start, ahead);
+      ++stats.shortcut_corners;
+      corner[i].push_back({b[0] + shift[0], b[1] + shift[1]});
+    } else if (reach > settings.bevel_ratio * std::abs(d_in) && reach > settings.bevel_ratio * std::abs(d_out)) {
+      // Sharp outward corner: cut where the miter would leave b times either offset.
+      const Segment& in = seg[p];
+      const Segment& outgoing = seg[i];
+      corner[i].push_back({b[0] + d_in * in.normal[0] + std::abs(d_in) * bevel_run * in.direction[0],
+                           b[1] + d_in * in.normal[1] + std::abs(d_in) * bevel_run * in.direction[1]});
+      corner[i].push_back({b[0] + d_out * outgoing.normal[0] - std::abs(d_out) * bevel_run * outgoing.direction[0],
+                           b[1] + d_out * outgoing.normal[1] - std::abs(d_out) * bevel_run * outgoing.direction[1]});
+      ++stats.bevelled_corners;
+    } else {
+      corner[i].push_back({b[0] + shift[0], b[1] + shift[1]});
+    }
+  }
+  // Samples every sampling_mm along the whole outline, the leftover carried across vertices.
+  const double step = settings.sampling_mm;
+  double next = step;  // arc length of the next sample, measured from the current vertex
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const Vec2& q : corner[i]) {
+      out.points.push_back(q);
+      out.segment.push_back(static_cast<std::uint32_t>(i));
+    }
+    const Segment& s = seg[i];
+    for (; next < s.length; next += step) {
+      if (next < s.drop_start || next > s.length - s.drop_end) {
+        ++stats.dropped_samples;
+        continue;
+      }
+      const double t = next / s.length;
+      const double d = offset(i, t);
+      note_offset(stats, d);
+      ++stats.samples;
+      out.points.push_back({s.from[0] + next * s.direction[0] + d * s.normal[0],
+                            s.from[1] + next * s.direction[1] + d * s.normal[1]});
+      out.segment.push_back(static_cast<std::uint32_t>(i));
+    }
+    next -= s.length;
+  }
+  // An inset deeper than the outline is wide turns the whole ring over: a scaled point
+  // reflection keeps its orientation, so the winding rule alone would keep it. Every edge then
+  // runs against the segment it came from; such a ring bounds nothing.
+  std::size_t forward = 0, backward = 0;
+  for (std::size_t j = 0; j < out.points.size(); ++j) {
+    const std::size_t k = (j + 1) % out.points.size();
+    const std::uint32_t i = out.segment[j];  // the edge from point j runs along segment i's offset
+    const double along = (out.points[k][0] - out.points[j][0]) * seg[i].direction[0] +
+                         (out.points[k][1] - out.points[j][1]) * seg[i].direction[1];
+    (along > 0 ? forward : backward) += along != 0 ? 1 : 0;
+  }
+  if (forward == 0 && backward > 0) {
+    ++stats.collapsed_loops;
+    return {};
+  }
+  return out;
+}
+
+DisplacedLoop displace_loop(const slice::Loop& loop, const OffsetAt& offset, const HatchSettings& settings,
+                            DisplaceStats& stats) {
+  std::vector<Vec2> points;
+  points.reserve(loop.points.size());
+  for (const auto& p : loop.points) points.push_back(p.xy);
+  return displace_ring(points, offset, settings, stats);
+}
+
+}  // namespace hatch3d::hatch

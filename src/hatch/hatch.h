@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Stage 4, hatching: each layer's outlines displaced per point from the texture's lightness
+// and the surface slope (the paper's eq. 1-3, as checked in DESIGN.md), then resolved to the
+// region of positive winding number.
+//
+// Input: a slice::LayerStack and a lightness function (usually texture::tone_at_uv through the
+// segment's triangle and UV). Output: per layer, displaced outlines (before resolution, for
+// pictures and statistics) and the resolved polygons with holes. Positive offset = outward
+// (right of the travel of counter-clockwise outers and of clockwise holes alike).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "slice/slice.h"
+
+namespace hatch3d::hatch {
+
+using Vec2 = std::array<double, 2>;
+using Vec3 = std::array<double, 3>;
+
+enum class Colour { black, white };
+
+struct HatchSettings {
+  double sampling_mm = 0.1;      // distance between samples along outlines
+  double static_offset_mm = 0.1;  // C
+  double amplitude_mm = 0.08;     // a = A h / 2: the largest vertical offset (linear sag model)
+  std::vector<std::array<double, 2>> sag_table;  // optional f: (sag z mm, overhang mm), increasing
+  double diagonal_weight = 0.95;  // k
+  double max_slope_deg = 80.0;    // theta_max: |nz / n_xy| is clamped at tan(theta_max)
+  double bevel_ratio = 1.1;       // b > 1
+  bool even_layers_black = true;  // layer parity decides the colour
+  bool vertical = true;           // use eq. 1 (vertical hatching)
+  bool diagonal = true;           // use eq. 2 (diagonal hatching), weighted by k
+};
+
+// Throws InputError(setting, reason) for absurd settings.
+void validate(const HatchSettings& settings);
+
+Colour layer_colour(std::size_t layer_index, const HatchSettings& settings);
+inline double colour_sign(Colour c) { return c == Colour::white ? 1.0 : -1.0; }
+
+// Eq. 1: C + 1/2 sgn(2L - 1) f(h |2L - 1|) s; with the linear model f(z) = A z this is
+// C + a (2L - 1) s, a = A h / 2.
+double vertical_offset(double lightness, double layer_height, Colour colour, const HatchSettings& settings);
+// Eq. 2: C + 1/2 (2L - 1) h nz / |n_xy| s, with |nz / n_xy| clamped at tan(theta_max).
+double diagonal_offset(double lightness, double layer_height, const Vec3& normal, Colour colour,
+                       const HatchSettings& settings);
+// The combination used for the paper's prints: C + (dv - C) w_v + (dd - C) k.
+double hatch_offset(double lightness, double layer_height, const Vec3& normal, Colour colour,
+                    const HatchSettings& settings);
+
+// Eq. 3: the displacement of corner B between segments BA and BC offset by d_ab and d_bc:
+// (d_ab |BA| BC + d_bc |BC| BA) / det[BA BC]. Undefined for collinear BA, BC (det = 0).
+Vec2 corner_offset(const Vec2& a, const Vec2& b, const Vec2& c, double d_ab, double d_bc);
+
+struct DisplaceStats {
+  std::size_t samples = 0;
+  std::size_t shortcut_corners = 0;  // inward corners whose nearby samples were dropped
+  std::size_t bevelled_corners = 0;  // sharp outward corners cut at the bevel ratio
+  std::size_t dropped_samples = 0;
+  std::size_t collapsed_loops = 0;   // insets deeper than the outline is wide: dropped
+  double min_offset = 0, max_offset = 0;  // over samples and corners
+  std::size_t offsets_seen = 0;
+};
+
+// Adds b's counts to a and widens a's offset range by b's.
+void accumulate(DisplaceStats& a, const DisplaceStats& b);
+
+// One displaced outline: points in order, each with the slice segment it came from.
+struct DisplacedLoop {
+  std::vector<Vec2> points;
+  std::vector<std::uint32_t> segment;  // per point: index into the slice loop's segments
+};
+
+// Offset of the outline at a point: segment index and parameter t in [0, 1] along it.
+using OffsetAt = std::function<double(std::size_t segment, double t)>;
+
+// Samples the loop every settings.sampling_mm (leftover distance carried across vertices),
+// displaces each sample by offset(segment, t) along the segment's outward normal, and each
+// vertex by eq. 3 from both neighbouring segments' offsets at it (collinear: their average;
+// inward: shortcut; outward beyond the bevel ratio: bevelled). Stats are added to `stats`.
+DisplacedLoop displace_loop(const slice::Loop& loop, const OffsetAt& offset, const HatchSettings& settings,
+                            DisplaceStats& stats);
+
+// A polygon with holes after resolution: outer counter-clockwise, holes clockwise.
+struct Region {
+  std::vector<Vec2> outer;
+  std::vector<std::vector<Vec2>> holes;
+};
+
+struct HatchedLayer {
+  std::size_t index = 0;
+  double z = 0, z_bottom = 0, z_top = 0;
+  Colour colour = Colour::black;
+  std::vector<DisplacedLoop> displaced;
+  std::vector<Region> regions;
+  DisplaceStats stats;
+  std::size_t resolved_rings = 0;  // rings after the positive-winding resolution
+};
+
+// Lightness in [0, 1] of slice segment `segment` of loop `loop` at parameter t.
+using LightnessAt = std::function<double(const slice::OutlineSegment& segment, double t)>;
+
+// Hatches every layer (in parallel). Constant offsets (insets for walls and skins) use
+// offset_layer below with the same engine.
+std::vector<HatchedLayer> hatch_layers(const slice::LayerStack& stack, const LightnessAt& lightness,
+                                       const HatchSettings& settings);
+
+// The same engine with one constant offset everywhere (negative: an inset).
+std::vector<Region> offset_regions(const std::vector<Region>& regions, double offset, const HatchSettings& settings);
+
+}  // namespace hatch3d::hatch

@@ -1,0 +1,133 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Every layer: displace its outlines (colour by parity), then resolve them to the region of
+// positive winding number and nest the resulting rings into regions with holes.
+#include <tbb/parallel_for.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "hatch/displace.h"
+#include "polygon/polygon.h"
+
+namespace hatch3d::hatch {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+// Exact winding number of a ring around p (CGAL's orientation predicate).
+int winding(const std::vector<Vec2>& ring, const Vec2& p) {
+  int w = 0;
+  const K::Point_2 q(p[0], p[1]);
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    const Vec2& a = ring[i];
+    const Vec2& b = ring[(i + 1) % ring.size()];
+    if (a[1] <= p[1] && b[1] > p[1]) {
+      if (CGAL::orientation(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]), q) == CGAL::LEFT_TURN) ++w;
+    } else if (b[1] <= p[1] && a[1] > p[1]) {
+      if (CGAL::orientation(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]), q) == CGAL::RIGHT_TURN) --w;
+    }
+  }
+  return w;
+}
+
+// Resolved rings (simple, non-crossing, inside on the left) into regions: each clockwise ring
+// is a hole of the smallest counter-clockwise ring around it.
+std::vector<Region> nest_rings(const std::vector<polygon::Ring>& rings) {
+  std::vector<std::size_t> outers;
+  std::vector<double> area(rings.size());
+  for (std::size_t i = 0; i < rings.size(); ++i) {
+    area[i] = polygon::signed_area(rings[i]);
+    if (area[i] > 0) outers.push_back(i);
+  }
+  std::sort(outers.begin(), outers.end(), [&area](std::size_t a, std::size_t b) { return area[a] < area[b]; });
+  std::vector<Region> regions(outers.size());
+  for (std::size_t k = 0; k < outers.size(); ++k) regions[k].outer = rings[outers[k]].points;
+  for (std::size_t i = 0; i < rings.size(); ++i) {
+    if (area[i] > 0) continue;
+    for (std::size_t k = 0; k < outers.size(); ++k) {
+      // A vertex of the hole that is not on the outer decides (rings do not cross).
+      int w = 0;
+      for (const Vec2& p : rings[i].points) {
+        w = winding(regions[k].outer, p);
+        if (w != 0) break;
+      }
+      if (w != 0) {
+        regions[k].holes.push_back(rings[i].points);
+        break;
+      }
+    }
+  }
+  return regions;
+}
+
+std::vector<Region> resolve(const std::vector<DisplacedLoop>& loops, std::size_t& ring_count) {
+  std::vector<polygon::Ring> rings;
+  for (const DisplacedLoop& loop : loops) {
+    if (loop.points.size() < 3) continue;
+    polygon::Ring ring;
+    ring.points = loop.points;
+    ring.ids = loop.segment;
+    rings.push_back(std::move(ring));
+  }
+  const std::vector<polygon::Ring> resolved = polygon::resolve_positive_winding(rings);
+  ring_count = resolved.size();
+  return nest_rings(resolved);
+}
+
+}  // namespace
+
+void accumulate(DisplaceStats& a, const DisplaceStats& b) {
+  if (b.offsets_seen > 0) {
+    a.min_offset = a.offsets_seen == 0 ? b.min_offset : std::min(a.min_offset, b.min_offset);
+    a.max_offset = a.offsets_seen == 0 ? b.max_offset : std::max(a.max_offset, b.max_offset);
+  }
+  a.offsets_seen += b.offsets_seen;
+  a.samples += b.samples;
+  a.shortcut_corners += b.shortcut_corners;
+  a.bevelled_corners += b.bevelled_corners;
+  a.dropped_samples += b.dropped_samples;
+  a.collapsed_loops += b.collapsed_loops;
+}
+
+std::vector<HatchedLayer> hatch_layers(const slice::LayerStack& stack, const LightnessAt& lightness,
+                                       const HatchSettings& settings) {
+  validate(settings);
+  std::vector<HatchedLayer> out(stack.layers.size());
+  tbb::parallel_for(std::size_t(0), stack.layers.size(), [&](std::size_t k) {
+    const slice::Layer& layer = stack.layers[k];
+    HatchedLayer& h = out[k];
+    h.index = layer.index;
+    h.z = layer.z;
+    h.z_bottom = layer.z_bottom;
+    h.z_top = layer.z_top;
+    h.colour = layer_colour(layer.index, settings);
+    const double height = layer.z_top - layer.z_bottom;
+    for (const slice::Loop& loop : layer.loops) {
+      const OffsetAt offset = [&](std::size_t i, double t) {
+        const slice::OutlineSegment& s = loop.segments[i];
+        if (s.triangle == slice::kNone) return settings.static_offset_mm;  // a joined gap: no surface
+        return hatch_offset(lightness(s, t), height, s.normal, h.colour, settings);
+      };
+      h.displaced.push_back(displace_loop(loop, offset, settings, h.stats));
+    }
+    h.regions = resolve(h.displaced, h.resolved_rings);
+  });
+  return out;
+}
+
+std::vector<Region> offset_regions(const std::vector<Region>& regions, double offset, const HatchSettings& settings) {
+  validate(settings);
+  std::vector<DisplacedLoop> loops;
+  DisplaceStats stats;
+  const OffsetAt constant = [offset](std::size_t, double) { return offset; };
+  for (const Region& r : regions) {
+    loops.push_back(displace_ring(r.outer, constant, settings, stats));
+    for (const auto& hole : r.holes) loops.push_back(displace_ring(hole, constant, settings, stats));
+  }
+  std::size_t rings = 0;
+  return resolve(loops, rings);
+}
+
+}  // namespace hatch3d::hatch

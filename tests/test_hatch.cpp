@@ -1,0 +1,322 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Hatching offsets: eq. 1-3 with numbers worked by hand and the independent oracle of
+// ../shared/oracles, each corner rule on its own, and whole layers of a real sample.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "hatch/hatch.h"
+#include "mesh/mesh.h"
+#include "slice/slice.h"
+#include "test_paths.h"
+#include "texture/texture.h"
+
+namespace hatch3d::hatch {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+double ring_area(const std::vector<Vec2>& p) {
+  double twice = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec2& a = p[i];
+    const Vec2& b = p[(i + 1) % p.size()];
+    twice += a[0] * b[1] - a[1] * b[0];
+  }
+  return twice / 2;
+}
+
+double region_area(const std::vector<Region>& regions) {
+  double a = 0;
+  for (const Region& r : regions) {
+    a += ring_area(r.outer);
+    for (const auto& h : r.holes) a += ring_area(h);
+  }
+  return a;
+}
+
+// No two non-adjacent edges of any ring of the regions meet (exact).
+bool rings_simple(const std::vector<Region>& regions) {
+  std::vector<K::Segment_2> edges;
+  std::vector<std::pair<std::size_t, std::size_t>> where;
+  std::size_t ring = 0;
+  auto add = [&](const std::vector<Vec2>& p) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec2& a = p[i];
+      const Vec2& b = p[(i + 1) % p.size()];
+      edges.emplace_back(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]));
+      where.emplace_back(ring, i);
+    }
+    ++ring;
+  };
+  for (const Region& r : regions) {
+    add(r.outer);
+    for (const auto& h : r.holes) add(h);
+  }
+  std::vector<std::size_t> sizes(ring, 0);
+  for (const auto& w : where) ++sizes[w.first];
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    for (std::size_t j = i + 1; j < edges.size(); ++j) {
+      if (where[i].first == where[j].first) {
+        const std::size_t n = sizes[where[i].first], d = (where[j].second + n - where[i].second) % n;
+        if (d == 1 || d == n - 1) continue;
+      }
+      if (CGAL::do_intersect(edges[i], edges[j])) return false;
+    }
+  }
+  return true;
+}
+
+slice::Loop square_loop(double side) {
+  slice::Loop loop;
+  for (const Vec2& p : {Vec2{0, 0}, Vec2{side, 0}, Vec2{side, side}, Vec2{0, side}}) {
+    slice::OutlinePoint q;
+    q.xy = p;
+    loop.points.push_back(q);
+    loop.segments.push_back({});
+  }
+  loop.area = side * side;
+  return loop;
+}
+
+Region square_region(double side) {
+  Region r;
+  r.outer = {{0, 0}, {side, 0}, {side, side}, {0, side}};
+  return r;
+}
+
+// Eq. 1, linear sag: C + a (2L - 1) s with C = 0.1, a = 0.08.
+TEST(HatchOffsets, VerticalByHand) {
+  HatchSettings s;
+  EXPECT_DOUBLE_EQ(vertical_offset(1.0, 0.1, Colour::white, s), 0.18);
+  EXPECT_DOUBLE_EQ(vertical_offset(0.0, 0.1, Colour::white, s), 0.1 - 0.08);
+  EXPECT_DOUBLE_EQ(vertical_offset(1.0, 0.1, Colour::black, s), 0.1 - 0.08);
+  EXPECT_DOUBLE_EQ(vertical_offset(0.0, 0.1, Colour::black, s), 0.18);
+  EXPECT_DOUBLE_EQ(vertical_offset(0.5, 0.1, Colour::white, s), 0.1);
+  EXPECT_NEAR(vertical_offset(0.75, 0.1, Colour::white, s), 0.1 + 0.04, 1e-15);
+  // The amplitude is a at any layer height (A = 2a / h).
+  EXPECT_NEAR(vertical_offset(1.0, 0.2, Colour::white, s), 0.18, 1e-15);
+  // A sag table: f(z) = 2 z for z <= 0.05, then 0.1 + 4 (z - 0.05).
+  s.sag_table = {{0.05, 0.1}, {0.1, 0.3}};
+  EXPECT_NEAR(vertical_offset(1.0, 0.1, Colour::white, s), 0.1 + 0.5 * 0.3, 1e-15);
+  EXPECT_NEAR(vertical_offset(0.75, 0.1, Colour::white, s), 0.1 + 0.5 * 0.1, 1e-15);
+}
+
+// Eq. 2: C + 1/2 (2L - 1) h nz / |n_xy| s, clamped at tan(80 deg).
+TEST(HatchOffsets, DiagonalByHand) {
+  HatchSettings s;
+  const Vec3 up45{std::sqrt(0.5), 0, std::sqrt(0.5)};
+  EXPECT_NEAR(diagonal_offset(1.0, 0.1, up45, Colour::white, s), 0.1 + 0.05, 1e-15);
+  EXPECT_NEAR(diagonal_offset(0.0, 0.1, up45, Colour::white, s), 0.1 - 0.05, 1e-15);
+  EXPECT_NEAR(diagonal_offset(1.0, 0.1, up45, Colour::black, s), 0.1 - 0.05, 1e-15);
+  const Vec3 down45{0, std::sqrt(0.5), -std::sqrt(0.5)};
+  EXPECT_NEAR(diagonal_offset(1.0, 0.1, down45, Colour::white, s), 0.1 - 0.05, 1e-15);
+  const Vec3 vertical{1, 0, 0};
+  EXPECT_DOUBLE_EQ(diagonal_offset(1.0, 0.1, vertical, Colour::white, s), 0.1);
+  const Vec3 nearly_flat{0.001, 0, 1};
+  const double limit = std::tan(80 * M_PI / 180);
+  EXPECT_NEAR(diagonal_offset(1.0, 0.1, nearly_flat, Colour::white, s), 0.1 + 0.05 * limit, 1e-12);
+  EXPECT_NEAR(diagonal_offset(1.0, 0.1, Vec3{0, 0, 1}, Colour::white, s), 0.1 + 0.05 * limit, 1e-12);
+}
+
+TEST(HatchOffsets, CombinedIsVerticalPlusWeightedDiagonal) {
+  HatchSettings s;
+  const Vec3 up45{std::sqrt(0.5), 0, std::sqrt(0.5)};
+  // C + (dv - C) + k (dd - C) = 0.1 + 0.08 + 0.95 * 0.05 at L = 1 on a white layer.
+  EXPECT_NEAR(hatch_offset(1.0, 0.1, up45, Colour::white, s), 0.1 + 0.08 + 0.95 * 0.05, 1e-15);
+  s.diagonal = false;
+  EXPECT_NEAR(hatch_offset(1.0, 0.1, up45, Colour::white, s), 0.18, 1e-15);
+  s.diagonal = true;
+  s.vertical = false;
+  EXPECT_NEAR(hatch_offset(1.0, 0.1, up45, Colour::white, s), 0.1 + 0.95 * 0.05, 1e-15);
+}
+
+TEST(HatchOffsets, LayerParity) {
+  HatchSettings s;
+  EXPECT_EQ(layer_colour(0, s), Colour::black);
+  EXPECT_EQ(layer_colour(1, s), Colour::white);
+  s.even_layers_black = false;
+  EXPECT_EQ(layer_colour(0, s), Colour::white);
+}
+
+// Eq. 3: DESIGN.md's worked example, checked by hand both ways.
+TEST(CornerOffset, WorkedExample) {
+  const Vec2 d = corner_offset({0, 0}, {100, 50}, {200, 0}, 80, 50);
+  EXPECT_NEAR(d[0], 33.54, 0.01);
+  EXPECT_NEAR(d[1], -72.67, 0.01);
+  // The moved point lies 80 from line AB and 50 from line BC, right of the travel A -> B -> C.
+  const Vec2 p{100 + d[0], 50 + d[1]};
+  auto distance_right = [](const Vec2& a, const Vec2& b, const Vec2& q) {
+    const double dx = b[0] - a[0], dy = b[1] - a[1];
+    return ((q[0] - a[0]) * dy - (q[1] - a[1]) * dx) / std::hypot(dx, dy);
+  };
+  EXPECT_NEAR(distance_right({0, 0}, {100, 50}, p), 80, 1e-9);
+  EXPECT_NEAR(distance_right({100, 50}, {200, 0}, p), 50, 1e-9);
+}
+
+// The 18 independent check values of ../shared/oracles/eq3_corner_offsets.tsv.
+TEST(CornerOffset, MatchesTheOracle) {
+  const std::string path = test::shared_data("../oracles/eq3_corner_offsets.tsv");
+  HATCH3D_REQUIRE_SHARED(path);
+  std::ifstream in(path);
+  std::size_t cases = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#' || line.rfind("ax", 0) == 0) continue;
+    std::istringstream row(line);
+    double ax, ay, bx, by, cx, cy, dab, dbc, ex, ey;
+    row >> ax >> ay >> bx >> by >> cx >> cy >> dab >> dbc >> ex >> ey;
+    const Vec2 d = corner_offset({ax, ay}, {bx, by}, {cx, cy}, dab, dbc);
+    EXPECT_NEAR(d[0], ex, 2.5) << line;
+    EXPECT_NEAR(d[1], ey, 2.5) << line;
+    ++cases;
+  }
+  EXPECT_EQ(cases, 18u);
+}
+
+// Collinear neighbours: the average of the two normal offsets.
+TEST(CornerRules, CollinearCornerAverages) {
+  // A square with an extra vertex in the middle of its bottom edge, whose two halves have
+  // offsets 0.1 and 0.3: the middle vertex moves by 0.2 straight down.
+  slice::Loop loop = square_loop(10);
+  slice::OutlinePoint mid;
+  mid.xy = {5, 0};
+  loop.points.insert(loop.points.begin() + 1, mid);
+  loop.segments.push_back({});
+  HatchSettings s;
+  s.sampling_mm = 100;  // no samples: only corners
+  DisplaceStats stats;
+  const auto d = displace_loop(loop, [](std::size_t i, double) { return i == 0 ? 0.1 : (i == 1 ? 0.3 : 0.1); }, s, stats);
+  bool found = false;
+  for (const Vec2& p : d.points) found |= std::abs(p[0] - 5) < 1e-12 && std::abs(p[1] + 0.2) < 1e-12;
+  EXPECT_TRUE(found);
+}
+
+// Inward offsets at convex corners: the corner shortcuts and the samples it passes are dropped;
+// the resolved outline is exactly the inset square.
+TEST(CornerRules, ShortcutCornerDropsSamples) {
+  HatchSettings s;
+  DisplaceStats stats;
+  const auto d = displace_loop(square_loop(10), [](std::size_t, double) { return -1.0; }, s, stats);
+  EXPECT_EQ(stats.shortcut_corners, 4u);
+  EXPECT_EQ(stats.bevelled_corners, 0u);
+  EXPECT_GE(stats.dropped_samples, 4u * 2u * 9u);  // 0.1 mm steps within 1 mm of each corner, both sides
+  EXPECT_NEAR(ring_area(d.points), 64.0, 1e-9);
+}
+
+// Outward offsets at a square's corners: the miter (d sqrt 2) exceeds b = 1.1 times d, so each
+// corner is bevelled where the miter would leave 1.1 d: a cut triangle of legs d (1 - sqrt 0.21).
+TEST(CornerRules, SharpOutwardCornerIsBevelled) {
+  HatchSettings s;
+  DisplaceStats stats;
+  const auto d = displace_loop(square_loop(10), [](std::size_t, double) { return 1.0; }, s, stats);
+  EXPECT_EQ(stats.bevelled_corners, 4u);
+  EXPECT_EQ(stats.shortcut_corners, 0u);
+  const double leg = 1 - std::sqrt(0.21);
+  EXPECT_NEAR(ring_area(d.points), 144.0 - 4 * 0.5 * leg * leg, 1e-9);
+  // With a bevel ratio above sqrt 2 the miter stays.
+  s.bevel_ratio = 1.5;
+  DisplaceStats miter;
+  const auto m = displace_loop(square_loop(10), [](std::size_t, double) { return 1.0; }, s, miter);
+  EXPECT_EQ(miter.bevelled_corners, 0u);
+  EXPECT_NEAR(ring_area(m.points), 144.0, 1e-9);
+}
+
+// Samples every 0.1 mm with the leftover carried across vertices: a 10.05 mm square has
+// 402 samples (floor(40.2 / 0.1) give or take one at the very end), not 4 * 100.
+TEST(CornerRules, SamplingCarriesLeftoverAcrossVertices) {
+  HatchSettings s;
+  DisplaceStats stats;
+  displace_loop(square_loop(10.05), [](std::size_t, double) { return 0.0; }, s, stats);
+  EXPECT_NEAR(double(stats.samples), 40.2 / 0.1 - 1, 1.0);
+}
+
+// Constant offsets with the same engine: insets of a square with a hole.
+TEST(ConstantOffset, InsetOfASquareWithAHole) {
+  Region r = square_region(10);
+  r.holes.push_back({{4, 4}, {4, 6}, {6, 6}, {6, 4}});  // clockwise
+  HatchSettings s;
+  const auto inset = offset_regions({r}, -0.5, s);
+  ASSERT_EQ(inset.size(), 1u);
+  ASSERT_EQ(inset[0].holes.size(), 1u);
+  // 9 x 9 outer (its convex corners shortcut), 3 x 3 hole whose corners, sharp towards the solid,
+  // are bevelled at b = 1.1: four cut triangles of legs 0.5 (1 - sqrt 0.21) give back area.
+  const double leg = 0.5 * (1 - std::sqrt(0.21));
+  EXPECT_NEAR(region_area(inset), 81.0 - (9.0 - 4 * 0.5 * leg * leg), 1e-9);
+  EXPECT_TRUE(rings_simple(inset));
+  // Insetting further than the ring is wide makes it vanish, cleanly.
+  EXPECT_TRUE(offset_regions({square_region(1)}, -0.6, s).empty());
+  DisplaceStats stats;
+  slice::Loop small = square_loop(1);
+  EXPECT_TRUE(displace_loop(small, [](std::size_t, double) { return -0.6; }, s, stats).points.empty());
+  EXPECT_EQ(stats.collapsed_loops, 1u);
+}
+
+// Two squares 0.1 mm apart offset outward by 0.2 overlap: the resolution unites them.
+TEST(ConstantOffset, OverlapsAreResolved) {
+  Region a = square_region(5), b = square_region(5);
+  for (auto& p : b.outer) p[0] += 5.1;
+  HatchSettings s;
+  s.bevel_ratio = 2;  // keep the miters: areas by hand
+  const auto grown = offset_regions({a, b}, 0.2, s);
+  ASSERT_EQ(grown.size(), 1u);
+  EXPECT_NEAR(region_area(grown), 5.4 * 10.5, 1e-9);
+  EXPECT_TRUE(rings_simple(grown));
+}
+
+// The plaque sample: its front face carries the camera image. Vertical faces get only eq. 1
+// (nz = 0), so every offset lies in [C - a, C + a]; every resolved region is simple.
+TEST(HatchLayers, PlaqueOffsetsStayInTheirBounds) {
+  const auto m = mesh::load_mesh(test::project_data("samples/plaque/plaque.obj"));
+  const auto tones = texture::prepare_tones(m);
+  slice::SliceOptions so;
+  const auto stack = slice::slice_mesh(m, so);
+  HatchSettings s;
+  const auto layers = hatch_layers(
+      stack, [&](const slice::OutlineSegment& seg, double t) {
+        const mesh::Vec2 uv{seg.uv_begin[0] + t * (seg.uv_end[0] - seg.uv_begin[0]),
+                            seg.uv_begin[1] + t * (seg.uv_end[1] - seg.uv_begin[1])};
+        return texture::tone_at_uv(tones, m, seg.triangle, uv);
+      },
+      s);
+  ASSERT_EQ(layers.size(), stack.layers.size());
+  double lo = 1, hi = -1;
+  for (const auto& layer : layers) {
+    EXPECT_EQ(layer.colour, layer_colour(layer.index, s));
+    if (layer.stats.offsets_seen == 0) continue;
+    lo = std::min(lo, layer.stats.min_offset);
+    hi = std::max(hi, layer.stats.max_offset);
+  }
+  EXPECT_GE(lo, 0.1 - 0.08 - 1e-12);
+  EXPECT_LE(hi, 0.1 + 0.08 + 1e-12);
+  EXPECT_LT(lo, 0.05);  // the photo has dark and light parts
+  EXPECT_GT(hi, 0.15);
+  for (std::size_t k = 0; k < layers.size(); k += 37) {
+    SCOPED_TRACE(k);
+    ASSERT_EQ(layers[k].regions.size(), 1u);
+    EXPECT_TRUE(rings_simple(layers[k].regions));
+    // The hatched section differs from the 35 x 5 mm section by less than the offset bounds.
+    const double area = region_area(layers[k].regions);
+    EXPECT_GT(area, (35 + 2 * 0.02) * (5 + 2 * 0.02) - 0.5);
+    EXPECT_LT(area, (35 + 2 * 0.18) * (5 + 2 * 0.18) + 0.5);
+  }
+}
+
+TEST(HatchOffsets, AbsurdSettingsAreRefused) {
+  HatchSettings s;
+  s.bevel_ratio = 0.9;
+  EXPECT_THROW(validate(s), InputError);
+  s = HatchSettings{};
+  s.sampling_mm = 0;
+  EXPECT_THROW(validate(s), InputError);
+  s = HatchSettings{};
+  s.max_slope_deg = 90;
+  EXPECT_THROW(validate(s), InputError);
+}
+
+}  // namespace
+}  // namespace hatch3d::hatch
