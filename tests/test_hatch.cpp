@@ -320,3 +320,78 @@ TEST(HatchOffsets, AbsurdSettingsAreRefused) {
 
 }  // namespace
 }  // namespace hatch3d::hatch
+
+#include <filesystem>
+#include <set>
+
+namespace hatch3d::hatch {
+namespace {
+
+// Every model of ../shared/data that loads and slices, scaled to 10 mm high, hatched on every
+// layer: the resolved regions are simple, holes lie in their outers (exact checks). The broken
+// files of degenerate/ are only counted: where outlines cross in slivers, rounding the exact
+// crossing points to double can leave a ring that touches itself (snap rounding would cure it).
+TEST(HatchLayers, EverySharedModelHatchesCleanly) {
+  const std::string root = test::shared_data("");
+  HATCH3D_REQUIRE_SHARED(root);
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+    static const std::set<std::string> meshes = {".obj", ".off", ".stl", ".STL", ".gltf", ".glb", ".dae",
+                                                 ".smd", ".iqm", ".ac", ".lwo", ".ply", ".amf", ".3mf"};
+    if (entry.is_regular_file() && meshes.count(entry.path().extension().string())) files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  std::size_t hatched = 0, layers_checked = 0, degenerate_unclean = 0;
+  for (const std::string& path : files) {
+    SCOPED_TRACE(path);
+    mesh::LoadOptions fast;
+    fast.check_self_intersections = false;
+    double height = 0;
+    try {
+      const auto probe = mesh::load_mesh(path, fast);
+      height = probe.report.bbox_mm[1][2] - probe.report.bbox_mm[0][2];
+    } catch (const InputError&) {
+      continue;
+    }
+    if (!(height > 0)) continue;
+    mesh::LoadOptions o;
+    o.scale = 10.0 / height;
+    const auto m = mesh::load_mesh(path, o);
+    const auto tones = texture::prepare_tones(m);
+    const auto stack = slice::slice_mesh(m);
+    HatchSettings s;
+    const auto layers = hatch_layers(
+        stack,
+        [&](const slice::OutlineSegment& seg, double t) {
+          if (seg.triangle == slice::kNone) return 0.5;
+          const mesh::Vec2 uv{seg.uv_begin[0] + t * (seg.uv_end[0] - seg.uv_begin[0]),
+                              seg.uv_begin[1] + t * (seg.uv_end[1] - seg.uv_begin[1])};
+          return texture::tone_at_uv(tones, m, seg.triangle, uv);
+        },
+        s);
+    const bool broken_file = path.find("/degenerate/") != std::string::npos;
+    for (const auto& layer : layers) {
+      if (layer.regions.empty()) continue;
+      ++layers_checked;
+      if (!rings_simple(layer.regions)) {
+        if (broken_file) {
+          ++degenerate_unclean;
+          continue;
+        }
+        ADD_FAILURE() << "layer " << layer.index << " has a ring that is not simple";
+        break;
+      }
+      for (const Region& r : layer.regions) {
+        EXPECT_GT(ring_area(r.outer), 0);
+        for (const auto& h : r.holes) EXPECT_LT(ring_area(h), 0);
+      }
+    }
+    ++hatched;
+  }
+  EXPECT_GT(hatched, 35u);
+  std::printf("  %zu models hatched, %zu layers checked, %zu layers of degenerate/ files not simple\n", hatched,
+              layers_checked, degenerate_unclean);
+}
+
+}  // namespace
+}  // namespace hatch3d::hatch

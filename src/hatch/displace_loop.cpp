@@ -15,6 +15,10 @@ namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
+// A miter longer than this many times the larger offset is a nearly straight corner (an angle
+// within about 6 degrees of straight for equal offsets).
+constexpr double kMaxMiter = 10.0;
+
 struct Segment {
   Vec2 from, direction, normal;  // unit direction; outward (right-hand) unit normal
   double length = 0;
@@ -57,18 +61,21 @@ DisplacedLoop displace_ring(const std::vector<Vec2>& points, const OffsetAt& off
     note_offset(stats, d_out);
     const bool collinear = seg[p].length == 0 || seg[i].length == 0 ||
                            CGAL::collinear(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]), K::Point_2(c[0], c[1]));
-    if (collinear) {
+    const Vec2 shift = collinear ? Vec2{0, 0} : corner_offset(a, b, c, d_in, d_out);
+    const double reach = std::hypot(shift[0], shift[1]);
+    // Nearly straight on, eq. 3's miter grows without bound (oracles/eq3_near_collinear.tsv):
+    // there, as for exactly collinear neighbours, the two normal offsets are averaged.
+    const bool nearly_straight = !collinear && !(reach <= kMaxMiter * std::max(std::abs(d_in), std::abs(d_out)));
+    if (collinear || nearly_straight) {
       // Straight on (or folding back): the average of the two normal offsets.
       const Vec2& nrm = seg[i].length > 0 ? seg[i].normal : seg[p].normal;
       const double d = 0.5 * (d_in + d_out);
       corner[i].push_back({b[0] + d * nrm[0], b[1] + d * nrm[1]});
       continue;
     }
-    const Vec2 shift = corner_offset(a, b, c, d_in, d_out);
     // Along BA and BC (unit vectors -direction_in and direction_out).
     const double back = -(shift[0] * seg[p].direction[0] + shift[1] * seg[p].direction[1]);
     const double ahead = shift[0] * seg[i].direction[0] + shift[1] * seg[i].direction[1];
-    const double reach = std::hypot(shift[0], shift[1]);
     if (back > 0 || ahead > 0) {
       // Inward (shortcut) corner: samples that the moved corner passes are dropped, not moved.
       seg[p].drop_end = std::max(seg[p].drop_end, back);
