@@ -395,3 +395,45 @@ TEST(HatchLayers, EverySharedModelHatchesCleanly) {
 
 }  // namespace
 }  // namespace hatch3d::hatch
+
+namespace hatch3d::hatch {
+namespace {
+
+// ../shared/oracles/eq3_near_collinear.tsv: where eq. 3's miter grows without bound the corner
+// moves by the average of the two normal offsets, as the reference implementation does.
+TEST(CornerRules, NearlyStraightCornersAverageLikeTheReference) {
+  const std::string path = test::shared_data("../oracles/eq3_near_collinear.tsv");
+  HATCH3D_REQUIRE_SHARED(path);
+  std::ifstream in(path);
+  std::size_t cases = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#' || line.rfind("ax", 0) == 0) continue;
+    std::istringstream row(line);
+    double ax, ay, bx, by, cx, cy, dab, dbc, rx, ry;
+    row >> ax >> ay >> bx >> by >> cx >> cy >> dab >> dbc >> rx >> ry;
+    // The triangle A, B, C (either orientation) with B's two segments offset by d_ab and d_bc.
+    slice::Loop loop;
+    for (const Vec2& p : {Vec2{ax, ay}, Vec2{bx, by}, Vec2{cx, cy}}) {
+      slice::OutlinePoint q;
+      q.xy = p;
+      loop.points.push_back(q);
+      loop.segments.push_back({});
+    }
+    HatchSettings s;
+    s.sampling_mm = 1000;  // corners only
+    DisplaceStats stats;
+    const auto d = displace_loop(loop, [&](std::size_t i, double) { return i == 0 ? dab : (i == 1 ? dbc : 0.0); }, s, stats);
+    // The first point labelled with segment 1 is B's corner.
+    std::size_t k = 0;
+    while (k < d.points.size() && d.segment[k] != 1) ++k;
+    ASSERT_LT(k, d.points.size()) << line;
+    EXPECT_TRUE(std::isfinite(d.points[k][0]) && std::isfinite(d.points[k][1])) << line;
+    EXPECT_NEAR(d.points[k][0] - bx, rx, 2.5) << line;
+    EXPECT_NEAR(d.points[k][1] - by, ry, 2.5) << line;
+    ++cases;
+  }
+  EXPECT_EQ(cases, 9u);
+}
+
+}  // namespace
+}  // namespace hatch3d::hatch
