@@ -1,13 +1,19 @@
-# Previews of the pipeline's data: layer outline pictures (SVG, HTML) and their JSON summary.
+# Previews of the pipeline's data: layer outline and hatched layer pictures (SVG, HTML) and
+# their JSON summaries.
 # SPDX-License-Identifier: GPL-3.0-or-later
 add_library(hatch3d_preview STATIC
+  page.cpp
   mesh_segment_tone.cpp
   picture_frame.cpp
   layer_svg.cpp
   outlines_html.cpp
   outlines_json.cpp
   write_outlines.cpp
-  outlines.h)
+  hatched_svg.cpp
+  hatched_json.cpp
+  outlines.h
+  hatched.h
+  page.h)
 target_link_libraries(hatch3d_preview
-  PUBLIC hatch3d_slice hatch3d_texture hatch3d_core
+  PUBLIC hatch3d_hatch hatch3d_slice hatch3d_texture hatch3d_core
   PRIVATE nlohmann_json::nlohmann_json hatch3d_warnings)

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "preview/outlines.h"
+#include "preview/page.h"
 
 namespace hatch3d::preview {
 namespace {
@@ -22,20 +23,9 @@ int level_of(double tone) {
   return static_cast<int>(std::lround(tone * (kLevels - 1)));
 }
 
-// Coordinates with 3 decimals (1 µm: far below a nozzle), "-0.000" written as "0.000" so that
-// the same picture is always the same bytes.
-void put(std::string& out, double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.3f", v);
-  if (std::string(buf) == "-0.000") std::snprintf(buf, sizeof buf, "0.000");
-  out += buf;
-}
-
-void put_width(std::string& out, double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  out += buf;
-}
+using page::put_mm;
+using page::put_width;
+using page::put_xy;
 
 // A stretch of outline drawn in one grey: a whole segment, or a piece of a long one.
 struct Piece {
@@ -67,13 +57,6 @@ std::vector<Piece> pieces_of(const slice::Loop& loop, std::size_t n, const Segme
     }
   }
   return pieces;
-}
-
-void put_xy(std::string& out, const slice::Vec2& p, bool first) {
-  if (!first) out += ' ';
-  put(out, p[0]);
-  out += ',';
-  put(out, -p[1]);  // SVG's y points down
 }
 
 // Pieces first .. first + count - 1 (modulo their number) as one polyline: its start, the loop's
@@ -130,41 +113,10 @@ void put_loop(std::string& out, const slice::Loop& loop, const SegmentTone& tone
 std::string layer_svg(const slice::Layer& layer, const Frame& frame, const SegmentTone& tone) {
   const double w = frame.x_max - frame.x_min, h = frame.y_max - frame.y_min;
   const double size = std::max(w, h);
-  // The longest side 800 px wide on its own; pages scale it with CSS.
-  const double px = 800.0 / size;
-  std::string out;
-  out.reserve(4096);
-  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"";
-  put(out, frame.x_min);
-  out += ' ';
-  put(out, -frame.y_max);
-  out += ' ';
-  put(out, w);
-  out += ' ';
-  put(out, h);
-  out += "\" width=\"" + std::to_string(std::lround(w * px)) + "\" height=\"" + std::to_string(std::lround(h * px)) + "\">\n";
   char label[160];
   std::snprintf(label, sizeof label, "layer %zu, z = %.3f mm (%.3f to %.3f)", layer.index, layer.z, layer.z_bottom,
                 layer.z_top);
-  out += "<title>" + std::string(label) + "</title>\n";
-  // Mid blue: black and white strokes both stand out, and no grey can be mistaken for it.
-  out += "<rect x=\"";
-  put(out, frame.x_min);
-  out += "\" y=\"";
-  put(out, -frame.y_max);
-  out += "\" width=\"";
-  put(out, w);
-  out += "\" height=\"";
-  put(out, h);
-  out += "\" fill=\"rgb(40,90,170)\"/>\n";
-  // The label in px units scaled into mm: renderers hint tiny font sizes badly.
-  out += "<text transform=\"translate(";
-  put(out, frame.x_min + size / 60);
-  out += ' ';
-  put(out, -frame.y_max + size / 40);
-  out += ") scale(";
-  put_width(out, size / 800);
-  out += ")\" font-family=\"sans-serif\" font-size=\"18\" fill=\"white\">" + std::string(label) + "</text>\n";
+  std::string out = page::svg_begin(frame, label);
   // Which loops are holes: the slicer's nesting says; a loop in no polygon goes by its sign.
   std::vector<int> role(layer.loops.size(), 0);  // 0 unknown, 1 outer, 2 hole
   for (const auto& poly : layer.polygons) {

@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "preview/outlines.h"
+#include "preview/page.h"
 
 namespace hatch3d::preview {
 
@@ -19,11 +20,7 @@ Frame picture_frame(const slice::LayerStack& stack, LayerRange range) {
       }
     }
   }
-  if (!(x0 <= x1 && y0 <= y1)) return {};  // nothing to show: a unit frame around the origin
-  // A margin keeps thick strokes on the border inside the picture; the floor keeps a single
-  // point or a thin sliver from giving a zero-sized view box.
-  const double margin = 0.03 * std::max(x1 - x0, y1 - y0) + 0.5;
-  return {x0 - margin, y0 - margin, x1 + margin, y1 + margin};
+  return page::frame_around(x0, y0, x1, y1);
 }
 
 }  // namespace hatch3d::preview

@@ -2,25 +2,17 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <system_error>
 
-#include "core/atomic_file.h"
-#include "core/error.h"
 #include "preview/outlines.h"
+#include "preview/page.h"
 
 namespace hatch3d::preview {
 
 void write_outlines(const std::string& dir, const slice::LayerStack& stack, LayerRange range,
                     const SegmentTone& tone, const SummaryInfo& info, const WriteOptions& options) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw InputError(dir, "exists and is not a folder");
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError(dir, "cannot create the folder: " + ec.message());
-  const fs::path folder(dir);
-  const auto write = [](const fs::path& path, const std::string& text) {
-    write_file_atomically(path.string(), [&text](std::ostream& out) { out.write(text.data(), static_cast<std::streamsize>(text.size())); });
-  };
+  page::prepare_folder(dir);
+  const std::filesystem::path folder(dir);
+  const auto write = [](const std::filesystem::path& path, const std::string& text) { page::write_text(path.string(), text); };
   const std::size_t end = std::min(range.end, stack.layers.size());
   const std::size_t begin = std::min(range.begin, end);
   if (options.svg_per_layer) {

@@ -1,0 +1,231 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// hatch3d hatch-outlines MESH -o DIR: slices the mesh, displaces every layer's outlines by the
+// texture's lightness (eq. 1-3), resolves them by positive winding, and writes pictures of the
+// hatched layers in their colours and hatched.json, their statistics and areas.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "apps/hatch3d/commands.h"
+#include "apps/hatch3d/mesh_options.h"
+#include "apps/hatch3d/progress_bar.h"
+#include "core/error.h"
+#include "hatch/hatch.h"
+#include "preview/hatched.h"
+#include "preview/outlines.h"
+#include "slice/slice.h"
+
+namespace hatch3d::cli {
+namespace {
+
+struct HatchOutlinesOptions {
+  std::string dir;
+  // Slicing, as slice-outlines.
+  double layer_height = 0.1;
+  std::optional<double> first_layer_height;  // default: the layer height
+  double plane_position = 0.5;
+  double max_gap_mm = 0.5;
+  std::string layers;  // "A:B", inclusive; empty: all
+  // Hatching.
+  hatch::HatchSettings hatch;
+  bool no_vertical = false;
+  bool no_diagonal = false;
+  bool white_first = false;
+  bool svg = false;
+  bool timings = false;
+};
+
+// The slicing options' checks and --layers' syntax follow slice-outlines (cmd_slice_outlines.cpp)
+// word for word, so both commands accept and refuse the same values.
+void check_height(const char* name, double h) {
+  if (!(h > 0.0 && h <= 10.0)) throw InputError(name, "must be greater than 0 and at most 10 mm");
+}
+
+slice::SliceOptions slice_options(const HatchOutlinesOptions& o) {
+  slice::SliceOptions s;
+  check_height("--layer-height", o.layer_height);
+  s.layer_height = o.layer_height;
+  s.first_layer_height = o.first_layer_height.value_or(o.layer_height);
+  check_height("--first-layer-height", s.first_layer_height);
+  if (!(o.plane_position >= 0.0 && o.plane_position <= 1.0)) {
+    throw InputError("--plane-position", "must lie in [0, 1] (0: the layer's bottom, 1: its top)");
+  }
+  s.plane_position = o.plane_position;
+  if (!(o.max_gap_mm >= 0.0) || !std::isfinite(o.max_gap_mm)) throw InputError("--max-gap", "must be a finite number >= 0");
+  s.max_gap_mm = o.max_gap_mm;
+  return s;
+}
+
+struct RequestedLayers {
+  bool given = false;
+  std::size_t first = 0;
+  std::optional<std::size_t> last;
+};
+
+std::optional<std::size_t> parse_index(const std::string& text) {
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos || text.size() > 9) return std::nullopt;
+  return static_cast<std::size_t>(std::stoul(text));
+}
+
+RequestedLayers parse_layers(const std::string& text) {
+  RequestedLayers r;
+  if (text.empty()) return r;
+  r.given = true;
+  const auto colon = text.find(':');
+  const std::string a = text.substr(0, colon);
+  const std::string b = colon == std::string::npos ? a : text.substr(colon + 1);
+  const auto bad = [&text]() {
+    return InputError("--layers", "expected A:B, A:, :B or A with layer indices counted from 0, got '" + text + "'");
+  };
+  if (!a.empty()) {
+    const auto first = parse_index(a);
+    if (!first) throw bad();
+    r.first = *first;
+  } else if (colon == std::string::npos) {
+    throw bad();
+  }
+  if (!b.empty()) {
+    r.last = parse_index(b);
+    if (!r.last) throw bad();
+    if (*r.last < r.first) throw InputError("--layers", "the last layer comes before the first in '" + text + "'");
+  }
+  return r;
+}
+
+preview::LayerRange layer_range(const RequestedLayers& r, std::size_t count) {
+  if (!r.given) return {0, count};
+  if (r.first >= count || (r.last && *r.last >= count)) {
+    throw InputError("--layers", "outside the layers: this mesh has " + std::to_string(count) + " layers (0 to " +
+                                     std::to_string(count ? count - 1 : 0) + ")");
+  }
+  return {r.first, r.last ? *r.last + 1 : count};
+}
+
+// hatch::validate names the settings' fields; the user typed the options.
+hatch::HatchSettings hatch_settings(const HatchOutlinesOptions& o) {
+  hatch::HatchSettings s = o.hatch;
+  s.vertical = !o.no_vertical;
+  s.diagonal = !o.no_diagonal;
+  s.even_layers_black = !o.white_first;
+  try {
+    hatch::validate(s);
+  } catch (const InputError& e) {
+    static const std::pair<const char*, const char*> names[] = {
+        {"sampling_mm", "--sampling"},         {"static_offset_mm", "--static-offset"},
+        {"amplitude_mm", "--amplitude"},       {"diagonal_weight", "--diagonal-weight"},
+        {"max_slope_deg", "--max-slope"},      {"bevel_ratio", "--bevel-ratio"}};
+    for (const auto& [field, option] : names) {
+      if (e.path() == field) throw InputError(option, e.reason());
+    }
+    throw;
+  }
+  return s;
+}
+
+int run_hatch_outlines(const MeshOptions& mesh_options, const HatchOutlinesOptions& o) {
+  // Every setting is checked before the (possibly long) load, and before DIR is touched.
+  mesh::LoadOptions load = mesh_options.load_options();
+  const texture::ToneOptions tone = mesh_options.tone_options();
+  slice::SliceOptions settings = slice_options(o);
+  const hatch::HatchSettings hatching = hatch_settings(o);
+  const RequestedLayers requested = parse_layers(o.layers);
+  if (o.dir.empty()) throw InputError("-o", "an output folder is required");
+
+  mesh::TexturedMesh m;
+  texture::MeshTones tones;
+  slice::LayerStack stack;
+  std::vector<hatch::HatchedLayer> hatched;
+  double hatch_seconds = 0, write_seconds = 0;
+  {
+    ProgressBar bar(mesh_options.quiet);
+    load.progress = bar.callback();
+    m = mesh::load_mesh(mesh_options.path, load);
+    if (load.progress) load.progress("reading textures", 1.0);
+    tones = texture::prepare_tones(m, tone);
+    // The same rule as slice_mesh: a bad range fails here, before slicing.
+    layer_range(requested, slice::layer_planes(m.report.bbox_mm[1][2], settings).size());
+    settings.progress = bar.callback();
+    stack = slice::slice_mesh(m, settings);
+    const preview::LayerRange range = layer_range(requested, stack.layers.size());
+
+    // Only the layers shown are hatched; each keeps its index, so its colour is its own.
+    slice::LayerStack shown;
+    shown.layers.assign(stack.layers.begin() + static_cast<std::ptrdiff_t>(range.begin),
+                        stack.layers.begin() + static_cast<std::ptrdiff_t>(range.end));
+    const preview::SegmentTone segment_tone = preview::mesh_segment_tone(m, tones);
+    const hatch::LightnessAt lightness = [&segment_tone](const slice::OutlineSegment& s, double t) {
+      return s.triangle == slice::kNone ? 0.5 : segment_tone(s, t);  // a joined gap has no surface
+    };
+    if (load.progress) load.progress("hatching", 0.0);
+    const auto t0 = std::chrono::steady_clock::now();
+    hatched = hatch::hatch_layers(shown, lightness, hatching);
+    const auto t1 = std::chrono::steady_clock::now();
+    hatch_seconds = std::chrono::duration<double>(t1 - t0).count();
+
+    preview::HatchedInfo info{mesh_options.path, settings, hatching};
+    info.slice.progress = nullptr;
+    preview::WriteOptions write;
+    write.svg_per_layer = o.svg;
+    write.progress = bar.callback();
+    preview::write_hatched(o.dir, stack, hatched, range, info, write);
+    write_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  }
+  if (!mesh_options.quiet) {
+    for (const auto& w : m.report.warnings) std::cerr << "warning: " << mesh_options.path << ": " << w << "\n";
+    for (const auto& w : tones.warnings) std::cerr << "warning: " << mesh_options.path << ": " << w << "\n";
+    for (const auto& d : stack.report.diagnostics) std::cerr << "warning: " << mesh_options.path << ": " << d << "\n";
+  }
+  if (o.timings) {
+    for (const auto& [step, seconds] : m.report.timings_s) std::fprintf(stderr, "time: %-20s %8.3f s\n", step.c_str(), seconds);
+    for (const auto& [step, seconds] : stack.report.timings_s) std::fprintf(stderr, "time: %-20s %8.3f s\n", step.c_str(), seconds);
+    std::fprintf(stderr, "time: %-20s %8.3f s\n", "hatch and resolve", hatch_seconds);
+    std::fprintf(stderr, "time: %-20s %8.3f s\n", "write files", write_seconds);
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command add_hatch_outlines_command(CLI::App& app) {
+  auto mesh = std::make_shared<MeshOptions>();
+  auto o = std::make_shared<HatchOutlinesOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "hatch-outlines",
+      "Slice and hatch a mesh and write its hatched layers in their colours: DIR/hatched.html and hatched.json");
+  add_mesh_options(*sub, *mesh);
+  sub->add_option("-o,--output", o->dir, "Output folder (created if missing)")->required();
+  sub->add_option("--layer-height", o->layer_height, "Layer height in mm")->capture_default_str();
+  sub->add_option_function<double>(
+      "--first-layer-height", [o](const double& h) { o->first_layer_height = h; },
+      "Height of the first layer in mm (default: the layer height)");
+  sub->add_option("--plane-position", o->plane_position, "Where each layer is sliced: 0 its bottom, 1 its top")
+      ->capture_default_str();
+  sub->add_option("--max-gap", o->max_gap_mm, "Open outlines whose ends lie closer (mm) are closed")->capture_default_str();
+  sub->add_option("--layers", o->layers, "Layers to hatch and draw: A:B (inclusive, from 0), A:, :B or A (default: all)");
+  sub->add_option("--sampling", o->hatch.sampling_mm, "Distance between samples along the outlines, mm")
+      ->capture_default_str();
+  sub->add_option("--static-offset", o->hatch.static_offset_mm, "Static offset C, mm (outward)")->capture_default_str();
+  sub->add_option("--amplitude", o->hatch.amplitude_mm, "Largest vertical-hatching offset a = A h / 2, mm")
+      ->capture_default_str();
+  sub->add_option("--diagonal-weight", o->hatch.diagonal_weight, "Weight k of diagonal hatching (eq. 2)")
+      ->capture_default_str();
+  sub->add_option("--max-slope", o->hatch.max_slope_deg, "theta_max: the slope |nz / n_xy| is clamped at tan(theta_max), degrees")
+      ->capture_default_str();
+  sub->add_option("--bevel-ratio", o->hatch.bevel_ratio, "Outward corners whose miter exceeds this many offsets are bevelled (> 1)")
+      ->capture_default_str();
+  sub->add_flag("--no-vertical", o->no_vertical, "No vertical hatching (eq. 1)");
+  sub->add_flag("--no-diagonal", o->no_diagonal, "No diagonal hatching (eq. 2)");
+  sub->add_flag("--white-first", o->white_first, "Even layers white, odd layers black (default: even layers black)");
+  sub->add_flag("--svg", o->svg, "Also write DIR/hatched_NNNN.svg for every layer drawn");
+  sub->add_flag("--timings", o->timings, "Print the wall time of each loading, slicing, hatching and writing step on stderr");
+  return {sub, [mesh, o]() -> int {
+            return run_reporting_errors_for(mesh->path, [&]() { return run_hatch_outlines(*mesh, *o); });
+          }};
+}
+
+}  // namespace hatch3d::cli
