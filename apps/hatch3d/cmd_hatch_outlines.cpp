@@ -14,6 +14,7 @@
 #include "apps/hatch3d/commands.h"
 #include "apps/hatch3d/mesh_options.h"
 #include "apps/hatch3d/progress_bar.h"
+#include "apps/hatch3d/slice_options.h"
 #include "core/error.h"
 #include "hatch/hatch.h"
 #include "preview/hatched.h"
@@ -25,12 +26,7 @@ namespace {
 
 struct HatchOutlinesOptions {
   std::string dir;
-  // Slicing, as slice-outlines.
-  double layer_height = 0.1;
-  std::optional<double> first_layer_height;  // default: the layer height
-  double plane_position = 0.5;
-  double max_gap_mm = 0.5;
-  std::string layers;  // "A:B", inclusive; empty: all
+  SliceCliOptions slicing;
   // Hatching.
   hatch::HatchSettings hatch;
   bool no_vertical = false;
@@ -39,72 +35,6 @@ struct HatchOutlinesOptions {
   bool svg = false;
   bool timings = false;
 };
-
-// The slicing options' checks and --layers' syntax follow slice-outlines (cmd_slice_outlines.cpp)
-// word for word, so both commands accept and refuse the same values.
-void check_height(const char* name, double h) {
-  if (!(h > 0.0 && h <= 10.0)) throw InputError(name, "must be greater than 0 and at most 10 mm");
-}
-
-slice::SliceOptions slice_options(const HatchOutlinesOptions& o) {
-  slice::SliceOptions s;
-  check_height("--layer-height", o.layer_height);
-  s.layer_height = o.layer_height;
-  s.first_layer_height = o.first_layer_height.value_or(o.layer_height);
-  check_height("--first-layer-height", s.first_layer_height);
-  if (!(o.plane_position >= 0.0 && o.plane_position <= 1.0)) {
-    throw InputError("--plane-position", "must lie in [0, 1] (0: the layer's bottom, 1: its top)");
-  }
-  s.plane_position = o.plane_position;
-  if (!(o.max_gap_mm >= 0.0) || !std::isfinite(o.max_gap_mm)) throw InputError("--max-gap", "must be a finite number >= 0");
-  s.max_gap_mm = o.max_gap_mm;
-  return s;
-}
-
-struct RequestedLayers {
-  bool given = false;
-  std::size_t first = 0;
-  std::optional<std::size_t> last;
-};
-
-std::optional<std::size_t> parse_index(const std::string& text) {
-  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos || text.size() > 9) return std::nullopt;
-  return static_cast<std::size_t>(std::stoul(text));
-}
-
-RequestedLayers parse_layers(const std::string& text) {
-  RequestedLayers r;
-  if (text.empty()) return r;
-  r.given = true;
-  const auto colon = text.find(':');
-  const std::string a = text.substr(0, colon);
-  const std::string b = colon == std::string::npos ? a : text.substr(colon + 1);
-  const auto bad = [&text]() {
-    return InputError("--layers", "expected A:B, A:, :B or A with layer indices counted from 0, got '" + text + "'");
-  };
-  if (!a.empty()) {
-    const auto first = parse_index(a);
-    if (!first) throw bad();
-    r.first = *first;
-  } else if (colon == std::string::npos) {
-    throw bad();
-  }
-  if (!b.empty()) {
-    r.last = parse_index(b);
-    if (!r.last) throw bad();
-    if (*r.last < r.first) throw InputError("--layers", "the last layer comes before the first in '" + text + "'");
-  }
-  return r;
-}
-
-preview::LayerRange layer_range(const RequestedLayers& r, std::size_t count) {
-  if (!r.given) return {0, count};
-  if (r.first >= count || (r.last && *r.last >= count)) {
-    throw InputError("--layers", "outside the layers: this mesh has " + std::to_string(count) + " layers (0 to " +
-                                     std::to_string(count ? count - 1 : 0) + ")");
-  }
-  return {r.first, r.last ? *r.last + 1 : count};
-}
 
 // hatch::validate names the settings' fields; the user typed the options.
 hatch::HatchSettings hatch_settings(const HatchOutlinesOptions& o) {
@@ -131,9 +61,9 @@ int run_hatch_outlines(const MeshOptions& mesh_options, const HatchOutlinesOptio
   // Every setting is checked before the (possibly long) load, and before DIR is touched.
   mesh::LoadOptions load = mesh_options.load_options();
   const texture::ToneOptions tone = mesh_options.tone_options();
-  slice::SliceOptions settings = slice_options(o);
+  slice::SliceOptions settings = o.slicing.slice_options();
   const hatch::HatchSettings hatching = hatch_settings(o);
-  const RequestedLayers requested = parse_layers(o.layers);
+  const RequestedLayers requested = parse_layers(o.slicing.layers);
   if (o.dir.empty()) throw InputError("-o", "an output folder is required");
 
   mesh::TexturedMesh m;
@@ -199,14 +129,7 @@ Command add_hatch_outlines_command(CLI::App& app) {
       "Slice and hatch a mesh and write its hatched layers in their colours: DIR/hatched.html and hatched.json");
   add_mesh_options(*sub, *mesh);
   sub->add_option("-o,--output", o->dir, "Output folder (created if missing)")->required();
-  sub->add_option("--layer-height", o->layer_height, "Layer height in mm")->capture_default_str();
-  sub->add_option_function<double>(
-      "--first-layer-height", [o](const double& h) { o->first_layer_height = h; },
-      "Height of the first layer in mm (default: the layer height)");
-  sub->add_option("--plane-position", o->plane_position, "Where each layer is sliced: 0 its bottom, 1 its top")
-      ->capture_default_str();
-  sub->add_option("--max-gap", o->max_gap_mm, "Open outlines whose ends lie closer (mm) are closed")->capture_default_str();
-  sub->add_option("--layers", o->layers, "Layers to hatch and draw: A:B (inclusive, from 0), A:, :B or A (default: all)");
+  add_slice_options(*sub, o->slicing, "hatch and draw");
   sub->add_option("--sampling", o->hatch.sampling_mm, "Distance between samples along the outlines, mm")
       ->capture_default_str();
   sub->add_option("--static-offset", o->hatch.static_offset_mm, "Static offset C, mm (outward)")->capture_default_str();
