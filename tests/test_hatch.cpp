@@ -21,12 +21,12 @@ namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
+// Shoelace about the first point: cross products from the origin would cancel to noise for
+// slivers far from it.
 double ring_area(const std::vector<Vec2>& p) {
   double twice = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec2& a = p[i];
-    const Vec2& b = p[(i + 1) % p.size()];
-    twice += a[0] * b[1] - a[1] * b[0];
+  for (std::size_t i = 1; i + 1 < p.size(); ++i) {
+    twice += (p[i][0] - p[0][0]) * (p[i + 1][1] - p[0][1]) - (p[i + 1][0] - p[0][0]) * (p[i][1] - p[0][1]);
   }
   return twice / 2;
 }

@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The positive-winding resolution against hand-made cases and against Clipper's positive-fill
-// union (an independent implementation) on random self-crossing rings.
+// union (an independent implementation) on random self-crossing rings; every result is also
+// checked exactly by boundary_problem (simple rings, no crossings, proper nesting), and that
+// check is itself shown to catch each kind of broken boundary.
 #include <clipper.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -13,11 +16,23 @@
 namespace hatch3d::polygon {
 namespace {
 
-Ring square(double x0, double y0, double side, bool clockwise = false) {
+Ring make_ring(std::vector<Vec2> points) {
   Ring r;
-  r.points = {{x0, y0}, {x0 + side, y0}, {x0 + side, y0 + side}, {x0, y0 + side}};
+  r.points = std::move(points);
+  for (std::size_t i = 0; i < r.points.size(); ++i) r.ids.push_back(static_cast<std::uint32_t>(i));
+  return r;
+}
+
+Ring square(double x0, double y0, double side, bool clockwise = false) {
+  Ring r = make_ring({{x0, y0}, {x0 + side, y0}, {x0 + side, y0 + side}, {x0, y0 + side}});
   if (clockwise) std::reverse(r.points.begin(), r.points.end());
   r.ids.assign(4, 0);
+  return r;
+}
+
+Ring reversed(Ring r) {
+  std::reverse(r.points.begin(), r.points.end());
+  std::reverse(r.ids.begin(), r.ids.end());
   return r;
 }
 
@@ -27,13 +42,24 @@ double total_area(const std::vector<Ring>& rings) {
   return a;
 }
 
+double perimeter(const std::vector<Ring>& rings) {
+  double length = 0;
+  for (const Ring& r : rings)
+    for (std::size_t i = 0; i < r.points.size(); ++i) {
+      const Vec2 &a = r.points[i], &b = r.points[(i + 1) % r.points.size()];
+      length += std::hypot(b[0] - a[0], b[1] - a[1]);
+    }
+  return length;
+}
+
+constexpr double kScale = 1 << 20;
+
 // Clipper works on integers: scale by 2^20 and compare areas in the same units.
 double clipper_positive_area(const std::vector<Ring>& rings) {
-  const double scale = 1 << 20;
   ClipperLib::Paths paths;
   for (const Ring& r : rings) {
     ClipperLib::Path p;
-    for (const Vec2& v : r.points) p.emplace_back(std::llround(v[0] * scale), std::llround(v[1] * scale));
+    for (const Vec2& v : r.points) p.emplace_back(std::llround(v[0] * kScale), std::llround(v[1] * kScale));
     paths.push_back(p);
   }
   ClipperLib::Clipper c;
@@ -42,20 +68,50 @@ double clipper_positive_area(const std::vector<Ring>& rings) {
   c.Execute(ClipperLib::ctUnion, result, ClipperLib::pftPositive, ClipperLib::pftPositive);
   double area = 0;
   for (const auto& p : result) area += ClipperLib::Area(p);
-  return area / (scale * scale);
+  return area / (kScale * kScale);
+}
+
+// Clipper moves every input point and every crossing it makes by at most half a unit on each
+// axis, so its area is off by at most about the input's perimeter times 2^-20 units.
+double clipper_tolerance(const std::vector<Ring>& input) { return perimeter(input) / kScale + 1e-12; }
+
+// Resolves, checks the result exactly, and compares its area with Clipper's.
+std::vector<Ring> resolve_checked(const std::vector<Ring>& input) {
+  std::vector<Ring> out = resolve_positive_winding(input);
+  EXPECT_EQ(boundary_problem(out), "");
+  EXPECT_NEAR(total_area(out), clipper_positive_area(input), clipper_tolerance(input));
+  return out;
+}
+
+// The noisy offset of a circle: every vertex moved radially by up to `radial` vertex spacings
+// and along the ring by up to `along` spacings (neighbours swap order: loops and figure-8s).
+Ring noisy_circle(double cx, double cy, double r, int n, double along, double radial, std::mt19937& random) {
+  const double spacing = 2 * M_PI * r / n;
+  std::uniform_real_distribution<double> t(-along, along), d(-radial * spacing, radial * spacing);
+  Ring ring;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * (i + t(random)) / n, rr = r + d(random);
+    ring.points.push_back({cx + rr * std::cos(a), cy + rr * std::sin(a)});
+    ring.ids.push_back(static_cast<std::uint32_t>(i));
+  }
+  return ring;
 }
 
 TEST(PositiveWinding, DisjointSquaresStayAsTheyAre) {
-  const auto out = resolve_positive_winding({square(0, 0, 1), square(3, 0, 2)});
+  const auto out = resolve_checked({square(0, 0, 1), square(3, 0, 2)});
   ASSERT_EQ(out.size(), 2u);
   EXPECT_DOUBLE_EQ(total_area(out), 5.0);
 }
 
 TEST(PositiveWinding, OverlappingSquaresUnite) {
-  const auto out = resolve_positive_winding({square(0, 0, 2), square(1, 1, 2)});
+  ResolveStats stats;
+  const auto out = resolve_positive_winding({square(0, 0, 2), square(1, 1, 2)}, &stats);
   ASSERT_EQ(out.size(), 1u);
   EXPECT_DOUBLE_EQ(signed_area(out[0]), 7.0);
   EXPECT_EQ(out[0].points.size(), 8u);
+  EXPECT_EQ(stats.crossings, 2u);
+  EXPECT_EQ(stats.crossing_rings, 2u);
+  EXPECT_EQ(stats.resolved_edges, 4u);
 }
 
 TEST(PositiveWinding, ReversedCopyCancels) {
@@ -63,33 +119,167 @@ TEST(PositiveWinding, ReversedCopyCancels) {
 }
 
 TEST(PositiveWinding, DuplicateCopyIsOneSquare) {
-  const auto out = resolve_positive_winding({square(0, 0, 2), square(0, 0, 2)});
+  const auto out = resolve_checked({square(0, 0, 2), square(0, 0, 2)});
   ASSERT_EQ(out.size(), 1u);
   EXPECT_DOUBLE_EQ(signed_area(out[0]), 4.0);
 }
 
 TEST(PositiveWinding, HoleIsClockwiseInsideItsOuter) {
-  const auto out = resolve_positive_winding({square(0, 0, 4), square(1, 1, 2, true)});
+  const auto out = resolve_checked({square(0, 0, 4), square(1, 1, 2, true)});
   ASSERT_EQ(out.size(), 2u);
   EXPECT_DOUBLE_EQ(total_area(out), 12.0);
   EXPECT_TRUE((signed_area(out[0]) > 0) != (signed_area(out[1]) > 0));
 }
 
 TEST(PositiveWinding, NestedSameOrientationKeepsOnlyTheOuter) {
-  const auto out = resolve_positive_winding({square(0, 0, 4), square(1, 1, 2)});
+  const auto out = resolve_checked({square(0, 0, 4), square(1, 1, 2)});
   ASSERT_EQ(out.size(), 1u);
   EXPECT_DOUBLE_EQ(signed_area(out[0]), 16.0);
 }
 
+TEST(PositiveWinding, IslandInAHoleStays) {
+  const auto out = resolve_checked({square(0, 0, 6), square(1, 1, 4, true), square(2, 2, 2)});
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_DOUBLE_EQ(total_area(out), 36.0 - 16.0 + 4.0);
+}
+
+TEST(PositiveWinding, LoneClockwiseRingIsEmpty) {
+  EXPECT_TRUE(resolve_positive_winding({square(0, 0, 2, true)}).empty());
+}
+
+TEST(PositiveWinding, DegenerateRingsAreIgnored) {
+  Ring line = make_ring({{0, 0}, {1, 0}, {2, 0}});  // there and back along a line
+  Ring point = make_ring({{1, 1}, {1, 1}, {1, 1}});
+  const auto out = resolve_checked({line, point, square(5, 5, 1)});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_DOUBLE_EQ(signed_area(out[0]), 1.0);
+}
+
+TEST(PositiveWinding, ZeroLengthEdgesAreIgnored) {
+  Ring r = make_ring({{0, 0}, {0, 0}, {2, 0}, {2, 2}, {2, 2}, {0, 2}, {0, 0}});
+  const auto out = resolve_checked({r});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].points.size(), 4u);
+  EXPECT_DOUBLE_EQ(signed_area(out[0]), 4.0);
+}
+
 TEST(PositiveWinding, FigureEightKeepsItsPositiveLobe) {
   // (0,0) -> (2,2) -> (2,0) -> (0,2): crosses at (1,1); one lobe counter-clockwise, one not.
-  Ring eight;
-  eight.points = {{0, 0}, {2, 2}, {2, 0}, {0, 2}};
-  eight.ids = {0, 1, 2, 3};
-  const auto out = resolve_positive_winding({eight});
+  Ring eight = make_ring({{0, 0}, {2, 2}, {2, 0}, {0, 2}});
+  const auto out = resolve_checked({eight});
   ASSERT_EQ(out.size(), 1u);
   EXPECT_DOUBLE_EQ(signed_area(out[0]), 1.0);
   EXPECT_DOUBLE_EQ(clipper_positive_area({eight}), 1.0);
+  // The same ring the other way round keeps the other lobe.
+  const auto other = resolve_checked({reversed(eight)});
+  ASSERT_EQ(other.size(), 1u);
+  EXPECT_DOUBLE_EQ(signed_area(other[0]), 1.0);
+  EXPECT_NE(out[0].points, other[0].points);
+}
+
+TEST(PositiveWinding, FigureEightWithBothLobesPositive) {
+  // A ring that crosses itself twice: the middle lobe is clockwise and drops out, the two outer
+  // lobes stay as two rings meeting nowhere.
+  Ring r = make_ring({{0, 0}, {3, 2}, {6, 0}, {6, 2}, {3, 0}, {0, 2}});
+  const auto out = resolve_checked({r});
+  EXPECT_EQ(out.size(), 2u);
+  for (const Ring& ring : out) EXPECT_GT(signed_area(ring), 0);
+}
+
+TEST(PositiveWinding, RingThatWindsTwice) {
+  // Around the unit square twice: winding 2 inside, so one reversed copy leaves it positive and
+  // two cancel it.
+  Ring twice = make_ring({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0, 0}, {1, 0}, {1, 1}, {0, 1}});
+  const Ring back = square(0, 0, 1, true);
+  auto out = resolve_checked({twice});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_DOUBLE_EQ(signed_area(out[0]), 1.0);
+  out = resolve_checked({twice, back});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_DOUBLE_EQ(signed_area(out[0]), 1.0);
+  EXPECT_TRUE(resolve_positive_winding({twice, back, back}).empty());
+  // A loop inside a loop, joined by two crossing edges: winding 2 in the inner square. A
+  // reversed inner square brings it down to 1 (still inside), two make it a hole.
+  Ring spiral = make_ring({{0, 0}, {4, 0}, {4, 4}, {0, 4}, {1, 1}, {3, 1}, {3, 3}, {1, 3}});
+  const Ring inner_back = square(1, 1, 2, true);
+  const double alone = total_area(resolve_checked({spiral}));
+  EXPECT_NEAR(total_area(resolve_checked({spiral, inner_back})), alone, 1e-12);
+  out = resolve_checked({spiral, inner_back, inner_back});
+  EXPECT_NEAR(total_area(out), alone - 4.0, 1e-12);
+}
+
+TEST(PositiveWinding, CoincidentEdgesOfTwoRingsVanish) {
+  // Side by side: the shared edge runs both ways and cancels.
+  auto out = resolve_checked({square(0, 0, 1), square(1, 0, 1)});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_DOUBLE_EQ(signed_area(out[0]), 2.0);
+  for (const Vec2& p : out[0].points) EXPECT_TRUE(p[1] == 0 || p[1] == 1 || p[0] == 0 || p[0] == 2);
+  // Sharing part of an edge, and a square sharing a whole edge with a bigger one.
+  out = resolve_checked({square(0, 0, 2), square(2, 1, 2)});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_DOUBLE_EQ(signed_area(out[0]), 8.0);
+  out = resolve_checked({square(0, 0, 2), make_ring({{2, 0}, {3, 1}, {2, 2}})});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_DOUBLE_EQ(signed_area(out[0]), 5.0);
+  // Coincident and in the same direction: the overlap of two squares stacked halfway.
+  out = resolve_checked({square(0, 0, 2), make_ring({{0, 0}, {2, 0}, {2, 1}, {0, 1}})});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_DOUBLE_EQ(signed_area(out[0]), 4.0);
+}
+
+TEST(PositiveWinding, OverlappingCopiesAreOneRing) {
+  std::mt19937 random(3);
+  const Ring ring = noisy_circle(0, 0, 10, 500, 1.5, 1.5, random);
+  const auto one = resolve_checked({ring});
+  const auto three = resolve_checked({ring, ring, ring});
+  ASSERT_EQ(three.size(), one.size());
+  EXPECT_NEAR(total_area(three), total_area(one), 1e-9);
+  // A copy that starts elsewhere along the ring is the same ring.
+  Ring rotated = ring;
+  std::rotate(rotated.points.begin(), rotated.points.begin() + 123, rotated.points.end());
+  EXPECT_NEAR(total_area(resolve_checked({ring, rotated})), total_area(one), 1e-9);
+}
+
+TEST(PositiveWinding, ReversedCopiesCancelToEmpty) {
+  std::mt19937 random(4);
+  const Ring ring = noisy_circle(0, 0, 10, 500, 1.5, 1.5, random);
+  EXPECT_TRUE(resolve_positive_winding({ring, reversed(ring)}).empty());
+  EXPECT_TRUE(resolve_positive_winding({ring, ring, reversed(ring), reversed(ring)}).empty());
+  // Reversing the copy of a self-crossing ring also cancels its loops of winding 2.
+  EXPECT_TRUE(resolve_positive_winding({reversed(ring), ring}).empty());
+}
+
+TEST(PositiveWinding, RingsTouchingAtOneVertexStayApart) {
+  auto out = resolve_checked({square(0, 0, 1), square(1, 1, 1)});
+  ASSERT_EQ(out.size(), 2u);
+  for (const Ring& r : out) {
+    EXPECT_EQ(r.points.size(), 4u);
+    EXPECT_DOUBLE_EQ(signed_area(r), 1.0);
+  }
+  // A vertex touching the inside of another ring's edge.
+  out = resolve_checked({square(0, 0, 2), make_ring({{2, 1}, {4, 0}, {4, 2}})});
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_DOUBLE_EQ(total_area(out), 6.0);
+}
+
+TEST(PositiveWinding, HoleTouchingItsOuterAtAVertex) {
+  // The hole's corner (2,0) lies on the outer's bottom edge: one ring walking round both would
+  // pass (2,0) twice; it comes out as an outer and a clockwise hole meeting at that point.
+  const Ring outer = square(0, 0, 4);
+  const Ring hole = make_ring({{2, 0}, {1, 2}, {3, 2}});  // clockwise
+  auto out = resolve_checked({outer, hole});
+  ASSERT_EQ(out.size(), 2u);
+  std::sort(out.begin(), out.end(), [](const Ring& a, const Ring& b) { return signed_area(a) > signed_area(b); });
+  EXPECT_DOUBLE_EQ(signed_area(out[0]), 16.0);
+  EXPECT_DOUBLE_EQ(signed_area(out[1]), -2.0);
+  EXPECT_EQ(out[0].points.size(), 5u);  // the touching point is a vertex of the outer
+  // The same touching at a vertex of the outer: a hole in the corner.
+  out = resolve_checked({outer, make_ring({{0, 0}, {1, 2}, {2, 1}})});
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_DOUBLE_EQ(total_area(out), 16.0 - 1.5);
+  // And a self-crossing ring whose positive part touches its own hole.
+  out = resolve_checked({make_ring({{0, 0}, {4, 0}, {4, 4}, {0, 4}, {0, 0}, {2, 0}, {1, 2}, {3, 2}, {2, 0}})});
+  EXPECT_NEAR(total_area(out), 14.0, 1e-12);
 }
 
 TEST(PositiveWinding, EdgesKeepTheIdsOfTheirInputEdges) {
@@ -111,26 +301,89 @@ TEST(PositiveWinding, EdgesKeepTheIdsOfTheirInputEdges) {
 }
 
 // Random noisy offsets of a circle cross themselves many times: the exact result's area
-// matches Clipper's positive fill within its integer rounding.
+// matches Clipper's positive fill within its integer rounding, and the result checks out.
 TEST(PositiveWinding, NoisyCirclesMatchClipper) {
   std::mt19937 random(7);
-  for (const int n : {200, 2000}) {
-    std::uniform_real_distribution<double> noise(-0.3, 0.3);
-    Ring ring;
-    for (int i = 0; i < n; ++i) {
-      const double a = 2 * M_PI * i / n, r = 10 + noise(random) * (i % 7 == 0 ? 8 : 1);
-      ring.points.push_back({r * std::cos(a), r * std::sin(a)});
-      ring.ids.push_back(static_cast<std::uint32_t>(i));
-    }
-    const auto out = resolve_positive_winding({ring});
-    EXPECT_NEAR(total_area(out), clipper_positive_area({ring}), 1e-6 * std::abs(total_area(out))) << n;
-    // Two overlapping copies, one shifted: a union.
-    Ring shifted = ring;
-    for (auto& p : shifted.points) p[0] += 3;
-    EXPECT_NEAR(total_area(resolve_positive_winding({ring, shifted})), clipper_positive_area({ring, shifted}),
-                1e-6 * std::abs(total_area(out)))
-        << n;
+  for (const int n : {2000, 20000}) {
+    ResolveStats stats;
+    const Ring ring = noisy_circle(0, 0, 10, n, 1.5, 1.5, random);
+    const auto out = resolve_positive_winding({ring}, &stats);
+    EXPECT_GT(stats.crossings, static_cast<std::size_t>(n / 50)) << n;
+    EXPECT_EQ(boundary_problem(out), "") << n;
+    EXPECT_NEAR(total_area(out), clipper_positive_area({ring}), clipper_tolerance({ring})) << n;
+    // With a noisy hole, a second ring crossing both, and a spiky ring (radial spikes).
+    const Ring hole = reversed(noisy_circle(0, 0, 5, n / 4, 1.5, 1.5, random));
+    const Ring beside = noisy_circle(12, 0, 4, n / 4, 1.5, 1.5, random);
+    Ring spiky = noisy_circle(-8, 3, 3, n / 4, 0.3, 1, random);
+    for (std::size_t i = 0; i < spiky.points.size(); i += 7) spiky.points[i][0] *= 1.1;
+    const std::vector<Ring> input = {ring, hole, beside, spiky};
+    const auto all = resolve_positive_winding(input);
+    EXPECT_EQ(boundary_problem(all), "") << n;
+    EXPECT_NEAR(total_area(all), clipper_positive_area(input), clipper_tolerance(input)) << n;
   }
+}
+
+// Rings on a small integer grid: collinear overlaps, vertices on edges, repeated vertices and
+// crossings through vertices everywhere.
+TEST(PositiveWinding, RandomGridRingsMatchClipper) {
+  std::mt19937 random(11);
+  std::uniform_int_distribution<int> count(3, 12), rings(1, 4);
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::uniform_int_distribution<int> coordinate(0, 2 + trial % 7);
+    std::vector<Ring> input;
+    for (int r = rings(random); r > 0; --r) {
+      std::vector<Vec2> points;
+      for (int k = count(random); k > 0; --k) points.push_back({double(coordinate(random)), double(coordinate(random))});
+      input.push_back(make_ring(points));
+    }
+    const auto out = resolve_positive_winding(input);
+    ASSERT_EQ(boundary_problem(out), "") << "trial " << trial;
+    ASSERT_NEAR(total_area(out), clipper_positive_area(input), clipper_tolerance(input)) << "trial " << trial;
+  }
+}
+
+TEST(PositiveWinding, ManySmallRingsSomeOverlapping) {
+  std::vector<Ring> input;
+  std::mt19937 random(5);
+  for (int k = 0; k < 400; ++k) {
+    input.push_back(noisy_circle(k % 20 - (k % 25 == 24 ? 0.5 : 0), k / 20, 0.3, 50, 0.3, 0.5, random));
+  }
+  input.push_back(reversed(noisy_circle(5, 5, 0.2, 50, 0.3, 0.5, random)));  // a hole in one of them
+  ResolveStats stats;
+  const auto out = resolve_positive_winding(input, &stats);
+  EXPECT_EQ(boundary_problem(out), "");
+  EXPECT_NEAR(total_area(out), clipper_positive_area(input), clipper_tolerance(input));
+  EXPECT_EQ(stats.crossing_rings, 2u * 16u);
+}
+
+// A ring around many rings: the winding around each comes from an index of its edges by y.
+TEST(PositiveWinding, ManyRingsInsideABigOne) {
+  std::mt19937 random(8);
+  std::vector<Ring> input = {noisy_circle(0, 0, 10, 2000, 0.3, 0.5, random)};
+  for (int k = 0; k < 36; ++k) {
+    const double x = -6 + 2 * (k % 6) + (k % 9 == 4 ? 1.2 : 0), y = -6 + 2 * (k / 6);
+    Ring ring = noisy_circle(x, y, 0.7, 40, 0.3, 0.5, random);
+    input.push_back(k % 2 ? reversed(ring) : ring);  // holes, and islands that change nothing
+  }
+  input.push_back(noisy_circle(30, 0, 1, 40, 0.3, 0.5, random));  // outside
+  const auto out = resolve_checked(input);
+  EXPECT_NEAR(total_area(out), clipper_positive_area(input), clipper_tolerance(input));
+}
+
+// The check catches each way a boundary can be wrong.
+TEST(BoundaryProblem, CatchesBrokenBoundaries) {
+  EXPECT_EQ(boundary_problem({square(0, 0, 1), square(1, 1, 1), square(3, 0, 4), square(4, 1, 1, true)}), "");
+  EXPECT_NE(boundary_problem({make_ring({{0, 0}, {2, 2}, {2, 0}, {0, 2}})}), "");             // figure-8
+  EXPECT_NE(boundary_problem({make_ring({{0, 0}, {2, 0}, {1, 0}, {1, 1}})}), "");             // folds back
+  EXPECT_NE(boundary_problem({make_ring({{0, 0}, {2, 0}, {2, 2}, {1, 0}, {0, 2}})}), "");     // touches itself
+  EXPECT_NE(boundary_problem({square(0, 0, 2), square(1, 1, 2)}), "");                         // rings cross
+  EXPECT_NE(boundary_problem({square(0, 0, 1), square(1, 0, 1)}), "");                         // share an edge
+  EXPECT_NE(boundary_problem({square(0, 0, 4), square(1, 1, 2)}), "");                         // outer in outer
+  EXPECT_NE(boundary_problem({square(0, 0, 2, true)}), "");                                    // hole in nothing
+  EXPECT_NE(boundary_problem({square(0, 0, 4), square(5, 1, 2, true)}), "");                   // hole outside
+  // Through vertices only: from inside the square to outside at (2,0), back in at (0,2).
+  EXPECT_NE(boundary_problem({square(0, 0, 4), make_ring({{1, 1}, {2, 0}, {3, -1}, {-1, -1}, {0, 2}})}), "");
+  EXPECT_NE(boundary_problem({make_ring({{0, 0}, {1, 0}})}), "");                              // too short
 }
 
 }  // namespace

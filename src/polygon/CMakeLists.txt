@@ -1,3 +1,4 @@
-# The one translation unit with CGAL's Arrangement_2 over Epeck: slow to compile, so alone.
-add_library(hatch3d_polygon STATIC resolve_positive_winding.cpp)
+# The exact positive-winding resolution (box filter, exact predicates, a planar graph of the
+# rings that meet: no Arrangement_2) and an exact boundary check, each in one translation unit.
+add_library(hatch3d_polygon STATIC resolve_positive_winding.cpp boundary_problem.cpp)
 target_link_libraries(hatch3d_polygon PUBLIC hatch3d_core PRIVATE CGAL::CGAL hatch3d_warnings)
