@@ -257,3 +257,23 @@ TEST(CliHatch, HelpListsTheCommand) {
 
 }  // namespace
 }  // namespace hatch3d
+
+namespace hatch3d {
+namespace {
+
+// On the can the label's dark strokes make neighbouring offsets cross: those crossings are
+// resolved and counted, and the totals add up the layers'.
+TEST(CliHatch, CrossingsResolvedAreCounted) {
+  const std::string dir = out_dir();
+  const CliRun r = run("hatch-outlines -q --layers 190:210 " + quoted(test::project_data("samples/can/can.obj")) + " -o " +
+                       quoted(dir));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(dir + "/hatched.json"));
+  std::size_t sum = 0;
+  for (const auto& layer : j["layers"]) sum += layer["crossings_resolved"].get<std::size_t>();
+  EXPECT_EQ(j["totals"]["crossings_resolved"].get<std::size_t>(), sum);
+  EXPECT_GT(sum, 0u);
+}
+
+}  // namespace
+}  // namespace hatch3d

@@ -99,6 +99,7 @@ struct HatchedLayer {
   std::vector<Region> regions;
   DisplaceStats stats;
   std::size_t resolved_rings = 0;  // rings after the positive-winding resolution
+  std::size_t crossings = 0;       // pairs of displaced edges that met and were resolved
 };
 
 // Lightness in [0, 1] of slice segment `segment` of loop `loop` at parameter t.

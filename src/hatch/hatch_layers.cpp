@@ -62,7 +62,7 @@ std::vector<Region> nest_rings(const std::vector<polygon::Ring>& rings) {
   return regions;
 }
 
-std::vector<Region> resolve(const std::vector<DisplacedLoop>& loops, std::size_t& ring_count) {
+std::vector<Region> resolve(const std::vector<DisplacedLoop>& loops, std::size_t& ring_count, std::size_t& crossings) {
   std::vector<polygon::Ring> rings;
   for (const DisplacedLoop& loop : loops) {
     if (loop.points.size() < 3) continue;
@@ -71,8 +71,10 @@ std::vector<Region> resolve(const std::vector<DisplacedLoop>& loops, std::size_t
     ring.ids = loop.segment;
     rings.push_back(std::move(ring));
   }
-  const std::vector<polygon::Ring> resolved = polygon::resolve_positive_winding(rings);
+  polygon::ResolveStats stats;
+  const std::vector<polygon::Ring> resolved = polygon::resolve_positive_winding(rings, &stats);
   ring_count = resolved.size();
+  crossings = stats.crossings;
   return nest_rings(resolved);
 }
 
@@ -112,7 +114,7 @@ std::vector<HatchedLayer> hatch_layers(const slice::LayerStack& stack, const Lig
       };
       h.displaced.push_back(displace_loop(loop, offset, settings, h.stats));
     }
-    h.regions = resolve(h.displaced, h.resolved_rings);
+    h.regions = resolve(h.displaced, h.resolved_rings, h.crossings);
   });
   return out;
 }
@@ -126,8 +128,8 @@ std::vector<Region> offset_regions(const std::vector<Region>& regions, double of
     loops.push_back(displace_ring(r.outer, constant, settings, stats));
     for (const auto& hole : r.holes) loops.push_back(displace_ring(hole, constant, settings, stats));
   }
-  std::size_t rings = 0;
-  return resolve(loops, rings);
+  std::size_t rings = 0, crossings = 0;
+  return resolve(loops, rings, crossings);
 }
 
 }  // namespace hatch3d::hatch

@@ -67,7 +67,7 @@ std::string hatched_json(const slice::LayerStack& stack, const std::vector<hatch
                 {"last", range.end > range.begin ? ordered_json(range.end - 1) : ordered_json(nullptr)}};
 
   hatch::DisplaceStats all;
-  std::size_t black = 0, empty = 0, displaced = 0, displaced_points = 0, rings = 0, regions = 0, holes = 0, points = 0;
+  std::size_t black = 0, empty = 0, displaced = 0, displaced_points = 0, rings = 0, crossings = 0, regions = 0, holes = 0, points = 0;
   double area = 0, slice_area = 0, volume = 0, slice_volume = 0;
   ordered_json layers = ordered_json::array();
   for (std::size_t k = 0; k < hatched.size(); ++k) {
@@ -102,6 +102,7 @@ std::string hatched_json(const slice::LayerStack& stack, const std::vector<hatch
     e["displaced_loops"] = layer.displaced.size();
     e["displaced_points"] = n_displaced_points;
     e["resolved_rings"] = layer.resolved_rings;
+    e["crossings_resolved"] = layer.crossings;
     e["regions"] = layer.regions.size();
     e["holes"] = n_holes;
     e["region_points"] = n_points;
@@ -114,6 +115,7 @@ std::string hatched_json(const slice::LayerStack& stack, const std::vector<hatch
     displaced += layer.displaced.size();
     displaced_points += n_displaced_points;
     rings += layer.resolved_rings;
+    crossings += layer.crossings;
     regions += layer.regions.size();
     holes += n_holes;
     points += n_points;
@@ -136,6 +138,7 @@ std::string hatched_json(const slice::LayerStack& stack, const std::vector<hatch
                  {"displaced_loops", displaced},
                  {"displaced_points", displaced_points},
                  {"resolved_rings", rings},
+                 {"crossings_resolved", crossings},
                  {"regions", regions},
                  {"holes", holes},
                  {"region_points", points},
