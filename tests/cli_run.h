@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -42,5 +43,21 @@ inline CliRun run_cli(const std::string& args) {
 }
 
 inline std::string quoted(const std::string& s) { return "'" + s + "'"; }
+
+// A fresh output folder named after the test (it does not exist yet: the command creates it).
+inline std::string out_dir(const std::string& suffix = "") {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) /
+                                    ("hatch3d_" + std::string(info->test_suite_name()) + "_" + info->name() + suffix);
+  std::filesystem::remove_all(dir);
+  return dir.string();
+}
+
+// How often `what` occurs in `text`.
+inline std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
 
 }  // namespace hatch3d::test

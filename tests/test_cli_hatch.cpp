@@ -26,19 +26,8 @@ using test::slurp;
 
 CliRun run(const std::string& args) { return test::run_cli(args); }
 
-// A fresh output folder per test (it does not exist yet: the command creates it).
-std::string out_dir(const std::string& suffix = "") {
-  const fs::path dir = fs::path(::testing::TempDir()) /
-                       ("hatch3d_cli_hatch_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + suffix);
-  fs::remove_all(dir);
-  return dir.string();
-}
-
-std::size_t count(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
+using test::count;
+using test::out_dir;
 
 const std::string plaque = test::project_data("samples/plaque/plaque.obj");
 

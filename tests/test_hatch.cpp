@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "hatch/hatch.h"
 #include "mesh/mesh.h"
+#include "preview/outlines.h"
 #include "slice/slice.h"
 #include "test_paths.h"
 #include "texture/texture.h"
@@ -276,13 +277,7 @@ TEST(HatchLayers, PlaqueOffsetsStayInTheirBounds) {
   slice::SliceOptions so;
   const auto stack = slice::slice_mesh(m, so);
   HatchSettings s;
-  const auto layers = hatch_layers(
-      stack, [&](const slice::OutlineSegment& seg, double t) {
-        const mesh::Vec2 uv{seg.uv_begin[0] + t * (seg.uv_end[0] - seg.uv_begin[0]),
-                            seg.uv_begin[1] + t * (seg.uv_end[1] - seg.uv_begin[1])};
-        return texture::tone_at_uv(tones, m, seg.triangle, uv);
-      },
-      s);
+  const auto layers = hatch_layers(stack, preview::mesh_segment_tone(m, tones), s);
   ASSERT_EQ(layers.size(), stack.layers.size());
   double lo = 1, hi = -1;
   for (const auto& layer : layers) {
@@ -334,13 +329,7 @@ namespace {
 TEST(HatchLayers, EverySharedModelHatchesCleanly) {
   const std::string root = test::shared_data("");
   HATCH3D_REQUIRE_SHARED(root);
-  std::vector<std::string> files;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
-    static const std::set<std::string> meshes = {".obj", ".off", ".stl", ".STL", ".gltf", ".glb", ".dae",
-                                                 ".smd", ".iqm", ".ac", ".lwo", ".ply", ".amf", ".3mf"};
-    if (entry.is_regular_file() && meshes.count(entry.path().extension().string())) files.push_back(entry.path().string());
-  }
-  std::sort(files.begin(), files.end());
+  const std::vector<std::string> files = test::shared_mesh_files();
   std::size_t hatched = 0, layers_checked = 0, degenerate_unclean = 0;
   for (const std::string& path : files) {
     SCOPED_TRACE(path);
@@ -360,15 +349,7 @@ TEST(HatchLayers, EverySharedModelHatchesCleanly) {
     const auto tones = texture::prepare_tones(m);
     const auto stack = slice::slice_mesh(m);
     HatchSettings s;
-    const auto layers = hatch_layers(
-        stack,
-        [&](const slice::OutlineSegment& seg, double t) {
-          if (seg.triangle == slice::kNone) return 0.5;
-          const mesh::Vec2 uv{seg.uv_begin[0] + t * (seg.uv_end[0] - seg.uv_begin[0]),
-                              seg.uv_begin[1] + t * (seg.uv_end[1] - seg.uv_begin[1])};
-          return texture::tone_at_uv(tones, m, seg.triangle, uv);
-        },
-        s);
+    const auto layers = hatch_layers(stack, preview::mesh_segment_tone(m, tones), s);
     const bool broken_file = path.find("/degenerate/") != std::string::npos;
     for (const auto& layer : layers) {
       if (layer.regions.empty()) continue;

@@ -1080,13 +1080,7 @@ TEST(SliceRealModels, EverySharedModel) {
   const std::string root = test::shared_data("");
   HATCH3D_REQUIRE_SHARED(root);
   std::size_t sliced = 0, volume_checked = 0;
-  std::vector<std::string> files;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
-    static const std::set<std::string> meshes = {".obj", ".off", ".stl", ".STL", ".gltf", ".glb", ".dae",
-                                                 ".smd", ".iqm", ".ac", ".lwo", ".ply", ".amf", ".3mf"};
-    if (entry.is_regular_file() && meshes.count(entry.path().extension().string())) files.push_back(entry.path().string());
-  }
-  std::sort(files.begin(), files.end());
+  const std::vector<std::string> files = test::shared_mesh_files();
   for (const std::string& path : files) {
     SCOPED_TRACE(path);
     mesh::LoadOptions o;

@@ -59,7 +59,7 @@ hatch::HatchSettings hatch_settings(const HatchOutlinesOptions& o) {
 
 int run_hatch_outlines(const MeshOptions& mesh_options, const HatchOutlinesOptions& o) {
   // Every setting is checked before the (possibly long) load, and before DIR is touched.
-  mesh::LoadOptions load = mesh_options.load_options();
+  const mesh::LoadOptions load = mesh_options.load_options();
   const texture::ToneOptions tone = mesh_options.tone_options();
   slice::SliceOptions settings = o.slicing.slice_options();
   const hatch::HatchSettings hatching = hatch_settings(o);
@@ -73,10 +73,9 @@ int run_hatch_outlines(const MeshOptions& mesh_options, const HatchOutlinesOptio
   double hatch_seconds = 0, write_seconds = 0;
   {
     ProgressBar bar(mesh_options.quiet);
-    load.progress = bar.callback();
-    m = mesh::load_mesh(mesh_options.path, load);
-    if (load.progress) load.progress("reading textures", 1.0);
-    tones = texture::prepare_tones(m, tone);
+    LoadedMesh loaded = load_with_tones(mesh_options, load, tone, bar.callback());
+    m = std::move(loaded.mesh);
+    tones = std::move(loaded.tones);
     // The same rule as slice_mesh: a bad range fails here, before slicing.
     layer_range(requested, slice::layer_planes(m.report.bbox_mm[1][2], settings).size());
     settings.progress = bar.callback();
@@ -87,10 +86,7 @@ int run_hatch_outlines(const MeshOptions& mesh_options, const HatchOutlinesOptio
     slice::LayerStack shown;
     shown.layers.assign(stack.layers.begin() + static_cast<std::ptrdiff_t>(range.begin),
                         stack.layers.begin() + static_cast<std::ptrdiff_t>(range.end));
-    const preview::SegmentTone segment_tone = preview::mesh_segment_tone(m, tones);
-    const hatch::LightnessAt lightness = [&segment_tone](const slice::OutlineSegment& s, double t) {
-      return s.triangle == slice::kNone ? 0.5 : segment_tone(s, t);  // a joined gap has no surface
-    };
+    const hatch::LightnessAt lightness = preview::mesh_segment_tone(m, tones);
     if (load.progress) load.progress("hatching", 0.0);
     const auto t0 = std::chrono::steady_clock::now();
     hatched = hatch::hatch_layers(shown, lightness, hatching);
@@ -105,11 +101,9 @@ int run_hatch_outlines(const MeshOptions& mesh_options, const HatchOutlinesOptio
     preview::write_hatched(o.dir, stack, hatched, range, info, write);
     write_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   }
-  if (!mesh_options.quiet) {
-    for (const auto& w : m.report.warnings) std::cerr << "warning: " << mesh_options.path << ": " << w << "\n";
-    for (const auto& w : tones.warnings) std::cerr << "warning: " << mesh_options.path << ": " << w << "\n";
-    for (const auto& d : stack.report.diagnostics) std::cerr << "warning: " << mesh_options.path << ": " << d << "\n";
-  }
+  print_warnings(mesh_options, m.report.warnings);
+  print_warnings(mesh_options, tones.warnings);
+  print_warnings(mesh_options, stack.report.diagnostics);
   if (o.timings) {
     for (const auto& [step, seconds] : m.report.timings_s) std::fprintf(stderr, "time: %-20s %8.3f s\n", step.c_str(), seconds);
     for (const auto& [step, seconds] : stack.report.timings_s) std::fprintf(stderr, "time: %-20s %8.3f s\n", step.c_str(), seconds);

@@ -83,21 +83,17 @@ ordered_json info_json(const mesh::TexturedMesh& m, const texture::MeshTones& to
 
 // Loads, prepares tones, prints. Returns the exit code.
 int run_info(const MeshOptions& options, bool timings) {
-  mesh::LoadOptions load = options.load_options();
+  const mesh::LoadOptions load = options.load_options();
   const texture::ToneOptions tone = options.tone_options();
-  mesh::TexturedMesh m;
-  texture::MeshTones tones;
+  LoadedMesh loaded;
   {
     ProgressBar bar(options.quiet);
-    load.progress = bar.callback();
-    m = mesh::load_mesh(options.path, load);
-    if (load.progress) load.progress("reading textures", 1.0);
-    tones = texture::prepare_tones(m, tone);
+    loaded = load_with_tones(options, load, tone, bar.callback());
   }
-  if (!options.quiet) {
-    for (const auto& w : m.report.warnings) std::cerr << "warning: " << options.path << ": " << w << "\n";
-    for (const auto& w : tones.warnings) std::cerr << "warning: " << options.path << ": " << w << "\n";
-  }
+  const mesh::TexturedMesh& m = loaded.mesh;
+  const texture::MeshTones& tones = loaded.tones;
+  print_warnings(options, m.report.warnings);
+  print_warnings(options, tones.warnings);
   if (timings) {
     for (const auto& [step, seconds] : m.report.timings_s) {
       std::fprintf(stderr, "time: %-20s %8.3f s\n", step.c_str(), seconds);

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "apps/hatch3d/commands.h"
 #include "apps/hatch3d/mesh_options.h"
@@ -29,7 +30,7 @@ struct SliceOutlinesOptions {
 
 int run_slice_outlines(const MeshOptions& mesh_options, const SliceOutlinesOptions& o) {
   // Every setting is checked before the (possibly long) load, and before DIR is touched.
-  mesh::LoadOptions load = mesh_options.load_options();
+  const mesh::LoadOptions load = mesh_options.load_options();
   const texture::ToneOptions tone = mesh_options.tone_options();
   slice::SliceOptions settings = o.slicing.slice_options();
   const RequestedLayers requested = parse_layers(o.slicing.layers);
@@ -41,10 +42,9 @@ int run_slice_outlines(const MeshOptions& mesh_options, const SliceOutlinesOptio
   preview::LayerRange range;
   {
     ProgressBar bar(mesh_options.quiet);
-    load.progress = bar.callback();
-    m = mesh::load_mesh(mesh_options.path, load);
-    if (load.progress) load.progress("reading textures", 1.0);
-    tones = texture::prepare_tones(m, tone);
+    LoadedMesh loaded = load_with_tones(mesh_options, load, tone, bar.callback());
+    m = std::move(loaded.mesh);
+    tones = std::move(loaded.tones);
     // The same rule as slice_mesh: a bad range fails here, before slicing.
     layer_range(requested, slice::layer_planes(m.report.bbox_mm[1][2], settings).size());
     settings.progress = bar.callback();
@@ -57,11 +57,9 @@ int run_slice_outlines(const MeshOptions& mesh_options, const SliceOutlinesOptio
     write.progress = bar.callback();
     preview::write_outlines(o.dir, stack, range, preview::mesh_segment_tone(m, tones), info, write);
   }
-  if (!mesh_options.quiet) {
-    for (const auto& w : m.report.warnings) std::cerr << "warning: " << mesh_options.path << ": " << w << "\n";
-    for (const auto& w : tones.warnings) std::cerr << "warning: " << mesh_options.path << ": " << w << "\n";
-    for (const auto& d : stack.report.diagnostics) std::cerr << "warning: " << mesh_options.path << ": " << d << "\n";
-  }
+  print_warnings(mesh_options, m.report.warnings);
+  print_warnings(mesh_options, tones.warnings);
+  print_warnings(mesh_options, stack.report.diagnostics);
   if (o.timings) {
     for (const auto& [step, seconds] : m.report.timings_s) std::fprintf(stderr, "time: %-20s %8.3f s\n", step.c_str(), seconds);
     for (const auto& [step, seconds] : stack.report.timings_s) std::fprintf(stderr, "time: %-20s %8.3f s\n", step.c_str(), seconds);

@@ -2,6 +2,7 @@
 #include "apps/hatch3d/mesh_options.h"
 
 #include <cmath>
+#include <iostream>
 
 #include "core/error.h"
 
@@ -43,6 +44,22 @@ texture::ToneOptions MeshOptions::tone_options() const {
   if (!(default_grey >= 0 && default_grey <= 1)) throw InputError("--default-grey", "must lie in [0, 1]");
   to.default_grey = default_grey;
   return to;
+}
+
+LoadedMesh load_with_tones(const MeshOptions& options, const mesh::LoadOptions& load, const texture::ToneOptions& tone,
+                           const ProgressCallback& progress) {
+  mesh::LoadOptions with_progress = load;
+  with_progress.progress = progress;
+  LoadedMesh loaded;
+  loaded.mesh = mesh::load_mesh(options.path, with_progress);
+  if (progress) progress("reading textures", 1.0);
+  loaded.tones = texture::prepare_tones(loaded.mesh, tone);
+  return loaded;
+}
+
+void print_warnings(const MeshOptions& options, const std::vector<std::string>& lines) {
+  if (options.quiet) return;
+  for (const auto& line : lines) std::cerr << "warning: " << options.path << ": " << line << "\n";
 }
 
 }  // namespace hatch3d::cli

@@ -29,4 +29,16 @@ struct MeshOptions {
 
 void add_mesh_options(CLI::App& command, MeshOptions& options);
 
+struct LoadedMesh {
+  mesh::TexturedMesh mesh;
+  texture::MeshTones tones;
+};
+
+// Loads options.path and prepares its tones, telling `progress` the steps.
+LoadedMesh load_with_tones(const MeshOptions& options, const mesh::LoadOptions& load, const texture::ToneOptions& tone,
+                           const ProgressCallback& progress);
+
+// Prints "warning: PATH: line" for each line on stderr, unless quiet.
+void print_warnings(const MeshOptions& options, const std::vector<std::string>& lines);
+
 }  // namespace hatch3d::cli
