@@ -324,8 +324,8 @@ namespace {
 
 // Every model of ../shared/data that loads and slices, scaled to 10 mm high, hatched on every
 // layer: the resolved regions are simple, holes lie in their outers (exact checks). The broken
-// files of degenerate/ are only counted: where outlines cross in slivers, rounding the exact
-// crossing points to double can leave a ring that touches itself (snap rounding would cure it).
+// files of degenerate/ are only counted (the resolution splits boundaries at repeated vertices,
+// so none is expected; the count is printed).
 TEST(HatchLayers, EverySharedModelHatchesCleanly) {
   const std::string root = test::shared_data("");
   HATCH3D_REQUIRE_SHARED(root);

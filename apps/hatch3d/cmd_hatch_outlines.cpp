@@ -105,10 +105,9 @@ int run_hatch_outlines(const MeshOptions& mesh_options, const HatchOutlinesOptio
   print_warnings(mesh_options, tones.warnings);
   print_warnings(mesh_options, stack.report.diagnostics);
   if (o.timings) {
-    for (const auto& [step, seconds] : m.report.timings_s) std::fprintf(stderr, "time: %-20s %8.3f s\n", step.c_str(), seconds);
-    for (const auto& [step, seconds] : stack.report.timings_s) std::fprintf(stderr, "time: %-20s %8.3f s\n", step.c_str(), seconds);
-    std::fprintf(stderr, "time: %-20s %8.3f s\n", "hatch and resolve", hatch_seconds);
-    std::fprintf(stderr, "time: %-20s %8.3f s\n", "write files", write_seconds);
+    print_timings(m.report.timings_s);
+    print_timings(stack.report.timings_s);
+    print_timings({{"hatch and resolve", hatch_seconds}, {"write files", write_seconds}});
   }
   return 0;
 }

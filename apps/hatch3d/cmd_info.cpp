@@ -94,11 +94,7 @@ int run_info(const MeshOptions& options, bool timings) {
   const texture::MeshTones& tones = loaded.tones;
   print_warnings(options, m.report.warnings);
   print_warnings(options, tones.warnings);
-  if (timings) {
-    for (const auto& [step, seconds] : m.report.timings_s) {
-      std::fprintf(stderr, "time: %-20s %8.3f s\n", step.c_str(), seconds);
-    }
-  }
+  if (timings) print_timings(m.report.timings_s);
   std::cout << info_json(m, tones).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
   return 0;
 }

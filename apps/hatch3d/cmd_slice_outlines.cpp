@@ -61,8 +61,8 @@ int run_slice_outlines(const MeshOptions& mesh_options, const SliceOutlinesOptio
   print_warnings(mesh_options, tones.warnings);
   print_warnings(mesh_options, stack.report.diagnostics);
   if (o.timings) {
-    for (const auto& [step, seconds] : m.report.timings_s) std::fprintf(stderr, "time: %-20s %8.3f s\n", step.c_str(), seconds);
-    for (const auto& [step, seconds] : stack.report.timings_s) std::fprintf(stderr, "time: %-20s %8.3f s\n", step.c_str(), seconds);
+    print_timings(m.report.timings_s);
+    print_timings(stack.report.timings_s);
   }
   return 0;
 }

@@ -2,6 +2,7 @@
 #include "apps/hatch3d/mesh_options.h"
 
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 
 #include "core/error.h"
@@ -55,6 +56,10 @@ LoadedMesh load_with_tones(const MeshOptions& options, const mesh::LoadOptions& 
   if (progress) progress("reading textures", 1.0);
   loaded.tones = texture::prepare_tones(loaded.mesh, tone);
   return loaded;
+}
+
+void print_timings(const std::vector<std::pair<std::string, double>>& steps) {
+  for (const auto& [step, seconds] : steps) std::fprintf(stderr, "time: %-20s %8.3f s\n", step.c_str(), seconds);
 }
 
 void print_warnings(const MeshOptions& options, const std::vector<std::string>& lines) {

@@ -2,6 +2,8 @@
 // Options every command that reads a mesh shares: units, axes, placement, repair, tones.
 #pragma once
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -37,6 +39,9 @@ struct LoadedMesh {
 // Loads options.path and prepares its tones, telling `progress` the steps.
 LoadedMesh load_with_tones(const MeshOptions& options, const mesh::LoadOptions& load, const texture::ToneOptions& tone,
                            const ProgressCallback& progress);
+
+// Prints "time: STEP  SECONDS s" for each step on stderr.
+void print_timings(const std::vector<std::pair<std::string, double>>& steps);
 
 // Prints "warning: PATH: line" for each line on stderr, unless quiet.
 void print_warnings(const MeshOptions& options, const std::vector<std::string>& lines);
