@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <iostream>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -384,6 +386,67 @@ TEST(BoundaryProblem, CatchesBrokenBoundaries) {
   // Through vertices only: from inside the square to outside at (2,0), back in at (0,2).
   EXPECT_NE(boundary_problem({square(0, 0, 4), make_ring({{1, 1}, {2, 0}, {3, -1}, {-1, -1}, {0, 2}})}), "");
   EXPECT_NE(boundary_problem({make_ring({{0, 0}, {1, 0}})}), "");                              // too short
+}
+
+
+// Clipper's intersection or difference of two ring sets, each filled by the positive rule.
+double clipper_area(const std::vector<Ring>& a, const std::vector<Ring>& b, ClipperLib::ClipType type) {
+  auto paths = [](const std::vector<Ring>& rings) {
+    ClipperLib::Paths out;
+    for (const Ring& r : rings) {
+      ClipperLib::Path p;
+      for (const Vec2& v : r.points) p.emplace_back(std::llround(v[0] * kScale), std::llround(v[1] * kScale));
+      out.push_back(p);
+    }
+    return out;
+  };
+  ClipperLib::Clipper c;
+  c.AddPaths(paths(a), ClipperLib::ptSubject, true);
+  c.AddPaths(paths(b), ClipperLib::ptClip, true);
+  ClipperLib::Paths result;
+  c.Execute(type, result, ClipperLib::pftPositive, ClipperLib::pftPositive);
+  double area = 0;
+  for (const auto& p : result) area += ClipperLib::Area(p);
+  return area / (kScale * kScale);
+}
+
+// Winding >= 2 over two resolved sets is their intersection; one set reversed and winding >= 1
+// is their difference. Both against Clipper's own intersection and difference. Resolved sets
+// have rounded crossing points (thirds, sevenths): this once gave needles whose rounded
+// boundaries crossed, in 18 of these 3,000 operations.
+TEST(WindingAtLeast, IntersectionAndDifferenceMatchClipper) {
+  std::mt19937 random(23);
+  std::uniform_int_distribution<int> count(3, 10), rings(1, 3);
+  for (int trial = 0; trial < 1500; ++trial) {
+    std::uniform_int_distribution<int> coordinate(0, 2 + trial % 6);
+    std::vector<Ring> a, b;
+    for (auto* set : {&a, &b})
+      for (int r = rings(random); r > 0; --r) {
+        std::vector<Vec2> points;
+        for (int k = count(random); k > 0; --k) points.push_back({double(coordinate(random)), double(coordinate(random))});
+        set->push_back(make_ring(points));
+      }
+    const std::vector<Ring> ra = resolve_positive_winding(a), rb = resolve_positive_winding(b);
+    std::vector<Ring> both = ra;
+    both.insert(both.end(), rb.begin(), rb.end());
+    const auto intersection = resolve_winding_at_least(both, 2);
+    ASSERT_NEAR(total_area(intersection), clipper_area(a, b, ClipperLib::ctIntersection), 2 * clipper_tolerance(both))
+        << "trial " << trial;
+    std::vector<Ring> minus = ra;
+    for (const Ring& r : rb) minus.push_back(reversed(r));
+    const auto difference = resolve_winding_at_least(minus, 1);
+    ASSERT_EQ(boundary_problem(intersection), "") << "trial " << trial;
+    ASSERT_EQ(boundary_problem(difference), "") << "trial " << trial;
+    ASSERT_NEAR(total_area(difference), clipper_area(a, b, ClipperLib::ctDifference), 2 * clipper_tolerance(both))
+        << "trial " << trial;
+  }
+}
+
+TEST(WindingAtLeast, ThreeSquaresMeetInOneCell) {
+  const auto out = resolve_winding_at_least({square(0, 0, 2), square(1, 0, 2), square(0, 1, 2)}, 3);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_DOUBLE_EQ(signed_area(out[0]), 1.0);
+  EXPECT_TRUE(resolve_winding_at_least({square(0, 0, 1), square(5, 0, 1)}, 2).empty());
 }
 
 }  // namespace

@@ -37,6 +37,12 @@ struct ResolveStats {
 // memory for the next call (inputs up to 2^18 points).
 std::vector<Ring> resolve_positive_winding(const std::vector<Ring>& rings, ResolveStats* stats = nullptr);
 
+// The same for the region of winding number >= min_winding (>= 1). With rings that each bound
+// a region of winding 1 (resolved outputs), min_winding = n gives the intersection of n of them;
+// reversing one set's rings and resolving with 1 gives a difference.
+std::vector<Ring> resolve_winding_at_least(const std::vector<Ring>& rings, int min_winding,
+                                           ResolveStats* stats = nullptr);
+
 // What is wrong with `rings` as the boundary of a region (empty if nothing), decided exactly
 // (CGAL's predicates): every ring has 3 or more points and is simple (no two non-adjacent edges
 // meet, consecutive ones only at their shared vertex); no two rings cross or share a segment

@@ -36,6 +36,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <utility>
 
 #include "polygon/polygon.h"
@@ -129,7 +130,8 @@ struct DisjointSets {
 // allocates nothing but its result (fresh pages cost more than the arithmetic here).
 class Resolver {
  public:
-  std::vector<Ring> run(const std::vector<Ring>& rings, ResolveStats& stats) {
+  std::vector<Ring> run(const std::vector<Ring>& rings, int min_winding, ResolveStats& stats) {
+    min_winding_ = min_winding;
     reset();
     load(rings);
     std::vector<Ring> out;
@@ -143,7 +145,7 @@ class Resolver {
     for (std::uint32_t r = 0; r < ring_count(); ++r) {
       if (crossing_ring_[r]) continue;
       const int outside = outside_[clusters_.find(r)], inside = outside + ring_orientation(r);
-      if ((inside > 0) == (outside > 0)) continue;
+      if ((inside >= min_winding_) == (outside >= min_winding_)) continue;
       Ring ring;
       ring.points.assign(pts_.begin() + begin_[r], pts_.begin() + begin_[r + 1]);
       ring.ids.assign(ids_.begin() + begin_[r], ids_.begin() + begin_[r + 1]);
@@ -158,6 +160,7 @@ class Resolver {
   std::size_t points() const { return pts_.size(); }
 
  private:
+  int min_winding_ = 1;
   // Input, without zero-length edges: ring r has points begin_[r] .. begin_[r + 1] - 1; edge i
   // runs from point i to point next_[i] and carries ids_[i].
   std::vector<Vec2> pts_;
@@ -834,7 +837,8 @@ class Resolver {
     }
 
     // Boundary: positive on the left, not on the right.
-    auto boundary = [&w](std::uint32_t h) { return w[h] > 0 && w[h ^ 1u] <= 0; };
+    const int k = min_winding_;
+    auto boundary = [&w, k](std::uint32_t h) { return w[h] >= k && w[h ^ 1u] < k; };
     std::vector<std::uint8_t>& traced = traced_;
     traced.assign(nh, 0);
     std::vector<std::uint32_t>& where = where_;
@@ -893,9 +897,22 @@ double signed_area(const Ring& ring) {
 }
 
 std::vector<Ring> resolve_positive_winding(const std::vector<Ring>& rings, ResolveStats* stats) {
+  return resolve_winding_at_least(rings, 1, stats);
+}
+
+std::vector<Ring> resolve_winding_at_least(const std::vector<Ring>& rings, int min_winding, ResolveStats* stats) {
+  if (min_winding < 1) throw std::invalid_argument("resolve_winding_at_least: min_winding must be >= 1");
   thread_local Resolver resolver;
   ResolveStats local;
-  std::vector<Ring> out = resolver.run(rings, local);
+  std::vector<Ring> out = resolver.run(rings, min_winding, local);
+  // Crossing points were rounded to doubles. In a needle thinner than that rounding the rounded
+  // boundary can cross itself; the output is then resolved again (its own winding is 1 inside)
+  // until nothing meets. Usually the first check finds nothing and keeps every ring whole.
+  for (int pass = 0, crossed = local.crossings > 0; crossed && pass < 8; ++pass) {
+    ResolveStats again;
+    out = resolver.run(out, 1, again);
+    crossed = again.crossings > 0;
+  }
   if (stats) *stats = local;
   if (resolver.points() > Resolver::kKeep) resolver = Resolver();  // do not keep a huge workspace
   return out;
