@@ -21,5 +21,7 @@ int run_reporting_errors_for(const std::string& path, const std::function<int()>
 Command add_info_command(CLI::App& app);
 Command add_slice_outlines_command(CLI::App& app);
 Command add_hatch_outlines_command(CLI::App& app);
+Command add_slice_command(CLI::App& app);
+Command add_settings_command(CLI::App& app);
 
 }  // namespace hatch3d::cli

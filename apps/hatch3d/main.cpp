@@ -31,7 +31,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   const std::vector<hatch3d::cli::Command> commands = {hatch3d::cli::add_info_command(app),
                                                        hatch3d::cli::add_slice_outlines_command(app),
-                                                       hatch3d::cli::add_hatch_outlines_command(app)};
+                                                       hatch3d::cli::add_hatch_outlines_command(app),
+                                                       hatch3d::cli::add_slice_command(app),
+                                                       hatch3d::cli::add_settings_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,5 @@
+// placeholder
+#include "apps/hatch3d/commands.h"
+namespace hatch3d::cli {
+Command add_settings_command(CLI::App& app) { return {app.add_subcommand("settings", "(not yet)"), [] { return 2; }}; }
+}  // namespace hatch3d::cli

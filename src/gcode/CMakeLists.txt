@@ -1,0 +1,2 @@
+add_library(hatch3d_gcode STATIC write_gcode.cpp)
+target_link_libraries(hatch3d_gcode PUBLIC hatch3d_toolpath hatch3d_core PRIVATE hatch3d_warnings)

@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Stage 6, G-code: layer plans to a file a dual-nozzle printer runs, and the estimate of how
+// long it takes. Coordinates are rounded here, once, to 1 um; E from the bead cross-section
+// (DESIGN.md eq. 5) and the filament diameter; feedrates in mm/min.
+//
+// Input: toolpath::LayerPlans and a Machine. Output: the G-code file (written to a temporary
+// and renamed: a failure leaves nothing) and an EmitSummary with the same numbers as the
+// header. estimate_print gives the summary without writing anything.
+#pragma once
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "core/progress.h"
+#include "toolpath/toolpath.h"
+
+namespace hatch3d::gcode {
+
+enum class Flavour { marlin, griffin };
+
+struct Extruder {
+  double nozzle_diameter = 0.4;      // mm
+  double filament_diameter = 1.75;   // mm
+  double print_temperature = 210;    // C
+  double initial_temperature = 210;  // C, for the first layer it prints
+  double standby_temperature = 175;  // C, while the other tool prints
+  double heat_up_rate = 1.4;         // C/s: when to start heating before the tool is needed
+  double offset_x = 0, offset_y = 0; // nozzle offset from the first nozzle, mm
+  double retraction_distance = 6.5;  // mm of filament
+  double retraction_speed = 25;      // mm/s
+  double tool_change_retraction = 16;  // mm of filament, before a tool change
+  double prime_after_change = 0;     // extra mm of filament pushed after a tool change
+  std::string material = "PLA";
+  std::string name;                  // e.g. "AA 0.4"
+};
+
+struct Machine {
+  Flavour flavour = Flavour::marlin;
+  std::string name = "generic dual-extruder Marlin";
+  double width = 220, depth = 220, height = 250;  // build volume, mm
+  double origin_x = 110, origin_y = 110;  // where the layers' (0, 0) goes on the bed
+  double acceleration = 3000;    // mm/s^2, printing and travel
+  double jerk = 20;              // mm/s: the largest instant speed change at a corner (classic jerk)
+  double max_speed_xy = 300, max_speed_z = 40, max_speed_e = 45;  // mm/s
+  double travel_speed = 150;     // mm/s
+  double z_speed = 10;           // mm/s
+  double z_hop = 0;              // mm lifted on retracted travel (0: none)
+  double min_travel_for_retraction = 1.5;  // mm: shorter travels never retract
+  bool relative_e = false;       // M83 and G92 E0 every layer (default absolute, M82)
+  bool apply_nozzle_offsets = true;  // shift each tool's coordinates by minus its offset
+  double bed_temperature = 60;
+  double fan_speed = 1.0;        // 0..1, from fan_layer on
+  int fan_layer = 1;
+  std::string start_code, end_code;  // with {placeholders}, see gcode.cpp
+  std::vector<Extruder> extruders = std::vector<Extruder>(2);
+};
+
+// Throws InputError(setting, reason) for absurd machines (and for plans with a tool it lacks).
+void validate(const Machine& machine);
+
+struct EmitSummary {
+  std::size_t layers = 0;
+  std::size_t tool_changes = 0;
+  std::size_t lines = 0;                       // lines of G-code written
+  double time_s = 0;                           // estimated print time (trapezoidal, with jerk)
+  std::array<double, toolpath::kFeatureCount> feature_time_s{};  // by toolpath::Feature
+  double travel_time_s = 0, retract_time_s = 0, tool_change_time_s = 0;
+  std::vector<double> filament_mm, filament_mm3;  // per extruder
+  std::vector<double> layer_time_s;               // per layer
+  std::array<double, 3> min{}, max{};             // bounding box of extruding moves, bed coordinates
+  std::size_t retractions = 0;
+};
+
+struct JobInfo {
+  std::string source;                  // the mesh file, for the header
+  std::vector<std::string> settings;   // "key = value" lines, written as comments at the end
+  ProgressCallback progress;
+};
+
+// Writes `path` (atomically). Throws InputError(path, reason) if it cannot.
+EmitSummary write_gcode(const std::string& path, const std::vector<toolpath::LayerPlan>& layers,
+                        const Machine& machine, const JobInfo& job);
+
+// The same numbers without writing anything.
+EmitSummary estimate_print(const std::vector<toolpath::LayerPlan>& layers, const Machine& machine);
+
+}  // namespace hatch3d::gcode

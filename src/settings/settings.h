@@ -1,0 +1,63 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Settings: every setting of a print with its type, unit, default and meaning; profiles (JSON
+// files) and command-line overrides on top of the defaults.
+//
+// Input: a profile file (optional) and "key=value" overrides. Output: a Settings value of
+// plain text-keyed values, read by apps/ into each stage's own settings struct. Stage-neutral:
+// it knows the names, not the stages.
+#pragma once
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace hatch3d::settings {
+
+enum class Type { number, integer, boolean, text, choice };
+
+struct SettingInfo {
+  std::string key;        // e.g. "layer_height", "extruder1.offset_x"
+  Type type = Type::number;
+  std::string unit;       // "mm", "mm/s", "C", "%", "" ...
+  std::string default_value;  // as it would be written after --set key=
+  std::string meaning;    // one line
+  double min = 0, max = 0;    // valid range for number/integer (inclusive)
+  std::vector<std::string> choices;  // for Type::choice
+};
+
+// Every setting, in the order `hatch3d settings` lists them.
+const std::vector<SettingInfo>& all_settings();
+// nullptr if there is no such key.
+const SettingInfo* find_setting(const std::string& key);
+
+class Settings {
+ public:
+  Settings();  // every setting at its default
+
+  // A profile: {"name": ..., "description": ..., "settings": {key: value, ...}}; values as JSON
+  // numbers, booleans or strings (text may also be an array of lines). Throws
+  // InputError(path, reason) for a missing or corrupt file, unknown keys or bad values.
+  void load_profile(const std::string& path);
+  // "key=value". Throws InputError("--set " + assignment, reason).
+  void apply_override(const std::string& assignment);
+  // Sets one value from its text form; `origin` names where it came from, for errors.
+  void set(const std::string& key, const std::string& value, const std::string& origin);
+
+  double number(const std::string& key) const;  // number or integer
+  int integer(const std::string& key) const;
+  bool flag(const std::string& key) const;
+  const std::string& text(const std::string& key) const;  // text or choice
+
+  // Every key with its value, in all_settings() order (for the report and G-code comments).
+  std::vector<std::pair<std::string, std::string>> values() const;
+  // Keys changed from their defaults, with where they were set (profile path or --set).
+  const std::map<std::string, std::string>& origins() const { return origins_; }
+  const std::string& profile_name() const { return profile_name_; }
+
+ private:
+  std::map<std::string, std::string> values_;
+  std::map<std::string, std::string> origins_;
+  std::string profile_name_;
+};
+
+}  // namespace hatch3d::settings

@@ -1,0 +1,5 @@
+add_library(hatch3d_toolpath STATIC toolpath.cpp plan_toolpaths.cpp skin_areas.cpp clip_lines.cpp
+  connect_lines.cpp order_paths.cpp crosses_boundary.cpp)
+target_link_libraries(hatch3d_toolpath
+  PUBLIC hatch3d_hatch hatch3d_core
+  PRIVATE hatch3d_polygon TBB::tbb hatch3d_warnings)

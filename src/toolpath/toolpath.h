@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Stage 5, toolpaths: what each layer prints, in order. Walls along the hatched outlines,
+// top and bottom skin (the outermost skin layer with horizontal hatching: line width from the
+// lightness seen on the surface, speed for constant flow, DESIGN.md eq. 4-5), sparse infill,
+// a prime tower and a skirt; one extruder per layer by colour; travel decisions.
+//
+// Input: the hatched layers (hatch::hatch_layers; or constant-offset regions for a print
+// without hatching), a lightness probe for skins and ToolpathSettings. Output: LayerPlans of
+// plain values in millimetres and mm/s, not yet rounded; the G-code stage rounds once.
+#pragma once
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/progress.h"
+#include "hatch/hatch.h"
+
+namespace hatch3d::toolpath {
+
+using Vec2 = std::array<double, 2>;
+
+enum class Feature : std::uint8_t { wall_outer, wall_inner, skin, fill, prime_tower, skirt };
+constexpr std::size_t kFeatureCount = 6;
+// The G-code comment name: WALL-OUTER, WALL-INNER, SKIN, FILL, PRIME-TOWER, SKIRT.
+const char* feature_name(Feature feature);
+
+// One extrusion path. Segment i runs from points[i] to points[i + 1]; a closed path has one
+// more segment, from the last point back to the first.
+struct Path {
+  Feature feature = Feature::wall_outer;
+  bool closed = false;
+  std::vector<Vec2> points;
+  std::vector<double> width;  // per segment: bead width, mm (0: move without extruding)
+  std::vector<double> speed;  // per segment: mm/s
+  // The travel from the previous path's end (or the layer's start) to points[0]:
+  bool retract = false;          // it crosses an outline (leaves the part): retract first
+  std::vector<Vec2> travel_via;  // waypoints of a combed travel inside the part (may be empty)
+
+  std::size_t segment_count() const { return points.size() < 2 ? 0 : points.size() - (closed ? 0 : 1); }
+};
+
+struct LayerStats {
+  std::size_t hatched_skin_segments = 0;  // horizontal-hatching segments (width from lightness)
+  std::size_t clamped_segments = 0;       // of those, speed clamped to [min_speed, max_speed]
+  std::size_t retractions = 0;
+  double travel_mm = 0;
+};
+
+struct LayerPlan {
+  std::size_t index = 0;
+  double z = 0;       // nozzle height: the layer's top, mm
+  double height = 0;  // layer thickness, mm
+  hatch::Colour colour = hatch::Colour::black;
+  int extruder = 0;         // the one tool of this layer
+  std::vector<Path> paths;  // in print order (the prime tower first, so the new tool is primed)
+  LayerStats stats;
+};
+
+enum class InfillPattern { lines, grid };
+
+struct ToolpathSettings {
+  double line_width = 0.35;           // walls, skin and infill, mm
+  int wall_count = 2;
+  double outer_wall_speed = 15;       // mm/s (the paper's value)
+  double inner_wall_speed = 25;
+  double skin_speed = 25;
+  double infill_speed = 40;
+  double first_layer_speed = 15;      // every feature of layer 0 at most this
+  double top_skin_thickness = 0.6;    // mm
+  double bottom_skin_thickness = 0.6;
+  double skin_angle_deg = 45;         // skin lines alternate +angle / -angle by layer
+  // Horizontal hatching on the outermost skin layer (eq. 4-5).
+  bool horizontal_hatching = true;
+  double hatch_line_distance = 0.7;   // d, mm
+  double hatch_sampling = 0.4;        // s_h, mm along a line
+  double hatch_flow = 0.875;          // c, mm^3/s
+  double min_speed = 5, max_speed = 150;  // machine limits for hatched skin lines, mm/s
+  bool dense_under_hatched_skin = true;   // the layer under a hatched skin is dense skin
+  double infill_density = 0.10;       // 0..1
+  InfillPattern infill_pattern = InfillPattern::lines;
+  double infill_angle_deg = 45;
+  bool connect_infill = true;         // join neighbouring infill lines where the join is inside
+  bool combing = true;                // travel inside the part where possible, without retraction
+  // Prime tower: a square printed on every layer by that layer's tool, before the part.
+  bool prime_tower = true;
+  double prime_tower_x = 0, prime_tower_y = 0;  // its centre, in the same frame as the layers
+  double prime_tower_size = 15;       // side, mm
+  double prime_tower_density = 1.0;   // 0..1: fraction of its area filled with lines
+  // Skirt: loops around the first layer's parts (and the tower).
+  int skirt_loops = 1;
+  double skirt_distance = 3;          // mm from the parts
+  // Which tool prints which colour.
+  int black_extruder = 0, white_extruder = 1;
+  ProgressCallback progress;
+};
+
+// Throws InputError(setting, reason) for absurd settings.
+void validate(const ToolpathSettings& settings);
+
+// Eq. 5: cross-section of a bead of width w and height h: pi (h/2)^2 + h (w - h) for w >= h,
+// pi (w/2)^2 for w < h. mm^2.
+double bead_area(double width, double height);
+
+// The lightness seen from outside at (x, y) on the surface nearest above (upward) or below
+// z, by a vertical ray; nullopt where the ray meets nothing.
+using SkinLightness = std::function<std::optional<double>(double x, double y, double z, bool upward)>;
+
+// Plans every layer (in parallel after the skin areas are known).
+std::vector<LayerPlan> plan_toolpaths(const std::vector<hatch::HatchedLayer>& layers, const SkinLightness& lightness,
+                                      const ToolpathSettings& settings);
+
+// Building blocks, public for tests and the preview.
+
+// Parallel lines at `angle_deg` spaced `spacing` apart (one passes through `phase` along the
+// normal), clipped to the regions: the pieces inside, as 2-point segments ordered along each line.
+std::vector<std::array<Vec2, 2>> clip_lines(const std::vector<hatch::Region>& regions, double angle_deg,
+                                            double spacing, double phase = 0);
+
+// Whether the straight travel a -> b crosses any boundary of the regions.
+bool crosses_boundary(const std::vector<hatch::Region>& regions, const Vec2& a, const Vec2& b);
+
+}  // namespace hatch3d::toolpath
