@@ -1,5 +1,213 @@
-// placeholder
+// SPDX-License-Identifier: GPL-3.0-or-later
+// hatch3d slice MESH -o OUT.gcode: the whole pipeline. Load, slice, hatch (eq. 1-3), plan
+// toolpaths (walls, skins with horizontal hatching, infill, prime tower), write G-code, and on
+// request a JSON report with the estimate of the same print without hatching beside it.
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <utility>
+
+#include <nlohmann/json.hpp>
+
 #include "apps/hatch3d/commands.h"
+#include "apps/hatch3d/mesh_options.h"
+#include "apps/hatch3d/progress_bar.h"
+#include "apps/hatch3d/stage_settings.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "gcode/gcode.h"
+#include "hatch/hatch.h"
+#include "preview/outlines.h"
+#include "slice/slice.h"
+#include "toolpath/toolpath.h"
+
 namespace hatch3d::cli {
-Command add_slice_command(CLI::App& app) { return {app.add_subcommand("slice", "(not yet)"), [] { return 2; }}; }
+namespace {
+
+struct SliceCommandOptions {
+  std::string output;
+  std::string report;
+  SettingsOptions settings;
+  bool no_hatching = false;
+  bool timings = false;
+};
+
+class StageClock {
+ public:
+  void lap(const std::string& stage) {
+    const auto now = std::chrono::steady_clock::now();
+    laps_.emplace_back(stage, std::chrono::duration<double>(now - last_).count());
+    last_ = now;
+  }
+  const std::vector<std::pair<std::string, double>>& laps() const { return laps_; }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  std::vector<std::pair<std::string, double>> laps_;
+};
+
+// The outlines as they are, for a print without hatching: the same engine with no offset.
+hatch::HatchSettings plain(hatch::HatchSettings s) {
+  s.vertical = false;
+  s.diagonal = false;
+  s.static_offset_mm = 0;
+  return s;
+}
+
+std::size_t sum_stats(const std::vector<toolpath::LayerPlan>& plans, std::size_t toolpath::LayerStats::*field) {
+  std::size_t n = 0;
+  for (const auto& p : plans) n += p.stats.*field;
+  return n;
+}
+
+nlohmann::json summary_json(const gcode::EmitSummary& s) {
+  nlohmann::json features = nlohmann::json::object();
+  for (std::size_t f = 0; f < toolpath::kFeatureCount; ++f)
+    features[toolpath::feature_name(static_cast<toolpath::Feature>(f))] = s.feature_time_s[f];
+  features["TRAVEL"] = s.travel_time_s;
+  features["RETRACT"] = s.retract_time_s;
+  features["TOOL-CHANGE"] = s.tool_change_time_s;
+  return {{"estimated_time_s", s.time_s}, {"time_per_feature_s", features}, {"tool_changes", s.tool_changes},
+          {"retractions", s.retractions}};
+}
+
+int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
+  // Every setting is checked before the (possibly long) load and before any file is touched.
+  if (o.output.empty()) throw InputError("-o", "an output G-code file is required");
+  settings::Settings settings = read_settings(o.settings);
+  if (o.no_hatching) settings.set("hatching", "false", "--no-hatching");
+  const slice::SliceOptions slicing = slice_options(settings);
+  const hatch::HatchSettings hatching = hatch_settings(settings);
+  const gcode::Machine machine = gcode_machine(settings);
+  toolpath::ToolpathSettings planning = toolpath_settings(settings, machine);
+  const bool hatched = settings.flag("hatching");
+  if (!hatched) planning.horizontal_hatching = false;
+  const mesh::LoadOptions load = mesh_options.load_options();
+  const texture::ToneOptions tone = mesh_options.tone_options();
+
+  StageClock clock;
+  mesh::TexturedMesh m;
+  texture::MeshTones tones;
+  slice::LayerStack stack;
+  std::vector<toolpath::LayerPlan> plans;
+  gcode::EmitSummary summary;
+  std::optional<gcode::EmitSummary> plain_summary;
+  {
+    ProgressBar bar(mesh_options.quiet);
+    LoadedMesh loaded = load_with_tones(mesh_options, load, tone, bar.callback());
+    m = std::move(loaded.mesh);
+    tones = std::move(loaded.tones);
+    clock.lap("load");
+    slice::SliceOptions s = slicing;
+    s.progress = bar.callback();
+    stack = slice::slice_mesh(m, s);
+    clock.lap("slice");
+    if (stack.layers.empty()) throw InputError(mesh_options.path, "the mesh has no layers to print (is it flat?)");
+
+    const hatch::LightnessAt lightness = preview::mesh_segment_tone(m, tones);
+    if (s.progress) s.progress("hatching", 0.0);
+    std::vector<hatch::HatchedLayer> layers = hatch::hatch_layers(stack, lightness, hatched ? hatching : plain(hatching));
+    clock.lap("hatch");
+
+    const slice::VerticalProbe probe(m);
+    const toolpath::SkinLightness skin = [&](double x, double y, double z, bool upward) -> std::optional<double> {
+      const slice::SurfaceHit hit = probe.first_hit(x, y, z, upward);
+      if (hit.triangle == slice::kNone) return std::nullopt;
+      return texture::tone_at(tones, m, hit.triangle, hit.barycentric);
+    };
+    planning.progress = bar.callback();
+    plans = toolpath::plan_toolpaths(layers, skin, planning);
+    clock.lap("toolpaths");
+
+    gcode::JobInfo job;
+    job.source = mesh_options.path;
+    for (const auto& [key, value] : settings.values()) job.settings.push_back(key + " = " + value);
+    job.progress = bar.callback();
+    summary = gcode::write_gcode(o.output, plans, machine, job);
+    clock.lap("gcode");
+
+    // The same print without hatching, for the time it costs (only for the report).
+    if (!o.report.empty() && hatched) {
+      layers = hatch::hatch_layers(stack, lightness, plain(hatching));
+      toolpath::ToolpathSettings p = planning;
+      p.horizontal_hatching = false;
+      p.progress = nullptr;
+      plain_summary = gcode::estimate_print(toolpath::plan_toolpaths(layers, skin, p), machine);
+      clock.lap("estimate without hatching");
+    }
+  }
+  print_warnings(mesh_options, m.report.warnings);
+  print_warnings(mesh_options, tones.warnings);
+  print_warnings(mesh_options, stack.report.diagnostics);
+  const std::size_t clamped = sum_stats(plans, &toolpath::LayerStats::clamped_segments);
+
+  if (!o.report.empty()) {
+    nlohmann::json r;
+    r["file"] = mesh_options.path;
+    r["gcode"] = o.output;
+    r["profile"] = settings.profile_name();
+    r["hatching"] = hatched;
+    r["layers"] = summary.layers;
+    r["layer_height_mm"] = settings.number("layer_height");
+    nlohmann::json extruders = nlohmann::json::array();
+    for (std::size_t e = 0; e < summary.filament_mm.size(); ++e) {
+      const int index = static_cast<int>(e);
+      extruders.push_back({{"extruder", e},
+                           {"colour", index == planning.black_extruder ? "black" : index == planning.white_extruder ? "white" : "unused"},
+                           {"filament_mm", summary.filament_mm[e]},
+                           {"filament_mm3", summary.filament_mm3[e]}});
+    }
+    r["extruders"] = extruders;
+    r.update(summary_json(summary));
+    r["hatched_skin_segments"] = sum_stats(plans, &toolpath::LayerStats::hatched_skin_segments);
+    r["clamped_segments"] = clamped;
+    r["bounding_box_mm"] = {{"min", summary.min}, {"max", summary.max}};
+    if (plain_summary) {
+      r["without_hatching"] = summary_json(*plain_summary);
+      r["time_increase_from_hatching"] = plain_summary->time_s > 0 ? summary.time_s / plain_summary->time_s - 1 : 0.0;
+    }
+    nlohmann::json values = nlohmann::json::object();
+    for (const auto& [key, value] : settings.values()) values[key] = value;
+    r["settings"] = values;
+    nlohmann::json runtime = nlohmann::json::object();
+    for (const auto& [stage, seconds] : clock.laps()) runtime[stage] = seconds;
+    r["runtime_s"] = runtime;
+    nlohmann::json warnings = nlohmann::json::array();
+    for (const auto* list : {&m.report.warnings, &tones.warnings, &stack.report.diagnostics})
+      for (const auto& w : *list) warnings.push_back(w);
+    r["warnings"] = warnings;
+    write_file_atomically(o.report, [&](std::ostream& out) { out << r.dump(2) << "\n"; });
+  }
+  if (!mesh_options.quiet) {
+    const double minutes = summary.time_s / 60.0;
+    std::cerr << o.output << ": " << summary.layers << " layers, " << summary.tool_changes << " tool changes, about "
+              << static_cast<long>(std::lround(minutes)) << " min";
+    for (std::size_t e = 0; e < summary.filament_mm.size(); ++e)
+      std::cerr << ", T" << e << " " << std::lround(summary.filament_mm[e]) << " mm";
+    if (clamped > 0) std::cerr << ", " << clamped << " skin segments at a speed limit";
+    std::cerr << "\n";
+  }
+  if (o.timings) print_timings(clock.laps());
+  return 0;
+}
+
+}  // namespace
+
+Command add_slice_command(CLI::App& app) {
+  auto mesh = std::make_shared<MeshOptions>();
+  auto o = std::make_shared<SliceCommandOptions>();
+  CLI::App* sub = app.add_subcommand("slice", "Slice a textured mesh into dual-extruder G-code with 3D hatching");
+  add_mesh_options(*sub, *mesh);
+  sub->add_option("-o,--output", o->output, "Output G-code file")->required();
+  add_settings_options(*sub, o->settings);
+  sub->add_option("--report", o->report, "Also write a JSON report: filament, times (with and without hatching), settings");
+  sub->add_flag("--no-hatching", o->no_hatching, "Plain outlines and skins (no eq. 1-5): a reference print");
+  sub->add_flag("--timings", o->timings, "Print the wall time of each stage on stderr");
+  return {sub, [mesh, o]() -> int {
+            return run_reporting_errors_for(mesh->path, [&]() { return run_slice(*mesh, *o); });
+          }};
+}
+
 }  // namespace hatch3d::cli

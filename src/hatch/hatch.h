@@ -110,6 +110,13 @@ using LightnessAt = std::function<double(const slice::OutlineSegment& segment, d
 std::vector<HatchedLayer> hatch_layers(const slice::LayerStack& stack, const LightnessAt& lightness,
                                        const HatchSettings& settings);
 
+// Region arithmetic, exact (the polygon stage's winding-number resolution), for skins and
+// infill areas. Each input set must be resolved regions (as produced here).
+// The part covered by every set (empty if `sets` is).
+std::vector<Region> covered_by_all(const std::vector<const std::vector<Region>*>& sets);
+std::vector<Region> subtract_regions(const std::vector<Region>& a, const std::vector<Region>& b);
+std::vector<Region> unite_regions(const std::vector<Region>& a, const std::vector<Region>& b);
+
 // The same engine with one constant offset everywhere (negative: an inset).
 std::vector<Region> offset_regions(const std::vector<Region>& regions, double offset, const HatchSettings& settings);
 

@@ -3,8 +3,6 @@
 // positive winding number and nest the resulting rings into regions with holes.
 #include <tbb/parallel_for.h>
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-
 #include <algorithm>
 #include <cmath>
 
@@ -13,54 +11,6 @@
 
 namespace hatch3d::hatch {
 namespace {
-
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-
-// Exact winding number of a ring around p (CGAL's orientation predicate).
-int winding(const std::vector<Vec2>& ring, const Vec2& p) {
-  int w = 0;
-  const K::Point_2 q(p[0], p[1]);
-  for (std::size_t i = 0; i < ring.size(); ++i) {
-    const Vec2& a = ring[i];
-    const Vec2& b = ring[(i + 1) % ring.size()];
-    if (a[1] <= p[1] && b[1] > p[1]) {
-      if (CGAL::orientation(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]), q) == CGAL::LEFT_TURN) ++w;
-    } else if (b[1] <= p[1] && a[1] > p[1]) {
-      if (CGAL::orientation(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]), q) == CGAL::RIGHT_TURN) --w;
-    }
-  }
-  return w;
-}
-
-// Resolved rings (simple, non-crossing, inside on the left) into regions: each clockwise ring
-// is a hole of the smallest counter-clockwise ring around it.
-std::vector<Region> nest_rings(const std::vector<polygon::Ring>& rings) {
-  std::vector<std::size_t> outers;
-  std::vector<double> area(rings.size());
-  for (std::size_t i = 0; i < rings.size(); ++i) {
-    area[i] = polygon::signed_area(rings[i]);
-    if (area[i] > 0) outers.push_back(i);
-  }
-  std::sort(outers.begin(), outers.end(), [&area](std::size_t a, std::size_t b) { return area[a] < area[b]; });
-  std::vector<Region> regions(outers.size());
-  for (std::size_t k = 0; k < outers.size(); ++k) regions[k].outer = rings[outers[k]].points;
-  for (std::size_t i = 0; i < rings.size(); ++i) {
-    if (area[i] > 0) continue;
-    for (std::size_t k = 0; k < outers.size(); ++k) {
-      // A vertex of the hole that is not on the outer decides (rings do not cross).
-      int w = 0;
-      for (const Vec2& p : rings[i].points) {
-        w = winding(regions[k].outer, p);
-        if (w != 0) break;
-      }
-      if (w != 0) {
-        regions[k].holes.push_back(rings[i].points);
-        break;
-      }
-    }
-  }
-  return regions;
-}
 
 std::vector<Region> resolve(const std::vector<DisplacedLoop>& loops, std::size_t& ring_count, std::size_t& crossings) {
   std::vector<polygon::Ring> rings;

@@ -5,8 +5,13 @@
 // Input: a profile file (optional) and "key=value" overrides. Output: a Settings value of
 // plain text-keyed values, read by apps/ into each stage's own settings struct. Stage-neutral:
 // it knows the names, not the stages.
+//
+// Values are kept in one canonical text form (numbers in their shortest round-trip form,
+// booleans as true/false), so equal settings always print the same.
 #pragma once
+#include <array>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -21,14 +26,23 @@ struct SettingInfo {
   std::string unit;       // "mm", "mm/s", "C", "%", "" ...
   std::string default_value;  // as it would be written after --set key=
   std::string meaning;    // one line
-  double min = 0, max = 0;    // valid range for number/integer (inclusive)
+  double min = 0, max = 0;    // valid range for number/integer (inclusive); for or_auto text too
   std::vector<std::string> choices;  // for Type::choice
+  std::string section;    // the heading it is listed under, e.g. "mesh & slicing"
+  bool or_auto = false;   // text: "auto" or a number in [min, max] (read with number_or_auto)
+  bool pairs = false;     // text: "a:b,c:d,..." pairs of numbers >= 0, a increasing (read with pairs)
 };
 
 // Every setting, in the order `hatch3d settings` lists them.
 const std::vector<SettingInfo>& all_settings();
 // nullptr if there is no such key.
 const SettingInfo* find_setting(const std::string& key);
+// "unknown setting 'KEY'" with the nearest known key suggested when one is close.
+std::string unknown_setting_message(const std::string& key);
+// The shortest text that reads back as exactly `value` ("0.1", "2", "1e-05").
+std::string format_number(double value);
+// "min..max unit" as error messages and listings show a range.
+std::string range_text(const SettingInfo& info);
 
 class Settings {
  public:
@@ -47,11 +61,16 @@ class Settings {
   int integer(const std::string& key) const;
   bool flag(const std::string& key) const;
   const std::string& text(const std::string& key) const;  // text or choice
+  std::optional<double> number_or_auto(const std::string& key) const;  // nullopt: "auto"
+  std::vector<std::array<double, 2>> pairs(const std::string& key) const;  // empty text: none
 
   // Every key with its value, in all_settings() order (for the report and G-code comments).
   std::vector<std::pair<std::string, std::string>> values() const;
   // Keys changed from their defaults, with where they were set (profile path or --set).
   const std::map<std::string, std::string>& origins() const { return origins_; }
+  // Where `key` was set (its origins() entry), or the key itself while it is at its default:
+  // the path to name in an error about that setting.
+  std::string origin(const std::string& key) const;
   const std::string& profile_name() const { return profile_name_; }
 
  private:

@@ -1,1 +1,280 @@
-// placeholder
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Layer plans: the prime tower first (the new tool primes there), then each island of the part
+// in nearest-neighbour order: its walls, its skins (the outermost with horizontal hatching),
+// its infill; a skirt around everything on the first layer.
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "toolpath/areas.h"
+#include "toolpath/order.h"
+
+namespace hatch3d::toolpath {
+namespace {
+
+Path closed_path(Feature feature, const std::vector<Vec2>& ring, double width, double speed) {
+  Path p;
+  p.feature = feature;
+  p.closed = true;
+  p.points = ring;
+  p.width.assign(p.segment_count(), width);
+  p.speed.assign(p.segment_count(), speed);
+  return p;
+}
+
+Path open_path(Feature feature, const std::vector<Vec2>& points, double width, double speed) {
+  Path p;
+  p.feature = feature;
+  p.points = points;
+  p.width.assign(p.segment_count(), width);
+  p.speed.assign(p.segment_count(), speed);
+  return p;
+}
+
+void add_rings(const Regions& regions, Feature feature, double width, double speed, std::vector<Path>& out) {
+  for (const auto& r : regions) {
+    if (r.outer.size() >= 3) out.push_back(closed_path(feature, r.outer, width, speed));
+    for (const auto& hole : r.holes)
+      if (hole.size() >= 3) out.push_back(closed_path(feature, hole, width, speed));
+  }
+}
+
+void add_lines(const Regions& regions, Feature feature, double angle, double spacing, double width, double speed,
+               bool connect, std::vector<Path>& out) {
+  if (regions.empty()) return;
+  const auto segments = clip_lines(regions, angle, spacing);
+  if (connect) {
+    for (const auto& line : connect_lines(segments, regions, 2.0 * spacing)) out.push_back(open_path(feature, line, width, speed));
+  } else {
+    for (const auto& s : segments) out.push_back(open_path(feature, {s[0], s[1]}, width, speed));
+  }
+}
+
+// Horizontal hatching (eq. 4-5): lines at spacing d, cut every s_h; each piece's width from the
+// lightness seen above (top skin) or below (bottom skin) at its ends, averaged; speed for the
+// constant flow c at that width, clamped to the machine's limits.
+void add_hatched_skin(const Regions& regions, bool upward, const hatch::HatchedLayer& layer, double angle,
+                      const SkinLightness& lightness, const ToolpathSettings& s, LayerStats& stats,
+                      std::vector<Path>& out) {
+  if (regions.empty()) return;
+  const double h = layer.z_top - layer.z_bottom;
+  const double z = upward ? layer.z_top : layer.z_bottom;
+  const bool white = layer.colour == hatch::Colour::white;
+  for (const auto& seg : clip_lines(regions, angle, s.hatch_line_distance)) {
+    const double dx = seg[1][0] - seg[0][0], dy = seg[1][1] - seg[0][1];
+    const double length = std::hypot(dx, dy);
+    const std::size_t pieces = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(length / s.hatch_sampling - 1e-9)));
+    Path p;
+    p.feature = Feature::skin;
+    std::vector<double> tone(pieces + 1);
+    for (std::size_t k = 0; k <= pieces; ++k) {
+      const double t = static_cast<double>(k) / static_cast<double>(pieces);
+      const Vec2 q{seg[0][0] + t * dx, seg[0][1] + t * dy};
+      p.points.push_back(q);
+      const std::optional<double> L = lightness ? lightness(q[0], q[1], z, upward) : std::nullopt;
+      tone[k] = L ? std::clamp(*L, 0.0, 1.0) : 0.5;
+    }
+    for (std::size_t k = 0; k < pieces; ++k) {
+      const double L = 0.5 * (tone[k] + tone[k + 1]);
+      const double width = (white ? L : 1.0 - L) * s.hatch_line_distance;
+      const double area = bead_area(width, h);
+      double speed = area > 0 ? s.hatch_flow / area : s.max_speed;
+      ++stats.hatched_skin_segments;
+      if (speed > s.max_speed || speed < s.min_speed) {
+        if (area > 0) ++stats.clamped_segments;
+        speed = std::clamp(speed, s.min_speed, s.max_speed);
+      }
+      p.width.push_back(width);
+      p.speed.push_back(speed);
+    }
+    out.push_back(std::move(p));
+  }
+}
+
+// Concentric squares from the outside in, as many as the density asks for.
+std::vector<Path> prime_tower(const ToolpathSettings& s, double speed) {
+  std::vector<Path> out;
+  const double w = s.line_width, half = 0.5 * s.prime_tower_size;
+  const int rings = std::max(1, static_cast<int>(std::ceil(s.prime_tower_density * half / w)));
+  for (int k = 0; k < rings; ++k) {
+    const double r = half - (k + 0.5) * w;
+    if (r < 0.5 * w) break;
+    const double x = s.prime_tower_x, y = s.prime_tower_y;
+    out.push_back(closed_path(Feature::prime_tower, {{x - r, y - r}, {x + r, y - r}, {x + r, y + r}, {x - r, y + r}}, w, speed));
+  }
+  return out;
+}
+
+Regions tower_region(const ToolpathSettings& s) {
+  const double half = 0.5 * s.prime_tower_size, x = s.prime_tower_x, y = s.prime_tower_y;
+  return {hatch::Region{{{x - half, y - half}, {x + half, y - half}, {x + half, y + half}, {x - half, y + half}}, {}}};
+}
+
+Vec2 centre_of(const hatch::Region& r) {
+  Vec2 c{0, 0};
+  for (const Vec2& p : r.outer) {
+    c[0] += p[0];
+    c[1] += p[1];
+  }
+  const double n = static_cast<double>(std::max<std::size_t>(1, r.outer.size()));
+  return {c[0] / n, c[1] / n};
+}
+
+// Which island of `islands` the paths' first point lies in (by winding, inside the outer and
+// outside its holes), for grouping paths per island; islands.size() if none.
+std::size_t island_of(const Regions& islands, const Vec2& p) {
+  auto inside = [](const std::vector<Vec2>& ring, const Vec2& q) {
+    bool in = false;
+    for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
+      if ((ring[i][1] > q[1]) != (ring[j][1] > q[1]) &&
+          q[0] < (ring[j][0] - ring[i][0]) * (q[1] - ring[i][1]) / (ring[j][1] - ring[i][1]) + ring[i][0])
+        in = !in;
+    }
+    return in;
+  };
+  for (std::size_t k = 0; k < islands.size(); ++k) {
+    if (!inside(islands[k].outer, p)) continue;
+    bool in_hole = false;
+    for (const auto& hole : islands[k].holes) in_hole = in_hole || inside(hole, p);
+    if (!in_hole) return k;
+  }
+  return islands.size();
+}
+
+LayerPlan plan_layer(const hatch::HatchedLayer& layer, const LayerAreas& a, const Regions* skirt_around,
+                     const SkinLightness& lightness, const ToolpathSettings& s) {
+  LayerPlan plan;
+  plan.index = layer.index;
+  plan.z = layer.z_top;
+  plan.height = layer.z_top - layer.z_bottom;
+  plan.colour = layer.colour;
+  plan.extruder = layer.colour == hatch::Colour::black ? s.black_extruder : s.white_extruder;
+  const bool first = layer.index == 0;
+  auto speed = [&](double v) { return first ? std::min(v, s.first_layer_speed) : v; };
+  const double w = s.line_width;
+  const bool odd = layer.index % 2 == 1;
+  const double skin_angle = odd ? -s.skin_angle_deg : s.skin_angle_deg;
+
+  std::vector<Path> fixed;
+  if (s.prime_tower) fixed = prime_tower(s, speed(s.inner_wall_speed));
+  if (skirt_around) {
+    hatch::HatchSettings around;
+    around.sampling_mm = 10;
+    for (int k = 0; k < s.skirt_loops; ++k) {
+      add_rings(hatch::offset_regions(*skirt_around, s.skirt_distance + (k + 0.5) * w, around), Feature::skirt, w,
+                speed(s.inner_wall_speed), fixed);
+    }
+  }
+
+  // Paths of the part, grouped per island of the outline, in the order walls (inside out, so the
+  // outer wall leans on the inner one), skin, infill.
+  const Regions& islands = layer.regions;
+  std::vector<std::vector<Path>> walls(islands.size() + 1), rest(islands.size() + 1);
+  for (std::size_t k = a.walls.size(); k-- > 0;) {
+    std::vector<Path> ring_paths;
+    add_rings(a.walls[k], k == 0 ? Feature::wall_outer : Feature::wall_inner, w,
+              speed(k == 0 ? s.outer_wall_speed : s.inner_wall_speed), ring_paths);
+    for (auto& p : ring_paths) walls[island_of(islands, p.points[0])].push_back(std::move(p));
+  }
+  std::vector<Path> inside;
+  add_hatched_skin(a.hatched_top, true, layer, skin_angle, lightness, s, plan.stats, inside);
+  add_hatched_skin(a.hatched_bottom, false, layer, skin_angle, lightness, s, plan.stats, inside);
+  add_lines(a.skin, Feature::skin, skin_angle, w, w, speed(s.skin_speed), true, inside);
+  if (s.infill_density > 0) {
+    const double spacing = w / s.infill_density;
+    if (s.infill_pattern == InfillPattern::grid) {
+      add_lines(a.infill, Feature::fill, s.infill_angle_deg, 2 * spacing, w, speed(s.infill_speed), s.connect_infill, inside);
+      add_lines(a.infill, Feature::fill, s.infill_angle_deg + 90, 2 * spacing, w, speed(s.infill_speed), s.connect_infill,
+                inside);
+    } else {
+      add_lines(a.infill, Feature::fill, odd ? s.infill_angle_deg + 90 : s.infill_angle_deg, spacing, w,
+                speed(s.infill_speed), s.connect_infill, inside);
+    }
+  }
+  for (auto& p : inside) {
+    // A segment's midpoint decides: line ends may sit on an island's boundary.
+    const Vec2 m = p.points.size() >= 2 ? Vec2{0.5 * (p.points[0][0] + p.points[1][0]), 0.5 * (p.points[0][1] + p.points[1][1])}
+                                        : p.points[0];
+    rest[island_of(islands, m)].push_back(std::move(p));
+  }
+
+  // Islands in nearest-neighbour order from where the fixed paths end.
+  TravelSettings travel;
+  travel.combing = s.combing;
+  Regions part = islands;
+  if (s.prime_tower) part.insert(part.end(), tower_region(s).begin(), tower_region(s).end());
+  const Vec2 start = s.prime_tower ? Vec2{s.prime_tower_x, s.prime_tower_y} : Vec2{0, 0};
+  Vec2 at = order_paths(fixed, fixed.size(), start, part, travel);
+  plan.paths = std::move(fixed);
+  std::vector<bool> done(islands.size() + 1, false);
+  for (std::size_t visited = 0; visited <= islands.size(); ++visited) {
+    std::size_t best = islands.size() + 1;
+    double best_d = INFINITY;
+    for (std::size_t k = 0; k <= islands.size(); ++k) {
+      if (done[k] || (walls[k].empty() && rest[k].empty())) continue;
+      const Vec2 c = k < islands.size() ? centre_of(islands[k]) : at;
+      const double d = std::hypot(c[0] - at[0], c[1] - at[1]);
+      if (d < best_d) {
+        best_d = d;
+        best = k;
+      }
+    }
+    if (best > islands.size()) break;
+    done[best] = true;
+    for (auto* group : {&walls[best], &rest[best]}) {
+      if (group->empty()) continue;
+      at = order_paths(*group, 0, at, part, travel);
+      for (auto& p : *group) plan.paths.push_back(std::move(p));
+    }
+  }
+  for (std::size_t k = 0; k < plan.paths.size(); ++k) {
+    const Path& p = plan.paths[k];
+    plan.stats.retractions += p.retract ? 1 : 0;
+  }
+  return plan;
+}
+
+}  // namespace
+
+std::vector<LayerPlan> plan_toolpaths(const std::vector<hatch::HatchedLayer>& layers, const SkinLightness& lightness,
+                                      const ToolpathSettings& settings) {
+  validate(settings);
+  if (settings.progress) settings.progress("planning toolpaths", 0.0);
+  const std::vector<LayerAreas> areas = layer_areas(layers, settings);
+  if (settings.progress) settings.progress("planning toolpaths", 0.5);
+  std::vector<LayerPlan> plans(layers.size());
+  // The skirt goes around the first layer and the tower.
+  Regions skirt_around;
+  if (!layers.empty() && settings.skirt_loops > 0) {
+    skirt_around = layers.front().regions;
+    if (settings.prime_tower) skirt_around = hatch::unite_regions(skirt_around, tower_region(settings));
+  }
+  tbb::parallel_for(std::size_t(0), layers.size(), [&](std::size_t i) {
+    plans[i] = plan_layer(layers[i], areas[i], i == 0 && settings.skirt_loops > 0 ? &skirt_around : nullptr, lightness,
+                          settings);
+  });
+  // Travel length, for the report.
+  for (auto& plan : plans) {
+    Vec2 at{0, 0};
+    bool have = false;
+    for (const Path& p : plan.paths) {
+      if (p.points.empty()) continue;
+      if (have) {
+        Vec2 from = at;
+        for (const Vec2& v : p.travel_via) {
+          plan.stats.travel_mm += std::hypot(v[0] - from[0], v[1] - from[1]);
+          from = v;
+        }
+        plan.stats.travel_mm += std::hypot(p.points[0][0] - from[0], p.points[0][1] - from[1]);
+      }
+      at = p.closed ? p.points[0] : p.points.back();
+      have = true;
+    }
+  }
+  if (settings.progress) settings.progress("planning toolpaths", 1.0);
+  return plans;
+}
+
+}  // namespace hatch3d::toolpath

@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Vertical rays for skin lightness. The answer only selects where the texture is read, so plain
+// doubles suffice here: a ray through an edge shared by two faces reads either, and both give
+// the same UV there (up to a seam).
+#include <algorithm>
+#include <cmath>
+
+#include "slice/slice.h"
+
+namespace hatch3d::slice {
+
+VerticalProbe::VerticalProbe(const mesh::TexturedMesh& mesh) : mesh_(&mesh) {
+  const auto& p = mesh.positions;
+  const std::size_t n = mesh.triangles.size();
+  if (n == 0) return;
+  double x1 = -INFINITY, y1 = -INFINITY;
+  x0_ = INFINITY;
+  y0_ = INFINITY;
+  for (const auto& v : p) {
+    x0_ = std::min(x0_, v[0]);
+    y0_ = std::min(y0_, v[1]);
+    x1 = std::max(x1, v[0]);
+    y1 = std::max(y1, v[1]);
+  }
+  // About two triangles per cell on average, at most 2^22 cells.
+  const double w = std::max(x1 - x0_, 1e-9), h = std::max(y1 - y0_, 1e-9);
+  cell_ = std::max(std::sqrt(w * h / (0.5 * static_cast<double>(n))), std::sqrt(w * h / 4194304.0));
+  nx_ = static_cast<std::size_t>(w / cell_) + 1;
+  ny_ = static_cast<std::size_t>(h / cell_) + 1;
+  auto cells_of = [&](std::size_t t, auto&& visit) {
+    const auto& tri = mesh.triangles[t];
+    double a0 = INFINITY, b0 = INFINITY, a1 = -INFINITY, b1 = -INFINITY;
+    for (int c = 0; c < 3; ++c) {
+      a0 = std::min(a0, p[tri[c]][0]);
+      a1 = std::max(a1, p[tri[c]][0]);
+      b0 = std::min(b0, p[tri[c]][1]);
+      b1 = std::max(b1, p[tri[c]][1]);
+    }
+    const auto i0 = static_cast<std::size_t>((a0 - x0_) / cell_), i1 = std::min(nx_ - 1, static_cast<std::size_t>((a1 - x0_) / cell_));
+    const auto j0 = static_cast<std::size_t>((b0 - y0_) / cell_), j1 = std::min(ny_ - 1, static_cast<std::size_t>((b1 - y0_) / cell_));
+    for (std::size_t j = j0; j <= j1; ++j)
+      for (std::size_t i = i0; i <= i1; ++i) visit(j * nx_ + i);
+  };
+  cell_begin_.assign(nx_ * ny_ + 1, 0);
+  for (std::size_t t = 0; t < n; ++t) cells_of(t, [&](std::size_t c) { ++cell_begin_[c + 1]; });
+  for (std::size_t c = 0; c < nx_ * ny_; ++c) cell_begin_[c + 1] += cell_begin_[c];
+  cell_triangles_.resize(cell_begin_.back());
+  std::vector<std::uint32_t> fill(cell_begin_.begin(), cell_begin_.end() - 1);
+  for (std::size_t t = 0; t < n; ++t) cells_of(t, [&](std::size_t c) { cell_triangles_[fill[c]++] = static_cast<std::uint32_t>(t); });
+}
+
+SurfaceHit VerticalProbe::first_hit(double x, double y, double z, bool upward) const {
+  SurfaceHit best;
+  if (nx_ == 0 || !(x >= x0_ && y >= y0_)) return best;
+  const auto i = static_cast<std::size_t>((x - x0_) / cell_), j = static_cast<std::size_t>((y - y0_) / cell_);
+  if (i >= nx_ || j >= ny_) return best;
+  const auto& p = mesh_->positions;
+  const std::size_t c = j * nx_ + i;
+  double best_distance = INFINITY;
+  for (std::uint32_t k = cell_begin_[c]; k < cell_begin_[c + 1]; ++k) {
+    const std::uint32_t t = cell_triangles_[k];
+    const auto& tri = mesh_->triangles[t];
+    const auto &a = p[tri[0]], &b = p[tri[1]], &d = p[tri[2]];
+    const double det = (b[0] - a[0]) * (d[1] - a[1]) - (d[0] - a[0]) * (b[1] - a[1]);
+    if (det == 0) continue;  // seen edge-on
+    const double l1 = ((x - a[0]) * (d[1] - a[1]) - (d[0] - a[0]) * (y - a[1])) / det;
+    const double l2 = ((b[0] - a[0]) * (y - a[1]) - (x - a[0]) * (b[1] - a[1])) / det;
+    const double l0 = 1 - l1 - l2;
+    if (l0 < 0 || l1 < 0 || l2 < 0) continue;
+    const double hz = l0 * a[2] + l1 * b[2] + l2 * d[2];
+    const double distance = upward ? hz - z : z - hz;
+    if (distance < 0 || distance >= best_distance) continue;
+    best_distance = distance;
+    best.triangle = t;
+    best.barycentric = {l0, l1, l2};
+    best.z = hz;
+  }
+  return best;
+}
+
+}  // namespace hatch3d::slice

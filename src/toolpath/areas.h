@@ -1,0 +1,25 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Internal to the toolpath stage: what each layer's area is used for.
+#pragma once
+#include <vector>
+
+#include "toolpath/toolpath.h"
+
+namespace hatch3d::toolpath {
+
+using Regions = std::vector<hatch::Region>;
+
+struct LayerAreas {
+  std::vector<Regions> walls;  // per wall, outermost first: the regions whose boundaries are its centre lines
+  Regions inner;               // inside the innermost wall: skin and infill go here
+  Regions hatched_top;         // outermost top skin (the layer above does not cover it): horizontal hatching
+  Regions hatched_bottom;      // outermost bottom skin (the layer below does not cover it)
+  Regions skin;                // the rest of the skin: dense lines
+  Regions infill;              // sparse infill
+};
+
+// Walls by constant insets of each layer's (hatched) outline; skin where the layers within the
+// skin thicknesses above or below do not all cover; infill in the rest. In parallel.
+std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& layers, const ToolpathSettings& settings);
+
+}  // namespace hatch3d::toolpath

@@ -1,0 +1,211 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Layer plans on synthetic stacks whose answers can be worked out by hand: walls at their
+// insets, skins where nothing covers, horizontal hatching widths and speeds from eq. 4-5,
+// infill amounts, one tool per layer by colour, the prime tower first.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+#include "core/error.h"
+#include "toolpath/toolpath.h"
+
+namespace hatch3d::toolpath {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+hatch::Region square(double cx, double cy, double side) {
+  const double h = side / 2;
+  return {{{cx - h, cy - h}, {cx + h, cy - h}, {cx + h, cy + h}, {cx - h, cy + h}}, {}};
+}
+
+// A prism of `count` layers of 0.1 mm whose every layer is `regions`, colours by parity.
+std::vector<hatch::HatchedLayer> prism(const std::vector<hatch::Region>& regions, std::size_t count) {
+  std::vector<hatch::HatchedLayer> layers(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    layers[i].index = i;
+    layers[i].z_bottom = 0.1 * static_cast<double>(i);
+    layers[i].z_top = layers[i].z_bottom + 0.1;
+    layers[i].z = layers[i].z_bottom + 0.05;
+    layers[i].colour = i % 2 == 0 ? hatch::Colour::black : hatch::Colour::white;
+    layers[i].regions = regions;
+  }
+  return layers;
+}
+
+double ring_area(const std::vector<Vec2>& p) {
+  double a = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec2 &u = p[i], &v = p[(i + 1) % p.size()];
+    a += u[0] * v[1] - v[0] * u[1];
+  }
+  return a / 2;
+}
+
+double extruded_length(const LayerPlan& plan, Feature feature) {
+  double length = 0;
+  for (const Path& p : plan.paths) {
+    if (p.feature != feature) continue;
+    for (std::size_t k = 0; k < p.segment_count(); ++k) {
+      const Vec2 &a = p.points[k], &b = p.points[(k + 1) % p.points.size()];
+      if (p.width[k] > 0) length += std::hypot(b[0] - a[0], b[1] - a[1]);
+    }
+  }
+  return length;
+}
+
+ToolpathSettings no_tower() {
+  ToolpathSettings s;
+  s.prime_tower = false;
+  s.skirt_loops = 0;
+  return s;
+}
+
+TEST(Toolpath, BeadAreaByHand) {
+  // w >= h: pi (h/2)^2 + h (w - h); w < h: pi (w/2)^2.
+  EXPECT_NEAR(bead_area(0.35, 0.1), kPi * 0.0025 + 0.1 * 0.25, 1e-15);
+  EXPECT_NEAR(bead_area(0.05, 0.1), kPi * 0.000625, 1e-15);
+  EXPECT_NEAR(bead_area(0.1, 0.1), kPi * 0.0025, 1e-15);  // both branches agree at w = h
+  EXPECT_EQ(bead_area(0, 0.1), 0.0);
+}
+
+TEST(Toolpath, WallsAtTheirInsets) {
+  const auto plans = plan_toolpaths(prism({square(0, 0, 20)}, 20), nullptr, no_tower());
+  ASSERT_EQ(plans.size(), 20u);
+  const LayerPlan& p = plans[10];
+  std::vector<double> outer, inner;
+  for (const Path& path : p.paths) {
+    if (path.feature == Feature::wall_outer) outer.push_back(std::abs(ring_area(path.points)));
+    if (path.feature == Feature::wall_inner) inner.push_back(std::abs(ring_area(path.points)));
+    for (std::size_t k = 0; k < path.segment_count(); ++k) {
+      EXPECT_TRUE(std::isfinite(path.width[k]) && std::isfinite(path.speed[k]));
+      EXPECT_GT(path.speed[k], 0);
+    }
+  }
+  ASSERT_EQ(outer.size(), 1u);
+  ASSERT_EQ(inner.size(), 1u);
+  // Centre lines half a line and one and a half lines inside the outline (square corners stay square).
+  EXPECT_NEAR(outer[0], (20 - 0.35) * (20 - 0.35), 1e-6);
+  EXPECT_NEAR(inner[0], (20 - 3 * 0.35) * (20 - 3 * 0.35), 1e-6);
+  for (const Path& path : p.paths) {
+    if (path.feature == Feature::wall_outer) EXPECT_DOUBLE_EQ(path.speed[0], 15.0);  // the paper's outer wall speed
+  }
+}
+
+TEST(Toolpath, SkinOnlyNearTopAndBottomInfillBetween) {
+  const auto plans = plan_toolpaths(prism({square(0, 0, 20)}, 40), nullptr, no_tower());
+  // 0.6 mm of skin = 6 layers at each end; the middle layers are infill only.
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    const bool skin_expected = i < 6 || i >= 34;
+    EXPECT_EQ(extruded_length(plans[i], Feature::skin) > 0, skin_expected) << "layer " << i;
+    EXPECT_EQ(extruded_length(plans[i], Feature::fill) > 0, !skin_expected) << "layer " << i;
+  }
+  // Dense skin fills the inner area: length x line width ~ area inside the walls.
+  // Inside the inner wall's centre line by 0.85 of a line (lines' ends overlap the wall a little).
+  const double inner = (20 - 4 * 0.35 - 2 * 0.85 * 0.35) * (20 - 4 * 0.35 - 2 * 0.85 * 0.35);
+  const double skin = extruded_length(plans[36], Feature::skin) * 0.35;
+  EXPECT_NEAR(skin, inner, 0.05 * inner);
+  // 10 % lines infill: length x line width ~ 10 % of that area.
+  const double fill = extruded_length(plans[20], Feature::fill) * 0.35;
+  EXPECT_NEAR(fill, 0.1 * inner, 0.03 * inner);
+}
+
+TEST(Toolpath, HorizontalHatchingWidthsAndSpeedsFromLightness) {
+  ToolpathSettings s = no_tower();
+  const double L = 0.25;
+  const SkinLightness grey = [L](double, double, double, bool) { return std::optional<double>(L); };
+  const auto plans = plan_toolpaths(prism({square(0, 0, 20)}, 12), grey, s);
+  for (const std::size_t i : {std::size_t{0}, std::size_t{11}}) {  // bottom (black) and top (white) layers
+    const LayerPlan& p = plans[i];
+    const bool white = p.colour == hatch::Colour::white;
+    const double w = (white ? L : 1 - L) * s.hatch_line_distance;  // eq. 4
+    const double v = std::clamp(s.hatch_flow / bead_area(w, 0.1), s.min_speed, s.max_speed);  // eq. 5
+    std::size_t hatched = 0;
+    for (const Path& path : p.paths) {
+      if (path.feature != Feature::skin) continue;
+      for (std::size_t k = 0; k < path.segment_count(); ++k) {
+        if (std::abs(path.width[k] - w) > 1e-12) continue;
+        ++hatched;
+        EXPECT_NEAR(path.speed[k], v, 1e-9);
+        const Vec2 &a = path.points[k], &b = path.points[k + 1];
+        EXPECT_LE(std::hypot(b[0] - a[0], b[1] - a[1]), s.hatch_sampling + 1e-9);
+      }
+    }
+    EXPECT_GT(hatched, 100u) << "layer " << i;
+    EXPECT_EQ(p.stats.hatched_skin_segments, hatched) << "layer " << i;
+  }
+  // The layers next to the hatched ones are dense skin (lines one line width apart), not hatched.
+  EXPECT_EQ(plans[1].stats.hatched_skin_segments, 0u);
+  EXPECT_EQ(plans[10].stats.hatched_skin_segments, 0u);
+  EXPECT_GT(extruded_length(plans[10], Feature::skin), 0);
+}
+
+TEST(Toolpath, SpeedsBeyondTheMachineLimitsAreClampedAndCounted) {
+  ToolpathSettings s = no_tower();
+  s.max_speed = 30;
+  // White top layer, L = 0.05: w = 0.035 mm, A = pi w^2/4 ~ 0.00096 mm^2, v = c / A ~ 909 mm/s > 30.
+  const SkinLightness dark = [](double, double, double, bool) { return std::optional<double>(0.05); };
+  const auto plans = plan_toolpaths(prism({square(0, 0, 10)}, 12), dark, s);
+  const LayerPlan& top = plans[11];
+  ASSERT_EQ(top.colour, hatch::Colour::white);
+  EXPECT_GT(top.stats.clamped_segments, 0u);
+  EXPECT_EQ(top.stats.clamped_segments, top.stats.hatched_skin_segments);
+  for (const Path& path : top.paths)
+    for (double v : path.speed) EXPECT_LE(v, 30.0);
+}
+
+TEST(Toolpath, OneToolPerLayerByColourAndTheTowerFirst) {
+  ToolpathSettings s;
+  s.prime_tower_x = 30;
+  s.prime_tower_y = 0;
+  s.black_extruder = 1;
+  s.white_extruder = 0;
+  const auto plans = plan_toolpaths(prism({square(0, 0, 10)}, 8), nullptr, s);
+  for (const LayerPlan& p : plans) {
+    EXPECT_EQ(p.extruder, p.colour == hatch::Colour::black ? 1 : 0);
+    ASSERT_FALSE(p.paths.empty());
+    EXPECT_EQ(p.paths.front().feature, Feature::prime_tower) << "layer " << p.index;
+    EXPECT_NEAR(p.z, 0.1 * static_cast<double>(p.index + 1), 1e-12);
+    // Tower inside its square.
+    for (const Path& path : p.paths) {
+      if (path.feature != Feature::prime_tower) continue;
+      for (const Vec2& q : path.points) {
+        EXPECT_LE(std::abs(q[0] - 30), 7.5);
+        EXPECT_LE(std::abs(q[1]), 7.5);
+      }
+    }
+  }
+  std::size_t skirt_layers = 0;
+  for (const LayerPlan& p : plans) skirt_layers += extruded_length(p, Feature::skirt) > 0 ? 1 : 0;
+  EXPECT_EQ(skirt_layers, 1u);
+  EXPECT_GT(extruded_length(plans[0], Feature::skirt), 2 * (10 + 15 + 30));
+}
+
+TEST(Toolpath, EveryPathStaysInsideTheOutline) {
+  // An L shape with a hole: nothing may be printed outside the outline.
+  hatch::Region l{{{0, 0}, {20, 0}, {20, 8}, {8, 8}, {8, 20}, {0, 20}}, {{{2, 2}, {2, 5}, {5, 5}, {5, 2}}}};
+  const auto plans = plan_toolpaths(prism({l}, 14), nullptr, no_tower());
+  for (const LayerPlan& p : plans)
+    for (const Path& path : p.paths)
+      for (const Vec2& q : path.points) {
+        const bool in_l = (q[0] >= 0 && q[0] <= 20 && q[1] >= 0 && q[1] <= 8) || (q[0] >= 0 && q[0] <= 8 && q[1] >= 0 && q[1] <= 20);
+        const bool in_hole = q[0] > 2 && q[0] < 5 && q[1] > 2 && q[1] < 5;
+        EXPECT_TRUE(in_l && !in_hole) << "layer " << p.index << " (" << q[0] << ", " << q[1] << ")";
+      }
+}
+
+TEST(Toolpath, AbsurdSettingsAreRefused) {
+  ToolpathSettings s;
+  s.line_width = -1;
+  EXPECT_THROW(plan_toolpaths(prism({square(0, 0, 10)}, 2), nullptr, s), InputError);
+  s = ToolpathSettings();
+  s.min_speed = 200;
+  EXPECT_THROW(plan_toolpaths(prism({square(0, 0, 10)}, 2), nullptr, s), InputError);
+  s = ToolpathSettings();
+  s.infill_density = 1.5;
+  EXPECT_THROW(plan_toolpaths(prism({square(0, 0, 10)}, 2), nullptr, s), InputError);
+}
+
+}  // namespace
+}  // namespace hatch3d::toolpath
