@@ -55,6 +55,33 @@ double extruded_length(const LayerPlan& plan, Feature feature) {
   return length;
 }
 
+struct Joins {
+  double total = 0, max = 0;
+};
+
+// Extruded length of the feature's segments that run along `angle_deg` (either way), and the
+// lengths of the rest (the joins between lines).
+std::pair<double, Joins> split_by_direction(const LayerPlan& plan, Feature feature, double angle_deg) {
+  const double c = std::cos(angle_deg * kPi / 180), s = std::sin(angle_deg * kPi / 180);
+  double along = 0;
+  Joins joins;
+  for (const Path& p : plan.paths) {
+    if (p.feature != feature) continue;
+    for (std::size_t k = 0; k < p.segment_count(); ++k) {
+      const Vec2 &a = p.points[k], &b = p.points[(k + 1) % p.points.size()];
+      const double dx = b[0] - a[0], dy = b[1] - a[1], length = std::hypot(dx, dy);
+      if (length == 0 || p.width[k] == 0) continue;
+      if (std::abs(dx * s - dy * c) <= 1e-9 * length) {
+        along += length;
+      } else {
+        joins.total += length;
+        joins.max = std::max(joins.max, length);
+      }
+    }
+  }
+  return {along, joins};
+}
+
 ToolpathSettings no_tower() {
   ToolpathSettings s;
   s.prime_tower = false;
@@ -102,13 +129,18 @@ TEST(Toolpath, SkinOnlyNearTopAndBottomInfillBetween) {
     EXPECT_EQ(extruded_length(plans[i], Feature::fill) > 0, !skin_expected) << "layer " << i;
   }
   // Dense skin fills the inner area: length x line width ~ area inside the walls.
-  // Inside the inner wall's centre line by 0.85 of a line (lines' ends overlap the wall a little).
-  const double inner = (20 - 4 * 0.35 - 2 * 0.85 * 0.35) * (20 - 4 * 0.35 - 2 * 0.85 * 0.35);
-  const double skin = extruded_length(plans[36], Feature::skin) * 0.35;
-  EXPECT_NEAR(skin, inner, 0.05 * inner);
-  // 10 % lines infill: length x line width ~ 10 % of that area.
-  const double fill = extruded_length(plans[20], Feature::fill) * 0.35;
-  EXPECT_NEAR(fill, 0.1 * inner, 0.03 * inner);
+  // Line ends lie 0.85 of a line inside the inner wall's centre line (0.5 + 1 lines in): they
+  // overlap the wall by 15 % of a line.
+  const double side = 20 - 2 * (0.5 + 1 + 0.85) * 0.35, inner = side * side;
+  // Dense skin: the pieces along the skin direction, times the line width, fill that area; the
+  // joins between neighbouring lines run along the border and are at most 2 spacings long.
+  const auto [skin_lines, skin_joins] = split_by_direction(plans[36], Feature::skin, 45);
+  EXPECT_NEAR(skin_lines * 0.35, inner, 0.01 * inner);
+  EXPECT_LE(skin_joins.max, 2 * 0.35 + 1e-9);
+  // 10 % lines infill: lines 3.5 mm apart.
+  const auto [fill_lines, fill_joins] = split_by_direction(plans[20], Feature::fill, 45);
+  EXPECT_NEAR(fill_lines * 0.35, 0.1 * inner, 0.02 * inner);
+  EXPECT_LE(fill_joins.max, 2 * 3.5 + 1e-9);
 }
 
 TEST(Toolpath, HorizontalHatchingWidthsAndSpeedsFromLightness) {

@@ -80,12 +80,19 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
   if (o.no_hatching) settings.set("hatching", "false", "--no-hatching");
   const slice::SliceOptions slicing = slice_options(settings);
   const hatch::HatchSettings hatching = hatch_settings(settings);
-  const gcode::Machine machine = gcode_machine(settings);
-  toolpath::ToolpathSettings planning = toolpath_settings(settings, machine);
+  const gcode::Machine printer = machine(settings);
+  toolpath::ToolpathSettings planning = toolpath_settings(settings, printer);
   const bool hatched = settings.flag("hatching");
   if (!hatched) planning.horizontal_hatching = false;
   const mesh::LoadOptions load = mesh_options.load_options();
-  const texture::ToneOptions tone = mesh_options.tone_options();
+  // The tone settings, unless --tone-source / --default-grey were given on the command line.
+  texture::ToneOptions tone = tone_options(settings);
+  {
+    const texture::ToneOptions cli = mesh_options.tone_options();
+    const MeshOptions defaults;
+    if (mesh_options.tone_source != defaults.tone_source) tone.source = cli.source;
+    if (mesh_options.default_grey != defaults.default_grey) tone.default_grey = cli.default_grey;
+  }
 
   StageClock clock;
   mesh::TexturedMesh m;
@@ -123,9 +130,13 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
 
     gcode::JobInfo job;
     job.source = mesh_options.path;
-    for (const auto& [key, value] : settings.values()) job.settings.push_back(key + " = " + value);
+    for (const auto& [key, value] : settings.values()) {
+      std::string line = key + " = ";
+      for (const char c : value) line += c == '\n' ? std::string("\\n") : std::string(1, c);  // one comment line each
+      job.settings.push_back(line);
+    }
     job.progress = bar.callback();
-    summary = gcode::write_gcode(o.output, plans, machine, job);
+    summary = gcode::write_gcode(o.output, plans, printer, job);
     clock.lap("gcode");
 
     // The same print without hatching, for the time it costs (only for the report).
@@ -134,7 +145,7 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
       toolpath::ToolpathSettings p = planning;
       p.horizontal_hatching = false;
       p.progress = nullptr;
-      plain_summary = gcode::estimate_print(toolpath::plan_toolpaths(layers, skin, p), machine);
+      plain_summary = gcode::estimate_print(toolpath::plan_toolpaths(layers, skin, p), printer);
       clock.lap("estimate without hatching");
     }
   }

@@ -1,1 +1,297 @@
-// placeholder
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Included by path relative to this file: tests compile it without the app's include folder.
+#include "stage_settings.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <initializer_list>
+#include <sstream>
+#include <system_error>
+
+#include "core/error.h"
+
+#ifndef HATCH3D_DATA_DIR
+#error "HATCH3D_DATA_DIR (the repository's data/ folder) must be defined by the build"
+#endif
+
+namespace hatch3d::cli {
+namespace {
+
+using settings::Settings;
+
+// Numbers in messages as settings write them ("0.4", not "0.400000").
+std::string num(double v) { return settings::format_number(v); }
+
+// The origin to name for a problem between several settings: the first one that was changed
+// from its default (that is what the user did), else the first key.
+std::string blame(const Settings& s, std::initializer_list<const char*> keys) {
+  for (const char* key : keys) {
+    if (s.origins().count(key)) return s.origin(key);
+  }
+  return *keys.begin();
+}
+
+std::string extruder_key(int index, const std::string& name) { return "extruder" + std::to_string(index) + "." + name; }
+
+struct BedRange {
+  double min_x, max_x, min_y, max_y;
+};
+
+BedRange bed_range(const Settings& s) {
+  const double w = s.number("machine_width"), d = s.number("machine_depth");
+  if (s.flag("machine_origin_at_center")) return {-w / 2, w / 2, -d / 2, d / 2};
+  return {0, w, 0, d};
+}
+
+gcode::Extruder extruder(const Settings& s, int index) {
+  const auto k = [index](const char* name) { return extruder_key(index, name); };
+  gcode::Extruder e;
+  e.nozzle_diameter = s.number(k("nozzle_diameter"));
+  e.filament_diameter = s.number(k("filament_diameter"));
+  e.print_temperature = s.number(k("print_temperature"));
+  e.initial_temperature = s.number(k("initial_temperature"));
+  e.standby_temperature = s.number(k("standby_temperature"));
+  e.heat_up_rate = s.number(k("heat_up_rate"));
+  e.offset_x = s.number(k("offset_x"));
+  e.offset_y = s.number(k("offset_y"));
+  e.retraction_distance = s.number(k("retraction_distance"));
+  e.retraction_speed = s.number(k("retraction_speed"));
+  e.tool_change_retraction = s.number(k("tool_change_retraction"));
+  e.prime_after_change = s.number(k("prime_after_change"));
+  e.material = s.text(k("material"));
+  e.name = s.text(k("name"));
+  return e;
+}
+
+}  // namespace
+
+void add_settings_options(CLI::App& command, SettingsOptions& o) {
+  command.add_option("--profile", o.profile,
+                     "Printer profile: a JSON file, or the name of a shipped one (" +
+                         [] {
+                           std::string names;
+                           for (const auto& n : shipped_profiles()) names += (names.empty() ? "" : ", ") + n;
+                           return names;
+                         }() +
+                         ")");
+  // One value per --set, so a positional argument after it is not taken as a second value.
+  command.add_option("--set", o.overrides, "Set one setting, key=value (repeatable; after the profile)")
+      ->allow_extra_args(false);
+}
+
+std::vector<std::string> shipped_profiles() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(std::string(HATCH3D_DATA_DIR) + "/profiles", ec), end; !ec && it != end;
+       it.increment(ec)) {
+    if (it->path().extension() == ".json") names.push_back(it->path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string profile_path(const std::string& profile) {
+  const bool is_path = profile.find('/') != std::string::npos ||
+                       (profile.size() >= 5 && profile.compare(profile.size() - 5, 5, ".json") == 0);
+  if (is_path) return profile;
+  const std::string path = std::string(HATCH3D_DATA_DIR) + "/profiles/" + profile + ".json";
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    std::string names;
+    for (const auto& n : shipped_profiles()) names += (names.empty() ? "" : ", ") + n;
+    throw InputError(profile, "no shipped profile of that name (there are: " + names +
+                                  "; give a path to use another file)");
+  }
+  return path;
+}
+
+settings::Settings read_settings(const SettingsOptions& o) {
+  Settings s;
+  if (!o.profile.empty()) s.load_profile(profile_path(o.profile));
+  for (const auto& assignment : o.overrides) s.apply_override(assignment);
+  return s;
+}
+
+slice::SliceOptions slice_options(const Settings& s) {
+  slice::SliceOptions o;
+  o.layer_height = s.number("layer_height");
+  o.first_layer_height = s.number("first_layer_height");
+  o.plane_position = s.number("plane_position");
+  o.max_gap_mm = s.number("max_gap");
+  // Both tools print layers: a layer thicker than a nozzle's opening cannot be pressed flat.
+  for (int i = 0; i < 2; ++i) {
+    const std::string nozzle_key = extruder_key(i, "nozzle_diameter");
+    const double nozzle = s.number(nozzle_key);
+    for (const char* key : {"layer_height", "first_layer_height"}) {
+      if (s.number(key) > nozzle) {
+        throw InputError(blame(s, {key, nozzle_key.c_str()}), std::string(key) + " " + num(s.number(key)) +
+                                                                   " mm is thicker than " + nozzle_key + " " +
+                                                                   num(nozzle) + " mm");
+      }
+    }
+  }
+  return o;
+}
+
+hatch::HatchSettings hatch_settings(const Settings& s) {
+  hatch::HatchSettings h;
+  h.sampling_mm = s.number("sampling");
+  h.static_offset_mm = s.number("static_offset");
+  h.amplitude_mm = s.number("amplitude");
+  h.sag_table = s.pairs("sag_table");
+  h.diagonal_weight = s.number("diagonal_weight");
+  h.max_slope_deg = s.number("max_slope");
+  h.bevel_ratio = s.number("bevel_ratio");
+  h.even_layers_black = s.text("first_layer_colour") == "black";
+  h.vertical = s.flag("vertical_hatching");
+  h.diagonal = s.flag("diagonal_hatching");
+  if (!s.flag("hatching")) {
+    // Without hatching the outlines stay where the slicer put them: no offset of any kind.
+    h.static_offset_mm = 0;
+    h.amplitude_mm = 0;
+    h.sag_table.clear();
+    h.vertical = false;
+    h.diagonal = false;
+  }
+  return h;
+}
+
+texture::ToneOptions tone_options(const Settings& s) {
+  texture::ToneOptions t;
+  const std::string& source = s.text("tone_source");
+  using texture::ToneSource;
+  t.source = source == "luminance" ? ToneSource::luminance
+             : source == "red"     ? ToneSource::red
+             : source == "green"   ? ToneSource::green
+             : source == "blue"    ? ToneSource::blue
+             : source == "alpha"   ? ToneSource::alpha
+                                   : ToneSource::lightness;
+  t.default_grey = s.number("default_grey");
+  return t;
+}
+
+gcode::Machine machine(const Settings& s) {
+  gcode::Machine m;
+  m.flavour = s.text("gcode_flavour") == "griffin" ? gcode::Flavour::griffin : gcode::Flavour::marlin;
+  m.name = s.text("machine_name");
+  m.width = s.number("machine_width");
+  m.depth = s.number("machine_depth");
+  m.height = s.number("machine_height");
+  const bool centred = s.flag("machine_origin_at_center");
+  const double object_x = s.number("object_x"), object_y = s.number("object_y");
+  if (std::abs(object_x) > m.width / 2) {
+    throw InputError(blame(s, {"object_x", "machine_width"}),
+                     "object_x " + num(object_x) + " mm puts the object's centre off the " + num(m.width) + " mm wide bed");
+  }
+  if (std::abs(object_y) > m.depth / 2) {
+    throw InputError(blame(s, {"object_y", "machine_depth"}),
+                     "object_y " + num(object_y) + " mm puts the object's centre off the " + num(m.depth) + " mm deep bed");
+  }
+  m.origin_x = (centred ? 0 : m.width / 2) + object_x;
+  m.origin_y = (centred ? 0 : m.depth / 2) + object_y;
+  m.origin_at_center = centred;
+  m.acceleration = s.number("acceleration");
+  m.jerk = s.number("jerk");
+  m.max_speed_xy = s.number("max_speed_xy");
+  m.max_speed_z = s.number("max_speed_z");
+  m.max_speed_e = s.number("max_speed_e");
+  m.travel_speed = s.number("travel_speed");
+  m.z_speed = s.number("z_speed");
+  m.z_hop = s.number("z_hop");
+  m.min_travel_for_retraction = s.number("min_travel_for_retraction");
+  m.relative_e = s.flag("relative_extrusion");
+  m.apply_nozzle_offsets = s.flag("apply_nozzle_offsets");
+  m.bed_temperature = s.number("bed_temperature");
+  m.fan_speed = s.number("fan_speed") / 100.0;
+  m.fan_layer = s.integer("fan_layer");
+  m.start_code = s.text("start_gcode");
+  m.end_code = s.text("end_gcode");
+  m.extruders = {extruder(s, 0), extruder(s, 1)};
+  return m;
+}
+
+std::array<double, 2> prime_tower_on_bed(const Settings& s) {
+  // "auto": 25 mm inside the back-right corner, clear of the part (centred) on any bed
+  // bigger than the part, and where both shipped printers have free plate.
+  constexpr double kInset = 25;
+  const BedRange bed = bed_range(s);
+  const auto x = s.number_or_auto("prime_tower_x"), y = s.number_or_auto("prime_tower_y");
+  return {x ? *x : bed.max_x - kInset, y ? *y : bed.max_y - kInset};
+}
+
+toolpath::ToolpathSettings toolpath_settings(const Settings& s, const gcode::Machine& m) {
+  toolpath::ToolpathSettings t;
+  t.line_width = s.number("line_width");
+  t.wall_count = s.integer("wall_count");
+  t.outer_wall_speed = s.number("outer_wall_speed");
+  t.inner_wall_speed = s.number("inner_wall_speed");
+  t.skin_speed = s.number("skin_speed");
+  t.infill_speed = s.number("infill_speed");
+  t.first_layer_speed = s.number("first_layer_speed");
+  t.top_skin_thickness = s.number("top_skin_thickness");
+  t.bottom_skin_thickness = s.number("bottom_skin_thickness");
+  t.skin_angle_deg = s.number("skin_angle");
+  t.horizontal_hatching = s.flag("horizontal_hatching");
+  t.hatch_line_distance = s.number("hatch_line_distance");
+  t.hatch_sampling = s.number("hatch_sampling");
+  t.hatch_flow = s.number("hatch_flow");
+  t.min_speed = s.number("min_speed");
+  t.max_speed = s.number("max_speed");
+  t.dense_under_hatched_skin = s.flag("dense_under_hatched_skin");
+  t.infill_density = s.number("infill_density") / 100.0;
+  t.infill_pattern = s.text("infill_pattern") == "grid" ? toolpath::InfillPattern::grid : toolpath::InfillPattern::lines;
+  t.infill_angle_deg = s.number("infill_angle");
+  t.connect_infill = s.flag("connect_infill");
+  t.combing = s.flag("combing");
+  t.prime_tower = s.flag("prime_tower");
+  t.prime_tower_size = s.number("prime_tower_size");
+  t.prime_tower_density = s.number("prime_tower_density") / 100.0;
+  t.skirt_loops = s.integer("skirt_loops");
+  t.skirt_distance = s.number("skirt_distance");
+  t.black_extruder = s.integer("black_extruder");
+  t.white_extruder = s.integer("white_extruder");
+
+  if (t.black_extruder == t.white_extruder) {
+    throw InputError(blame(s, {"black_extruder", "white_extruder"}),
+                     "black_extruder and white_extruder are both " + std::to_string(t.black_extruder) +
+                         ": each colour needs its own extruder");
+  }
+  // A line much narrower than the nozzle is not extruded; much wider, it is not pressed.
+  for (int i = 0; i < 2; ++i) {
+    const std::string nozzle_key = extruder_key(i, "nozzle_diameter");
+    const double nozzle = s.number(nozzle_key);
+    if (t.line_width < 0.25 * nozzle || t.line_width > 2 * nozzle) {
+      throw InputError(blame(s, {"line_width", nozzle_key.c_str()}),
+                       "line_width " + num(t.line_width) + " mm does not suit " + nozzle_key + " " + num(nozzle) +
+                           " mm (it must lie within " + num(0.25 * nozzle) + ".." + num(2 * nozzle) + " mm)");
+    }
+  }
+  if (!(t.min_speed < t.max_speed)) {
+    throw InputError(blame(s, {"min_speed", "max_speed"}), "min_speed " + num(t.min_speed) +
+                                                               " mm/s must be below max_speed " + num(t.max_speed) + " mm/s");
+  }
+
+  const std::array<double, 2> tower = prime_tower_on_bed(s);
+  if (t.prime_tower) {
+    const BedRange bed = bed_range(s);
+    const double half = t.prime_tower_size / 2;
+    const bool inside_x = tower[0] - half >= bed.min_x && tower[0] + half <= bed.max_x;
+    const bool inside_y = tower[1] - half >= bed.min_y && tower[1] + half <= bed.max_y;
+    if (!inside_x || !inside_y) {
+      const char* axis = inside_x ? "prime_tower_y" : "prime_tower_x";
+      std::ostringstream reason;
+      reason << "the " << num(t.prime_tower_size) << " mm prime tower centred at (" << num(tower[0]) << ", "
+             << num(tower[1]) << ") leaves the bed (x " << num(bed.min_x) << ".." << num(bed.max_x) << ", y "
+             << num(bed.min_y) << ".." << num(bed.max_y) << " mm)";
+      throw InputError(blame(s, {axis, "prime_tower_size", "machine_width", "machine_depth"}), reason.str());
+    }
+  }
+  // The layers' (0, 0) lies at the machine's origin on the bed.
+  t.prime_tower_x = tower[0] - m.origin_x;
+  t.prime_tower_y = tower[1] - m.origin_y;
+  return t;
+}
+
+}  // namespace hatch3d::cli

@@ -40,6 +40,7 @@ struct Machine {
   std::string name = "generic dual-extruder Marlin";
   double width = 220, depth = 220, height = 250;  // build volume, mm
   double origin_x = 110, origin_y = 110;  // where the layers' (0, 0) goes on the bed
+  bool origin_at_center = false;  // bed x, y run from -width/2 to width/2 (-depth/2..) instead of from 0
   double acceleration = 3000;    // mm/s^2, printing and travel
   double jerk = 20;              // mm/s: the largest instant speed change at a corner (classic jerk)
   double max_speed_xy = 300, max_speed_z = 40, max_speed_e = 45;  // mm/s
@@ -52,7 +53,7 @@ struct Machine {
   double bed_temperature = 60;
   double fan_speed = 1.0;        // 0..1, from fan_layer on
   int fan_layer = 1;
-  std::string start_code, end_code;  // with {placeholders}, see gcode.cpp
+  std::string start_code, end_code;  // with {placeholders}, see start_end_code.cpp
   std::vector<Extruder> extruders = std::vector<Extruder>(2);
 };
 

@@ -78,20 +78,36 @@ void add_rings(const std::vector<Region>& regions, bool reverse, std::vector<pol
   }
 }
 
+bool same(const std::vector<Region>& a, const std::vector<Region>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].outer != b[i].outer || a[i].holes != b[i].holes) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
+// Identical sets are common (the layers of a prism printed without hatching) and are the
+// resolver's hardest case (every edge overlaps another): they are answered without it.
 std::vector<Region> covered_by_all(const std::vector<const std::vector<Region>*>& sets) {
   if (sets.empty()) return {};
-  std::vector<polygon::Ring> rings;
+  std::vector<const std::vector<Region>*> distinct;
   for (const auto* set : sets) {
     if (set->empty()) return {};
-    add_rings(*set, false, rings);
+    bool repeated = false;
+    for (const auto* d : distinct) repeated = repeated || same(*d, *set);
+    if (!repeated) distinct.push_back(set);
   }
-  return nest_rings(polygon::resolve_winding_at_least(rings, static_cast<int>(sets.size())));
+  if (distinct.size() == 1) return *distinct.front();
+  std::vector<polygon::Ring> rings;
+  for (const auto* set : distinct) add_rings(*set, false, rings);
+  return nest_rings(polygon::resolve_winding_at_least(rings, static_cast<int>(distinct.size())));
 }
 
 std::vector<Region> subtract_regions(const std::vector<Region>& a, const std::vector<Region>& b) {
   if (a.empty() || b.empty()) return a;
+  if (same(a, b)) return {};
   std::vector<polygon::Ring> rings;
   add_rings(a, false, rings);
   add_rings(b, true, rings);
@@ -99,7 +115,7 @@ std::vector<Region> subtract_regions(const std::vector<Region>& a, const std::ve
 }
 
 std::vector<Region> unite_regions(const std::vector<Region>& a, const std::vector<Region>& b) {
-  if (b.empty()) return a;
+  if (b.empty() || same(a, b)) return a;
   if (a.empty()) return b;
   std::vector<polygon::Ring> rings;
   add_rings(a, false, rings);

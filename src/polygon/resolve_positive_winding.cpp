@@ -453,6 +453,15 @@ class Resolver {
     if (x.hi < y.lo) return -1;
     if (y.hi < x.lo) return 1;
     if (x.lo == x.hi && y.lo == y.hi) return 0;
+    if (x.other == kNone && y.other == kNone) {
+      // Two vertices on the same edge (collinear overlaps, repeated points): their order along
+      // it is the order of one coordinate, exactly, with no division.
+      const Vec2 &a = pts_[x.edge], &b = pts_[next_[x.edge]];
+      const int axis = a[0] != b[0] ? 0 : 1;
+      const double qx = pts_[x.vertex][axis], qy = pts_[y.vertex][axis];
+      const int order = qx < qy ? -1 : (qy < qx ? 1 : 0);
+      return b[axis] > a[axis] ? order : -order;
+    }
     const Exact d = exact_parameter(x) - exact_parameter(y);
     return sign(d);
   }

@@ -1,2 +1,2 @@
-add_library(hatch3d_settings STATIC settings.cpp)
+add_library(hatch3d_settings STATIC settings.cpp settings_list.cpp)
 target_link_libraries(hatch3d_settings PUBLIC hatch3d_core PRIVATE nlohmann_json::nlohmann_json hatch3d_warnings)

@@ -5,13 +5,16 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
 #include <unordered_map>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -227,7 +230,10 @@ std::string parse_error_text(const std::string& what) {
     const auto close = s.find("] ");
     if (close != std::string::npos) s.erase(0, close + 2);
   }
-  std::replace(s.begin(), s.end(), '\n', ' ');
+  // It quotes what it last read: keep control characters and stray bytes off the terminal.
+  for (char& c : s) {
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x80) c = c == '\n' ? ' ' : '?';
+  }
   return s;
 }
 
@@ -268,8 +274,9 @@ std::string unknown_setting_message(const std::string& key) {
 
 std::string format_number(double value) {
   if (value == 0) return "0";  // also for -0
-  char buffer[64];
-  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  char buffer[400];  // fixed notation of the largest double is 309 digits
+  // Fixed notation: "100000", not the shorter "1e+05", for a value a person typed.
+  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed);
   if (error != std::errc()) throw std::logic_error("cannot format a number");
   return std::string(buffer, end);
 }
@@ -327,6 +334,8 @@ void Settings::load_profile(const std::string& path) {
   const auto settings = profile.find("settings");
   if (settings == profile.end()) throw InputError(path, "has no \"settings\" object");
   if (!settings->is_object()) throw InputError(path, "\"settings\" must be an object, not " + json_type(*settings));
+  // Into a copy: a profile with an error leaves these settings as they were.
+  Settings loaded = *this;
   for (const auto& [key, value] : settings->items()) {
     const SettingInfo* info = find_setting(key);
     if (!info) throw InputError(path, unknown_setting_message(key));
@@ -336,8 +345,9 @@ void Settings::load_profile(const std::string& path) {
     } catch (const std::invalid_argument& e) {
       throw InputError(path, key + ": " + e.what());
     }
-    set(key, text, path);
+    loaded.set(key, text, path);
   }
+  *this = std::move(loaded);
   const auto name = profile.find("name");
   profile_name_ = name != profile.end() ? name->get<std::string>() : std::filesystem::path(path).stem().string();
 }
@@ -374,6 +384,11 @@ std::vector<std::array<double, 2>> Settings::pairs(const std::string& key) const
   const SettingInfo& info = info_of(key, {Type::text});
   if (!info.pairs) throw std::logic_error("setting '" + key + "' is not a list of pairs");
   return parse_pairs(values_.at(key));
+}
+
+const std::string& Settings::value_text(const std::string& key) const {
+  info_of(key);
+  return values_.at(key);
 }
 
 std::vector<std::pair<std::string, std::string>> Settings::values() const {

@@ -39,7 +39,7 @@ const std::vector<SettingInfo>& all_settings();
 const SettingInfo* find_setting(const std::string& key);
 // "unknown setting 'KEY'" with the nearest known key suggested when one is close.
 std::string unknown_setting_message(const std::string& key);
-// The shortest text that reads back as exactly `value` ("0.1", "2", "1e-05").
+// The shortest text that reads back as exactly `value` ("0.1", "2", "100000", "0.00001").
 std::string format_number(double value);
 // "min..max unit" as error messages and listings show a range.
 std::string range_text(const SettingInfo& info);
@@ -63,6 +63,7 @@ class Settings {
   const std::string& text(const std::string& key) const;  // text or choice
   std::optional<double> number_or_auto(const std::string& key) const;  // nullopt: "auto"
   std::vector<std::array<double, 2>> pairs(const std::string& key) const;  // empty text: none
+  const std::string& value_text(const std::string& key) const;  // any type, in its canonical text
 
   // Every key with its value, in all_settings() order (for the report and G-code comments).
   std::vector<std::pair<std::string, std::string>> values() const;

@@ -151,7 +151,7 @@ std::vector<SettingInfo> make_list() {
   r.number_or_auto("prime_tower_y", "mm", -1000, 1000,
                    "Y of the tower's centre on the bed (auto: 25 mm inside the bed's back-right corner)");
   r.number("prime_tower_size", "mm", "15", 1, 100, "side of the square tower");
-  r.number("prime_tower_density", "%", "100", 1, 100, "share of the tower's area filled with lines");
+  r.number("prime_tower_density", "%", "20", 1, 100, "share of the tower's half-width filled with concentric loops, from the outside in");
   r.integer("skirt_loops", "", "1", 0, 20, "loops around the first layer's parts and tower (0: no skirt)");
   r.number("skirt_distance", "mm", "3", 0, 50, "distance of the skirt from the parts");
 

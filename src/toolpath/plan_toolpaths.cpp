@@ -158,7 +158,7 @@ LayerPlan plan_layer(const hatch::HatchedLayer& layer, const LayerAreas& a, cons
   const double skin_angle = odd ? -s.skin_angle_deg : s.skin_angle_deg;
 
   std::vector<Path> fixed;
-  if (s.prime_tower) fixed = prime_tower(s, speed(s.inner_wall_speed));
+  if (s.prime_tower) fixed = prime_tower(s, speed(s.infill_speed));
   if (skirt_around) {
     hatch::HatchSettings around;
     around.sampling_mm = 10;
@@ -204,7 +204,10 @@ LayerPlan plan_layer(const hatch::HatchedLayer& layer, const LayerAreas& a, cons
   TravelSettings travel;
   travel.combing = s.combing;
   Regions part = islands;
-  if (s.prime_tower) part.insert(part.end(), tower_region(s).begin(), tower_region(s).end());
+  if (s.prime_tower) {
+    const Regions tower = tower_region(s);
+    part.insert(part.end(), tower.begin(), tower.end());
+  }
   const Vec2 start = s.prime_tower ? Vec2{s.prime_tower_x, s.prime_tower_y} : Vec2{0, 0};
   Vec2 at = order_paths(fixed, fixed.size(), start, part, travel);
   plan.paths = std::move(fixed);
@@ -223,9 +226,12 @@ LayerPlan plan_layer(const hatch::HatchedLayer& layer, const LayerAreas& a, cons
     }
     if (best > islands.size()) break;
     done[best] = true;
+    // Travel decisions against this island alone: the same answers (its paths lie inside it,
+    // and a travel from elsewhere crosses its boundary either way), at a fraction of the cost.
+    const Regions island = best < islands.size() ? Regions{islands[best]} : part;
     for (auto* group : {&walls[best], &rest[best]}) {
       if (group->empty()) continue;
-      at = order_paths(*group, 0, at, part, travel);
+      at = order_paths(*group, 0, at, island, travel);
       for (auto& p : *group) plan.paths.push_back(std::move(p));
     }
   }

@@ -89,7 +89,7 @@ struct ToolpathSettings {
   bool prime_tower = true;
   double prime_tower_x = 0, prime_tower_y = 0;  // its centre, in the same frame as the layers
   double prime_tower_size = 15;       // side, mm
-  double prime_tower_density = 1.0;   // 0..1: fraction of its area filled with lines
+  double prime_tower_density = 0.2;   // 0..1: share of its half-width filled with loops, outside in
   // Skirt: loops around the first layer's parts (and the tower).
   int skirt_loops = 1;
   double skirt_distance = 3;          // mm from the parts

@@ -1,0 +1,534 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The body of the file, layer by layer: each layer's moves are built (rounded once, here),
+// timed by the planner, then printed; the time left in a layer decides where the next tool's
+// pre-heat goes. The summary comes from the same moves, so it matches the file exactly.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "gcode/emit.h"
+
+namespace hatch3d::gcode::detail {
+
+namespace {
+
+using toolpath::LayerPlan;
+using toolpath::Path;
+using toolpath::Vec2;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kToolChangeSeconds = 2;  // the T command itself: park, swap, unpark
+constexpr double kFinalLift = 10;         // mm above the top layer at the end
+
+std::int64_t um(double mm) { return std::llround(mm * kUnitsPerMm); }
+double mm(std::int64_t units) { return static_cast<double>(units) / kUnitsPerMm; }
+std::int64_t feed(double mm_per_s) { return std::llround(mm_per_s * kFUnitsPerMmS); }
+
+std::string temperature(double c) {
+  std::string s;
+  append_number(s, c, 1);
+  return s;
+}
+
+struct Insert {
+  std::size_t at;    // before moves[at]
+  std::string text;  // whole lines
+};
+
+// What the checks found out about the plan.
+struct PlanFacts {
+  std::vector<int> tool;             // per layer: the tool it prints with (empty layers keep the last)
+  std::vector<bool> has_moves;       // per layer: any segment at all
+  std::vector<std::ptrdiff_t> first_layer;  // per extruder: first layer it prints, -1 if none
+  std::size_t segments = 0;
+};
+
+bool has_segments(const LayerPlan& layer) {
+  for (const Path& p : layer.paths) {
+    if (p.segment_count() > 0) return true;
+  }
+  return false;
+}
+
+std::string layer_name(std::size_t i) { return "layer " + std::to_string(i); }
+
+std::string range_text(double lo, double hi) {
+  std::string s;
+  append_number(s, lo);
+  s += " to ";
+  append_number(s, hi);
+  return s + " mm";
+}
+
+// Everything that would make a wrong file, before a line is written.
+PlanFacts check_plan(const std::vector<LayerPlan>& layers, const Machine& m, const std::string& where) {
+  PlanFacts facts;
+  facts.tool.assign(layers.size(), -1);
+  facts.has_moves.assign(layers.size(), false);
+  facts.first_layer.assign(m.extruders.size(), -1);
+  double lo[3], hi[3];
+  std::fill(lo, lo + 3, std::numeric_limits<double>::infinity());
+  std::fill(hi, hi + 3, -std::numeric_limits<double>::infinity());
+  double previous_z = -std::numeric_limits<double>::infinity();
+  int tool = -1;
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    const LayerPlan& layer = layers[i];
+    if (layer.extruder < 0 || static_cast<std::size_t>(layer.extruder) >= m.extruders.size()) {
+      throw InputError(where, layer_name(i) + " uses extruder " + std::to_string(layer.extruder) + " but the machine has " +
+                                  std::to_string(m.extruders.size()) + " (numbered from 0)");
+    }
+    if (!std::isfinite(layer.z)) throw InputError(where, "non-finite coordinate in layer " + std::to_string(i));
+    if (!has_segments(layer)) continue;
+    facts.has_moves[i] = true;
+    if (layer.z < previous_z) {
+      throw InputError(where, layer_name(i) + " is at z = " + std::to_string(layer.z) + ", below the layer before it (z = " +
+                                  std::to_string(previous_z) + "); layers must go up");
+    }
+    previous_z = layer.z;
+    const Extruder& x = m.extruders[static_cast<std::size_t>(layer.extruder)];
+    const double dx = m.origin_x - (m.apply_nozzle_offsets ? x.offset_x : 0);
+    const double dy = m.origin_y - (m.apply_nozzle_offsets ? x.offset_y : 0);
+    auto point = [&](const Vec2& p) {
+      if (!std::isfinite(p[0]) || !std::isfinite(p[1])) {
+        throw InputError(where, "non-finite coordinate in layer " + std::to_string(i));
+      }
+      lo[0] = std::min(lo[0], p[0] + dx), hi[0] = std::max(hi[0], p[0] + dx);
+      lo[1] = std::min(lo[1], p[1] + dy), hi[1] = std::max(hi[1], p[1] + dy);
+    };
+    for (const Path& path : layer.paths) {
+      const std::size_t n = path.segment_count();
+      if (n == 0) continue;
+      if (path.width.size() != n || path.speed.size() != n) {
+        throw InputError(where, layer_name(i) + ": a path has " + std::to_string(path.width.size()) + " widths and " +
+                                    std::to_string(path.speed.size()) + " speeds for " + std::to_string(n) + " segments");
+      }
+      for (const Vec2& p : path.travel_via) point(p);
+      for (const Vec2& p : path.points) point(p);
+      for (std::size_t k = 0; k < n; ++k) {
+        if (!std::isfinite(path.width[k]) || path.width[k] < 0) {
+          throw InputError(where, layer_name(i) + ": a bead width is negative or not finite");
+        }
+        if (!std::isfinite(path.speed[k]) || path.speed[k] < kMinSpeed) {
+          throw InputError(where, layer_name(i) + ": a speed is below 0.01 mm/s or not finite");
+        }
+        if (path.width[k] > 0 && !(std::isfinite(layer.height) && layer.height > 0)) {
+          throw InputError(where, layer_name(i) + ": the layer height must be positive to extrude");
+        }
+      }
+      facts.segments += n;
+    }
+    lo[2] = std::min(lo[2], layer.z), hi[2] = std::max(hi[2], layer.z);
+    tool = layer.extruder;
+    if (facts.first_layer[static_cast<std::size_t>(tool)] < 0) {
+      facts.first_layer[static_cast<std::size_t>(tool)] = static_cast<std::ptrdiff_t>(i);
+    }
+  }
+  if (tool < 0) throw InputError(where, "nothing to print: no layer has a path");
+  // Empty layers take the tool of the layer before (leading ones that of the first printed).
+  int current = -1;
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    if (facts.has_moves[i]) current = layers[i].extruder;
+    facts.tool[i] = current;
+  }
+  for (std::size_t i = 0; i < layers.size() && facts.tool[i] < 0; ++i) {
+    std::size_t j = i;
+    while (!facts.has_moves[j]) ++j;
+    facts.tool[i] = layers[j].extruder;
+  }
+  // Compared in the units printed: a model exactly as wide as the bed fits.
+  const double c = m.origin_at_center ? 0.5 : 0;
+  const double bed_lo[3] = {-c * m.width, -c * m.depth, 0}, bed_hi[3] = {bed_lo[0] + m.width, bed_lo[1] + m.depth, m.height};
+  const char* axis[3] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a) {
+    const bool below = a == 2 ? um(lo[a]) <= 0 : um(lo[a]) < um(bed_lo[a]);
+    if (below || um(hi[a]) > um(bed_hi[a])) {
+      throw InputError(where, std::string("the print does not fit the build volume: ") + axis[a] + " runs from " +
+                                  range_text(lo[a], hi[a]) + " on the bed (nozzle offsets applied), the machine's " +
+                                  axis[a] + " from " + range_text(bed_lo[a], bed_hi[a]) +
+                                  (a == 2 ? " (z must be above 0)" : ""));
+    }
+  }
+  return facts;
+}
+
+bool has_tool_command(const std::string& code) {
+  std::size_t at = 0;
+  while (at < code.size()) {
+    std::size_t end = code.find('\n', at);
+    if (end == std::string::npos) end = code.size();
+    std::size_t i = at;
+    while (i < end && (code[i] == ' ' || code[i] == '\t')) ++i;
+    if (i + 1 < end && (code[i] == 'T' || code[i] == 't') && code[i + 1] >= '0' && code[i + 1] <= '9') return true;
+    at = end + 1;
+  }
+  return false;
+}
+
+class BodyWriter {
+ public:
+  BodyWriter(const Machine& m, EmitSummary& s) : m_(m), s_(s) {
+    retracted_.assign(m.extruders.size(), 0.0);
+    at_initial_.assign(m.extruders.size(), false);
+    for (const Extruder& x : m.extruders) filament_area_.push_back(kPi * 0.25 * x.filament_diameter * x.filament_diameter);
+  }
+
+  std::string out;
+
+  void start(int tool) {
+    tool_ = tool;
+    at_initial_[static_cast<std::size_t>(tool)] = true;
+  }
+
+  void layer(const LayerPlan& layer, std::size_t index, int tool, bool first_of_tool, bool is_fan_layer,
+             const LayerPlan* next, bool next_first_of_tool) {
+    moves_.clear();
+    inserts_.clear();
+    x0_ = x_, y0_ = y_, z0_ = z_;
+    insert(";LAYER:" + std::to_string(index) + "\n");
+    if (m_.relative_e) {
+      insert("G92 E0\n");
+      reset_e();
+    }
+    const bool printing = has_segments(layer);
+    double change_seconds = 0;
+    std::size_t earliest_preheat = 0;  // after this layer's standby command, which it would undo
+    const Extruder& x = m_.extruders[static_cast<std::size_t>(tool)];
+    if (printing) {
+      const bool change = tool != tool_;
+      if (change) {
+        const int old = tool_;
+        const Extruder& ox = m_.extruders[static_cast<std::size_t>(old)];
+        retract(old, ox.tool_change_retraction, ox.retraction_speed);
+        lift(um(layer.z));
+        insert("T" + std::to_string(tool) + "\n");
+        if (!m_.relative_e) {
+          insert("G92 E0\n");
+          reset_e();
+        }
+        insert("M109 S" + temperature(first_of_tool ? x.initial_temperature : x.print_temperature) + "\n");
+        insert("M104 T" + std::to_string(old) + " S" + temperature(ox.standby_temperature) + "\n");
+        earliest_preheat = moves_.size();
+        at_initial_[static_cast<std::size_t>(old)] = false;
+        at_initial_[static_cast<std::size_t>(tool)] = first_of_tool;
+        tool_ = tool;
+        pending_prime_ = x.prime_after_change;
+        change_seconds = kToolChangeSeconds + pending_wait_;
+        ++s_.tool_changes;
+      } else {
+        lift(um(layer.z));
+        if (at_initial_[static_cast<std::size_t>(tool)] && !first_of_tool) {
+          // The first layer of this tool is done: from here on its print temperature.
+          if (x.initial_temperature != x.print_temperature) insert("M104 S" + temperature(x.print_temperature) + "\n");
+          at_initial_[static_cast<std::size_t>(tool)] = false;
+        }
+      }
+      pending_wait_ = 0;
+    }
+    if (is_fan_layer && m_.fan_speed > 0) {
+      insert("M106 S" + std::to_string(std::lround(255 * m_.fan_speed)) + "\n");
+    }
+    if (printing) paths(layer);
+
+    plan_moves(moves_, x0_, y0_, z0_, m_);
+    double moving = 0;
+    for (const Move& mv : moves_) {
+      moving += mv.time;
+      if (mv.category < toolpath::kFeatureCount) {
+        s_.feature_time_s[mv.category] += mv.time;
+      } else if (mv.category == kTravel) {
+        s_.travel_time_s += mv.time;
+      } else {
+        s_.retract_time_s += mv.time;
+      }
+    }
+    s_.tool_change_time_s += change_seconds;
+
+    // Pre-heat the next layer's tool late enough to keep it at standby as long as possible,
+    // early enough that it is hot when this layer ends.
+    std::size_t preheat_at = std::numeric_limits<std::size_t>::max();
+    std::string preheat;
+    if (next != nullptr && next->extruder != tool_) {
+      const Extruder& nx = m_.extruders[static_cast<std::size_t>(next->extruder)];
+      const double target = next_first_of_tool ? nx.initial_temperature : nx.print_temperature;
+      const double needed = (target - nx.standby_temperature) / nx.heat_up_rate;
+      if (needed > 0) {
+        // The last move from which at least `needed` seconds remain (or the first).
+        std::size_t k = earliest_preheat;
+        double left = moving;
+        for (std::size_t i = 0; i < k; ++i) left -= moves_[i].time;
+        while (k < moves_.size() && left - moves_[k].time >= needed) left -= moves_[k++].time;
+        preheat_at = k;
+        preheat = "M104 T" + std::to_string(next->extruder) + " S" + temperature(target) + "\n";
+        pending_wait_ = std::max(0.0, needed - std::max(0.0, left));
+      }
+    }
+
+    print_moves(preheat_at, preheat);
+    const double layer_seconds = moving + change_seconds;
+    s_.layer_time_s.push_back(layer_seconds);
+    elapsed_ += layer_seconds;
+    out += ";TIME_ELAPSED:";
+    append_fixed(out, std::llround(elapsed_ * 1e6), 6, false);
+    out += '\n';
+  }
+
+  // Retract, lift clear of the print and turn the fan off; not part of the estimate.
+  void finish() {
+    moves_.clear();
+    inserts_.clear();
+    const Extruder& x = m_.extruders[static_cast<std::size_t>(tool_)];
+    const std::size_t before = s_.retractions;
+    retract(tool_, x.retraction_distance, x.retraction_speed);
+    s_.retractions = before;
+    lift(std::min(z_ + um(kFinalLift), um(m_.height)));
+    print_moves(std::numeric_limits<std::size_t>::max(), {});
+    out += "M107\n";
+  }
+
+  double elapsed() const { return elapsed_; }
+  const std::vector<double>& filament_area() const { return filament_area_; }
+
+ private:
+  void insert(std::string text) { inserts_.push_back({moves_.size(), std::move(text)}); }
+
+  void reset_e() {
+    e_exact_ = 0;
+    e_units_ = 0;
+  }
+
+  // Moves the filament by `amount` mm (negative: back) and returns the E word to print.
+  std::int64_t advance_e(double amount) {
+    e_exact_ += amount;
+    const std::int64_t target = std::llround(e_exact_ * kEUnitsPerMm);
+    const std::int64_t word = m_.relative_e ? target - e_units_ : target;
+    e_units_ = target;
+    return word;
+  }
+
+  void push(Kind kind, std::int64_t x, std::int64_t y, std::int64_t z, double speed, std::uint8_t category,
+            double de = 0) {
+    Move mv;
+    mv.x = x, mv.y = y, mv.z = z;
+    mv.kind = kind;
+    mv.f = feed(speed);
+    mv.category = category;
+    mv.de = de;
+    if (kind == Kind::extrude || kind == Kind::filament) mv.e = advance_e(de);
+    moves_.push_back(mv);
+    x_ = x, y_ = y, z_ = z;
+  }
+
+  void retract(int tool, double distance, double speed) {
+    double& r = retracted_[static_cast<std::size_t>(tool)];
+    if (distance <= r) return;
+    push(Kind::filament, x_, y_, z_, speed, kRetract, -(distance - r));
+    r = distance;
+    ++s_.retractions;
+  }
+
+  // Before extruding: undo this tool's retraction, plus the prime after a tool change.
+  void unretract() {
+    double& r = retracted_[static_cast<std::size_t>(tool_)];
+    const double amount = r + pending_prime_;
+    if (amount <= 0) return;
+    const Extruder& x = m_.extruders[static_cast<std::size_t>(tool_)];
+    push(Kind::filament, x_, y_, z_, x.retraction_speed, kRetract, amount);
+    s_.filament_mm[static_cast<std::size_t>(tool_)] += pending_prime_;
+    r = 0;
+    pending_prime_ = 0;
+  }
+
+  void lift(std::int64_t z) {
+    if (z != z_) push(Kind::lift, x_, y_, z, m_.z_speed, kTravel);
+  }
+
+  void travel(std::int64_t x, std::int64_t y) {
+    if (x != x_ || y != y_) push(Kind::travel, x, y, z_, m_.travel_speed, kTravel);
+  }
+
+  void paths(const LayerPlan& layer) {
+    const Extruder& x = m_.extruders[static_cast<std::size_t>(tool_)];
+    const double ox = m_.origin_x - (m_.apply_nozzle_offsets ? x.offset_x : 0);
+    const double oy = m_.origin_y - (m_.apply_nozzle_offsets ? x.offset_y : 0);
+    const std::int64_t z = um(layer.z);
+    const double area = filament_area_[static_cast<std::size_t>(tool_)];
+    int feature = -1;  // every layer names its first feature
+    auto bx = [&](const Vec2& p) { return um(p[0] + ox); };
+    auto by = [&](const Vec2& p) { return um(p[1] + oy); };
+    for (const Path& path : layer.paths) {
+      const std::size_t n = path.segment_count();
+      if (n == 0) continue;
+      // The travel: from here through the waypoints to the path's start.
+      double length = 0;
+      std::int64_t px = x_, py = y_;
+      auto leg = [&](const Vec2& p) {
+        length += std::hypot(mm(bx(p) - px), mm(by(p) - py));
+        px = bx(p), py = by(p);
+      };
+      for (const Vec2& p : path.travel_via) leg(p);
+      leg(path.points[0]);
+      bool hop = false;
+      if (path.retract && length > m_.min_travel_for_retraction) {
+        retract(tool_, x.retraction_distance, x.retraction_speed);
+        if (m_.z_hop > 0) {
+          hop = true;
+          lift(std::min(z + um(m_.z_hop), um(m_.height)));
+        }
+      }
+      for (const Vec2& p : path.travel_via) travel(bx(p), by(p));
+      travel(bx(path.points[0]), by(path.points[0]));
+      if (hop) lift(z);
+      if (static_cast<int>(path.feature) != feature) {
+        feature = static_cast<int>(path.feature);
+        insert(std::string(";TYPE:") + toolpath::feature_name(path.feature) + "\n");
+      }
+      const auto category = static_cast<std::uint8_t>(path.feature);
+      for (std::size_t k = 0; k < n; ++k) {
+        const Vec2& p = path.points[(k + 1) % path.points.size()];
+        const std::int64_t tx = bx(p), ty = by(p);
+        if (tx == x_ && ty == y_) continue;  // shorter than the rounding: nothing to print
+        if (path.width[k] > 0) {
+          unretract();
+          const double distance = std::hypot(mm(tx - x_), mm(ty - y_));
+          const double de = toolpath::bead_area(path.width[k], layer.height) * distance / area;
+          s_.filament_mm[static_cast<std::size_t>(tool_)] += de;
+          extend_box(x_, y_, z);
+          extend_box(tx, ty, z);
+          push(Kind::extrude, tx, ty, z_, path.speed[k], category, de);
+        } else {
+          push(Kind::plain, tx, ty, z_, path.speed[k], kTravel);
+        }
+      }
+    }
+  }
+
+  void extend_box(std::int64_t x, std::int64_t y, std::int64_t z) {
+    const double p[3] = {mm(x), mm(y), mm(z)};
+    for (int a = 0; a < 3; ++a) {
+      if (!have_box_) s_.min[a] = s_.max[a] = p[a];
+      s_.min[a] = std::min(s_.min[a], p[a]);
+      s_.max[a] = std::max(s_.max[a], p[a]);
+    }
+    have_box_ = true;
+  }
+
+  void print_moves(std::size_t preheat_at, const std::string& preheat) {
+    std::size_t k = 0;
+    for (std::size_t i = 0;; ++i) {
+      while (k < inserts_.size() && inserts_[k].at == i) out += inserts_[k++].text;
+      if (i == preheat_at) out += preheat;
+      if (i == moves_.size()) break;
+      const Move& mv = moves_[i];
+      const bool g1 = mv.kind == Kind::extrude || mv.kind == Kind::plain || mv.kind == Kind::filament;
+      out += g1 ? "G1" : "G0";
+      if (mv.f != f_) {
+        out += " F";
+        append_fixed(out, mv.f, 1);
+        f_ = mv.f;
+      }
+      if (mv.kind == Kind::lift) {
+        out += " Z";
+        append_fixed(out, mv.z, 3);
+      } else if (mv.kind != Kind::filament) {
+        out += " X";
+        append_fixed(out, mv.x, 3);
+        out += " Y";
+        append_fixed(out, mv.y, 3);
+      }
+      if (mv.kind == Kind::extrude || mv.kind == Kind::filament) {
+        out += " E";
+        append_fixed(out, mv.e, 5);
+      }
+      out += '\n';
+    }
+  }
+
+  const Machine& m_;
+  EmitSummary& s_;
+  std::vector<double> filament_area_;
+  std::vector<double> retracted_;  // per tool: filament pulled back now, mm
+  std::vector<bool> at_initial_;   // per tool: still at its first-layer temperature
+  std::vector<Move> moves_;
+  std::vector<Insert> inserts_;
+  int tool_ = 0;
+  double pending_prime_ = 0;  // mm to push with the next un-retraction (after a tool change)
+  double pending_wait_ = 0;   // s the next tool change waits for its tool to heat
+  std::int64_t x_ = 0, y_ = 0, z_ = 0;  // where the head is; assumed (0, 0, 0) after the start code
+  std::int64_t x0_ = 0, y0_ = 0, z0_ = 0;
+  double e_exact_ = 0;        // E since the last G92 E0, exact
+  std::int64_t e_units_ = 0;  // the same as printed
+  std::int64_t f_ = -1;       // the last F printed
+  double elapsed_ = 0;
+  bool have_box_ = false;
+};
+
+// The layer height most layers have (a thicker first layer is not "the" layer height).
+double common_layer_height(const std::vector<LayerPlan>& layers, const PlanFacts& facts) {
+  std::map<std::int64_t, std::size_t> count;
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    if (facts.has_moves[i] && std::isfinite(layers[i].height)) ++count[um(layers[i].height)];
+  }
+  std::int64_t best = 0;
+  std::size_t most = 0;
+  for (const auto& [h, c] : count) {
+    if (c > most) best = h, most = c;
+  }
+  return mm(best);
+}
+
+}  // namespace
+
+std::string emit_body(const std::vector<LayerPlan>& layers, const Machine& m, const JobInfo& job, const std::string& where,
+                      EmitSummary& s, BodyInfo& info) {
+  const PlanFacts facts = check_plan(layers, m, where);
+  s = EmitSummary{};
+  s.layers = layers.size();
+  s.filament_mm.assign(m.extruders.size(), 0.0);
+  info.first_tool = facts.tool[0];
+  info.used.assign(m.extruders.size(), false);
+  for (std::size_t t = 0; t < m.extruders.size(); ++t) info.used[t] = facts.first_layer[t] >= 0;
+  info.layer_height = common_layer_height(layers, facts);
+
+  BodyWriter w(m, s);
+  w.out.reserve(64 * 1024 + facts.segments * 32);
+  const std::string start = start_code(m, info);
+  w.out += start;
+  w.out += m.relative_e ? "M83 ;relative extrusion mode\n" : "M82 ;absolute extrusion mode\n";
+  if (!has_tool_command(start)) w.out += "T" + std::to_string(info.first_tool) + "\n";
+  w.out += ";LAYER_COUNT:" + std::to_string(layers.size()) + "\n";
+  w.start(info.first_tool);
+
+  // The next layer that prints, for each layer: whose tool to pre-heat.
+  std::vector<std::ptrdiff_t> next(layers.size(), -1);
+  for (std::size_t i = layers.size(); i-- > 1;) next[i - 1] = facts.has_moves[i] ? static_cast<std::ptrdiff_t>(i) : next[i];
+
+  std::size_t reported = 0;
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    const int tool = facts.tool[i];
+    const bool first_of_tool = facts.first_layer[static_cast<std::size_t>(tool)] == static_cast<std::ptrdiff_t>(i);
+    const LayerPlan* following = next[i] >= 0 ? &layers[static_cast<std::size_t>(next[i])] : nullptr;
+    const bool following_first =
+        following != nullptr && facts.first_layer[static_cast<std::size_t>(following->extruder)] == next[i];
+    w.layer(layers[i], i, tool, first_of_tool, static_cast<int>(i) == m.fan_layer, facts.has_moves[i] ? following : nullptr,
+            following_first);
+    if (job.progress && (100 * (i + 1)) / layers.size() != reported) {
+      reported = (100 * (i + 1)) / layers.size();
+      job.progress("writing G-code", static_cast<double>(i + 1) / static_cast<double>(layers.size()));
+    }
+  }
+  w.finish();
+  w.out += end_code(m, info);
+  w.out += ";End of Gcode\n";
+  for (const std::string& line : job.settings) w.out += ";SETTING " + one_line(line) + "\n";
+
+  s.time_s = w.elapsed();
+  s.filament_mm3.resize(s.filament_mm.size());
+  for (std::size_t t = 0; t < s.filament_mm.size(); ++t) s.filament_mm3[t] = s.filament_mm[t] * w.filament_area()[t];
+  return std::move(w.out);
+}
+
+}  // namespace hatch3d::gcode::detail

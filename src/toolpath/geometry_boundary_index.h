@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Internal to the toolpath stage: the boundary edges of a set of regions in a uniform grid, for
+// the many segment and point queries of line joining and travel planning (layers have 10^4 to
+// 10^5 boundary vertices and thousands of queries; a scan of every edge per query is too slow).
+//
+// Cells are visited conservatively (ranges widened by far more than their rounding), so
+// rounding cannot hide an edge; every yes/no answer about an edge is then decided by
+// the exact predicates of geometry_predicates.h. Only contact positions (parameters, points)
+// are rounded. Const queries may run concurrently.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "hatch/hatch.h"
+#include "toolpath/toolpath.h"
+
+namespace hatch3d::toolpath::geometry {
+
+// Where a query segment a-b meets a boundary edge.
+struct Contact {
+  double t = 0;  // parameter along a-b, in [0, 1] (rounded)
+  Vec2 point{};  // a + t (b - a), or the exact vertex / endpoint when the contact is one
+  std::uint32_t ring = 0, edge = 0;  // the edge: ring index, edge i runs ring[i] -> ring[i + 1]
+};
+
+struct Location {
+  int region = -1;           // the region whose interior holds the point (or whose boundary is nearest)
+  bool on_boundary = false;  // within the tolerance of a boundary edge
+  std::uint32_t ring = 0, edge = 0;  // on the boundary: the nearest edge
+};
+
+class BoundaryIndex {
+ public:
+  explicit BoundaryIndex(const std::vector<hatch::Region>& regions);
+
+  // Whether the closed segment a-b shares a point with any boundary edge (exact).
+  bool meets(const Vec2& a, const Vec2& b) const;
+  // Every contact of a-b with the boundary: one per edge crossed or touched, the two ends of a
+  // collinear overlap; unsorted.
+  std::vector<Contact> contacts(const Vec2& a, const Vec2& b) const;
+  // The region holding p (exact even-odd ray cast with holes); within `tol` of an edge: on the
+  // boundary, with that edge's region.
+  Location locate(const Vec2& p, double tol) const;
+  // Whether a-b lies in the closed regions: every piece between its contacts with the boundary
+  // lies inside or on the boundary. Pieces shorter than `tol` are not judged, so ends that lie
+  // on the boundary up to rounding do not count as leaving it.
+  bool segment_within(const Vec2& a, const Vec2& b, double tol) const;
+
+  std::size_t ring_count() const { return rings_.size(); }
+  const std::vector<Vec2>& ring(std::size_t r) const { return rings_[r]; }
+  int ring_region(std::size_t r) const { return ring_region_[r]; }
+  // Arc length along ring r from its first point to point i (i = size: the whole ring).
+  const std::vector<double>& ring_arc(std::size_t r) const { return ring_arc_[r]; }
+
+ private:
+  struct Edge {
+    Vec2 a, b;
+    std::uint32_t ring, index;
+  };
+  template <class F>
+  void for_each_cell(const Vec2& a, const Vec2& b, double margin, F&& visit) const;
+  double rounding_slack(const Vec2& a, const Vec2& b) const;
+  long cell_x(double x) const;
+  long cell_y(double y) const;
+
+  std::vector<std::vector<Vec2>> rings_;
+  std::vector<std::vector<double>> ring_arc_;
+  std::vector<int> ring_region_;
+  std::vector<bool> ring_is_outer_;
+  std::vector<Edge> edges_;
+  double x0_ = 0, y0_ = 0, x1_ = 0, y1_ = 0, cell_ = 1;
+  long nx_ = 0, ny_ = 0;
+  std::vector<std::uint32_t> cell_start_, cell_edges_;  // per cell (row-major): edges whose path visits it
+  std::vector<std::uint32_t> row_start_, row_edges_;    // per row: edges whose y-range reaches it
+};
+
+}  // namespace hatch3d::toolpath::geometry

@@ -1,0 +1,528 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Settings: the registry, profiles, --set overrides, their errors, the mapping into each
+// stage's settings, and `hatch3d settings`.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "../apps/hatch3d/stage_settings.h"
+#include "cli_run.h"
+#include "core/error.h"
+#include "settings/settings.h"
+
+namespace hatch3d {
+namespace {
+
+using settings::Settings;
+using settings::SettingInfo;
+using settings::Type;
+
+// The error `action` throws; fails the test if it throws none.
+template <typename Action>
+InputError error_of(Action action) {
+  try {
+    action();
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no InputError thrown";
+  return InputError("", "");
+}
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+// A file in the test's temporary folder with `content`.
+std::string write_temp(const std::string& name, const std::string& content) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string path = ::testing::TempDir() + "settings_" + info->name() + "_" + name;
+  std::ofstream(path, std::ios::binary) << content;
+  return path;
+}
+
+std::string profile_file(const std::string& name) { return std::string(HATCH3D_DATA_DIR) + "/profiles/" + name + ".json"; }
+
+cli::SettingsOptions options(const std::string& profile, std::vector<std::string> overrides = {}) {
+  cli::SettingsOptions o;
+  o.profile = profile;
+  o.overrides = std::move(overrides);
+  return o;
+}
+
+// --- the registry -----------------------------------------------------------------------
+
+TEST(SettingsRegistry, EveryKeyIsDocumentedAndItsDefaultIsValid) {
+  // Settings without a unit are ratios, fractions or counts by design.
+  const std::set<std::string> unitless = {"plane_position", "default_grey", "diagonal_weight", "bevel_ratio"};
+  std::set<std::string> keys;
+  Settings s;
+  for (const SettingInfo& info : settings::all_settings()) {
+    SCOPED_TRACE(info.key);
+    EXPECT_TRUE(keys.insert(info.key).second) << "listed twice";
+    EXPECT_FALSE(info.meaning.empty());
+    EXPECT_FALSE(info.section.empty());
+    EXPECT_EQ(settings::find_setting(info.key), &info);
+    if (info.type == Type::number) {
+      EXPECT_TRUE(!info.unit.empty() || unitless.count(info.key)) << "number without a unit";
+    }
+    if (info.type == Type::number || info.type == Type::integer || info.or_auto) {
+      EXPECT_LT(info.min, info.max);
+    }
+    if (info.type == Type::number || info.type == Type::integer) {
+      const double v = s.number(info.key);
+      EXPECT_GE(v, info.min);
+      EXPECT_LE(v, info.max);
+    }
+    if (info.type == Type::choice) {
+      EXPECT_GE(info.choices.size(), 2u);
+      EXPECT_NE(std::find(info.choices.begin(), info.choices.end(), info.default_value), info.choices.end());
+    }
+    // The default reads back as itself: it is what --set key=DEFAULT would store.
+    Settings copy;
+    EXPECT_NO_THROW(copy.set(info.key, info.default_value, "test"));
+    EXPECT_EQ(copy.value_text(info.key), info.default_value);
+    EXPECT_TRUE(copy.origins().empty());
+  }
+}
+
+TEST(SettingsRegistry, SectionsComeInTheListedOrderAndCoverBothExtruders) {
+  const std::vector<std::string> expected = {"mesh & slicing", "hatching",   "walls & skin", "horizontal hatching",
+                                             "infill",         "travel",     "prime tower & skirt", "machine",
+                                             "extruder 0",     "extruder 1"};
+  std::vector<std::string> seen;
+  for (const auto& info : settings::all_settings()) {
+    if (seen.empty() || seen.back() != info.section) seen.push_back(info.section);
+  }
+  EXPECT_EQ(seen, expected);  // each section once, in order
+  for (const char* name : {"nozzle_diameter", "filament_diameter", "offset_x", "retraction_distance", "material"}) {
+    EXPECT_NE(settings::find_setting(std::string("extruder0.") + name), nullptr) << name;
+    EXPECT_NE(settings::find_setting(std::string("extruder1.") + name), nullptr) << name;
+  }
+  EXPECT_EQ(Settings().text("extruder0.material"), "black PLA");
+  EXPECT_EQ(Settings().text("extruder1.material"), "white PLA");
+}
+
+TEST(SettingsRegistry, ValuesAreInRegistryOrderAndDeterministic) {
+  Settings a, b;
+  a.apply_override("layer_height=0.20");
+  b.apply_override("layer_height=+0.2");
+  const auto values = a.values();
+  ASSERT_EQ(values.size(), settings::all_settings().size());
+  for (std::size_t i = 0; i < values.size(); ++i) EXPECT_EQ(values[i].first, settings::all_settings()[i].key);
+  EXPECT_EQ(values, b.values());  // the same setting typed two ways prints the same
+  EXPECT_EQ(a.value_text("layer_height"), "0.2");
+}
+
+// --- profiles and overrides --------------------------------------------------------------
+
+TEST(SettingsProfiles, Ultimaker3IsThePapersMachine) {
+  const Settings s = cli::read_settings(options("ultimaker3"));
+  EXPECT_EQ(s.profile_name(), "Ultimaker 3");
+  EXPECT_EQ(s.text("gcode_flavour"), "griffin");
+  EXPECT_EQ(s.number("machine_width"), 233);
+  EXPECT_EQ(s.number("machine_depth"), 215);
+  EXPECT_EQ(s.number("machine_height"), 200);
+  const gcode::Machine m = cli::machine(s);
+  EXPECT_EQ(m.flavour, gcode::Flavour::griffin);
+  ASSERT_EQ(m.extruders.size(), 2u);
+  for (const auto& e : m.extruders) {
+    EXPECT_EQ(e.filament_diameter, 2.85);
+    EXPECT_EQ(e.nozzle_diameter, 0.4);
+    EXPECT_EQ(e.name, "AA 0.4");
+    EXPECT_EQ(e.retraction_distance, 6.5);
+    EXPECT_EQ(e.retraction_speed, 25);
+    EXPECT_EQ(e.tool_change_retraction, 16);
+    EXPECT_EQ(e.print_temperature, 210);
+    EXPECT_EQ(e.standby_temperature, 175);
+  }
+  EXPECT_EQ(m.extruders[0].offset_x, 0);
+  EXPECT_EQ(m.extruders[1].offset_x, 18);
+  EXPECT_EQ(m.bed_temperature, 60);
+  EXPECT_EQ(m.acceleration, 3000);
+  EXPECT_EQ(m.jerk, 20);
+  // The origin is the front-left corner: the object goes to the bed's centre.
+  EXPECT_EQ(m.origin_x, 233 / 2.0);
+  EXPECT_EQ(m.origin_y, 215 / 2.0);
+  const auto t = cli::toolpath_settings(s, m);
+  EXPECT_EQ(t.outer_wall_speed, 15);
+  EXPECT_EQ(t.line_width, 0.35);
+  EXPECT_EQ(cli::slice_options(s).layer_height, 0.1);
+}
+
+TEST(SettingsProfiles, GenericDualMarlinIsA175mmMarlinPrinter) {
+  const Settings s = cli::read_settings(options("generic-dual-marlin"));
+  const gcode::Machine m = cli::machine(s);
+  EXPECT_EQ(m.flavour, gcode::Flavour::marlin);
+  EXPECT_EQ(m.width, 220);
+  EXPECT_EQ(m.depth, 220);
+  EXPECT_EQ(m.height, 250);
+  for (const auto& e : m.extruders) {
+    EXPECT_EQ(e.filament_diameter, 1.75);
+    EXPECT_EQ(e.offset_x, 0);
+    EXPECT_EQ(e.offset_y, 0);
+    EXPECT_EQ(e.retraction_distance, 5);
+    EXPECT_EQ(e.retraction_speed, 40);
+  }
+  // The start G-code heats with the G-code stage's placeholders; the array became lines.
+  for (const char* placeholder : {"{bed_temperature}", "{initial_temperature_0}", "{initial_temperature_1}", "{first_tool}"}) {
+    EXPECT_TRUE(contains(m.start_code, placeholder)) << placeholder;
+  }
+  EXPECT_TRUE(contains(m.start_code, "\nG28"));
+  EXPECT_FALSE(m.end_code.empty());
+}
+
+TEST(SettingsProfiles, EveryShippedProfileMapsIntoEveryStageWithTheTowerOnTheBed) {
+  const auto names = cli::shipped_profiles();
+  EXPECT_NE(std::find(names.begin(), names.end(), "ultimaker3"), names.end());
+  EXPECT_NE(std::find(names.begin(), names.end(), "generic-dual-marlin"), names.end());
+  for (const auto& name : names) {
+    SCOPED_TRACE(name);
+    const Settings s = cli::read_settings(options(name));
+    EXPECT_FALSE(s.profile_name().empty());
+    const gcode::Machine m = cli::machine(s);
+    const auto t = cli::toolpath_settings(s, m);
+    EXPECT_NO_THROW(cli::slice_options(s));
+    EXPECT_NO_THROW(cli::hatch_settings(s));
+    // Back in bed coordinates, the whole tower lies on the plate.
+    const double x = t.prime_tower_x + m.origin_x, y = t.prime_tower_y + m.origin_y, half = t.prime_tower_size / 2;
+    EXPECT_GE(x - half, 0);
+    EXPECT_LE(x + half, m.width);
+    EXPECT_GE(y - half, 0);
+    EXPECT_LE(y + half, m.depth);
+    // A profile by path loads the same as by name.
+    Settings by_path;
+    by_path.load_profile(profile_file(name));
+    EXPECT_EQ(by_path.values(), s.values());
+  }
+}
+
+TEST(SettingsProfiles, OverridesWinOverTheProfileAndRecordWhereTheyCameFrom) {
+  const Settings s = cli::read_settings(
+      options("ultimaker3", {"extruder1.offset_x=20", "outer_wall_speed=12", "outer_wall_speed=13"}));
+  EXPECT_EQ(s.number("extruder1.offset_x"), 20);
+  EXPECT_EQ(s.number("outer_wall_speed"), 13);  // the last --set wins
+  EXPECT_EQ(s.origins().at("extruder1.offset_x"), "--set extruder1.offset_x=20");
+  EXPECT_EQ(s.origins().at("gcode_flavour"), profile_file("ultimaker3"));
+  EXPECT_EQ(s.origin("layer_height"), "layer_height");  // untouched: at its default
+  // Setting a value back to its default forgets the origin.
+  Settings t = s;
+  t.apply_override("gcode_flavour=marlin");
+  EXPECT_EQ(t.origins().count("gcode_flavour"), 0u);
+}
+
+TEST(SettingsProfiles, TextMayBeGivenAsAnArrayOfLinesAndCommentsAreAllowed) {
+  const std::string path = write_temp("lines.json", R"({
+    // a comment
+    "name": "lines", "settings": {"start_gcode": ["G28", "G1 Z5"], "machine_name": "x"}})");
+  Settings s;
+  s.load_profile(path);
+  EXPECT_EQ(s.text("start_gcode"), "G28\nG1 Z5");
+  EXPECT_EQ(s.profile_name(), "lines");
+}
+
+// --- errors ----------------------------------------------------------------------------
+
+TEST(SettingsErrors, BadOverrideValuesNameTheAssignmentAndSayWhy) {
+  Settings s;
+  InputError e = error_of([&] { s.apply_override("layer_height=-1"); });
+  EXPECT_EQ(e.path(), "--set layer_height=-1");
+  EXPECT_EQ(e.reason(), "layer_height: -1 is outside 0.01..2 mm");
+
+  for (const char* bad : {"layer_height=nan", "layer_height=NaN", "layer_height=inf", "layer_height=-inf",
+                          "layer_height=", "layer_height=0.1mm", "layer_height=0x1", "layer_height=1,5"}) {
+    e = error_of([&] { s.apply_override(bad); });
+    EXPECT_EQ(e.path(), std::string("--set ") + bad);
+    EXPECT_TRUE(contains(e.reason(), "layer_height: expected a finite number")) << e.reason();
+  }
+  e = error_of([&] { s.apply_override("wall_count=2.5"); });
+  EXPECT_TRUE(contains(e.reason(), "whole number")) << e.reason();
+  e = error_of([&] { s.apply_override("wall_count=0"); });
+  EXPECT_EQ(e.reason(), "wall_count: 0 is outside 1..20");
+
+  e = error_of([&] { s.apply_override("combing=maybe"); });
+  EXPECT_EQ(e.path(), "--set combing=maybe");
+  EXPECT_TRUE(contains(e.reason(), "combing: expected true or false")) << e.reason();
+  for (const char* yes : {"true", "1", "yes", "on", "TRUE"}) {
+    s.apply_override(std::string("combing=") + yes);
+    EXPECT_TRUE(s.flag("combing")) << yes;
+  }
+  for (const char* no : {"false", "0", "no", "off"}) {
+    s.apply_override(std::string("combing=") + no);
+    EXPECT_FALSE(s.flag("combing")) << no;
+  }
+
+  e = error_of([&] { s.apply_override("gcode_flavour=Griffin"); });
+  EXPECT_TRUE(contains(e.reason(), "gcode_flavour: 'Griffin' is not one of marlin, griffin")) << e.reason();
+  EXPECT_TRUE(contains(e.reason(), "did you mean griffin?")) << e.reason();
+
+  e = error_of([&] { s.apply_override("layer_height"); });
+  EXPECT_EQ(e.reason(), "expected key=value");
+
+  e = error_of([&] { s.apply_override("prime_tower_x=left"); });
+  EXPECT_TRUE(contains(e.reason(), "expected auto or a finite number")) << e.reason();
+  s.apply_override("prime_tower_x=100");
+  EXPECT_EQ(s.number_or_auto("prime_tower_x"), 100.0);
+  s.apply_override("prime_tower_x=auto");
+  EXPECT_EQ(s.number_or_auto("prime_tower_x"), std::nullopt);
+}
+
+TEST(SettingsErrors, UnknownKeysSuggestTheNearestKnownOne) {
+  Settings s;
+  InputError e = error_of([&] { s.apply_override("layer_heigth=0.2"); });
+  EXPECT_EQ(e.path(), "--set layer_heigth=0.2");
+  EXPECT_EQ(e.reason(), "unknown setting 'layer_heigth' (did you mean layer_height?)");
+  e = error_of([&] { s.apply_override("layer-height=0.2"); });
+  EXPECT_TRUE(contains(e.reason(), "did you mean layer_height?")) << e.reason();
+  // A per-extruder setting without its extruder names both.
+  e = error_of([&] { s.apply_override("nozzle_diameter=0.6"); });
+  EXPECT_TRUE(contains(e.reason(), "extruder0.nozzle_diameter or extruder1.nozzle_diameter")) << e.reason();
+  // Nothing close: no wild guess.
+  e = error_of([&] { s.apply_override("colour_of_the_sky=blue"); });
+  EXPECT_FALSE(contains(e.reason(), "did you mean")) << e.reason();
+}
+
+TEST(SettingsErrors, SagTableMustListIncreasingPairs) {
+  Settings s;
+  s.apply_override("sag_table=0:0, 0.05:0.1,0.1:0.3");
+  EXPECT_EQ(s.text("sag_table"), "0:0,0.05:0.1,0.1:0.3");
+  const auto table = cli::hatch_settings(s).sag_table;
+  ASSERT_EQ(table.size(), 3u);
+  EXPECT_EQ(table[2][0], 0.1);
+  EXPECT_EQ(table[2][1], 0.3);
+  for (const char* bad : {"sag_table=0.1:0.2,0.05:0.3", "sag_table=0.1", "sag_table=a:b", "sag_table=-1:0", "sag_table=0:nan"}) {
+    const InputError e = error_of([&] { s.apply_override(bad); });
+    EXPECT_EQ(e.path(), std::string("--set ") + bad);
+    EXPECT_TRUE(contains(e.reason(), "sag_table: ")) << e.reason();
+  }
+}
+
+TEST(SettingsErrors, BadProfilesNameTheFile) {
+  const auto expect_profile_error = [](const std::string& path, const std::string& part) {
+    Settings s;
+    const Settings before = s;
+    const InputError e = error_of([&] { s.load_profile(path); });
+    EXPECT_EQ(e.path(), path);
+    EXPECT_TRUE(contains(e.reason(), part)) << e.reason();
+    EXPECT_FALSE(contains(e.reason(), "\n")) << "one line";
+    EXPECT_EQ(s.values(), before.values()) << "a failed profile changes nothing";
+  };
+  expect_profile_error(::testing::TempDir() + "settings_no_such_profile.json", "no such profile file");
+  const std::string corrupt = write_temp("corrupt.json", "{\n  \"settings\": {\n    \"layer_height\": 0.1,\n  }\n}\n");
+  expect_profile_error(corrupt, "not valid JSON");
+  expect_profile_error(corrupt, "line 4, column 3");
+  expect_profile_error(write_temp("array.json", R"({"settings": [1, 2]})"), "\"settings\" must be an object");
+  expect_profile_error(write_temp("none.json", R"({"name": "x"})"), "no \"settings\"");
+  expect_profile_error(write_temp("top.json", R"({"setings": {}})"), "unknown top-level key 'setings'");
+  expect_profile_error(write_temp("unknown.json", R"({"settings": {"layer_height": 0.2, "layer_heigth": 0.2}})"),
+                       "unknown setting 'layer_heigth' (did you mean layer_height?)");
+  expect_profile_error(write_temp("type.json", R"({"settings": {"layer_height": "0.2"}})"),
+                       "layer_height: expected a number, got a string");
+  expect_profile_error(write_temp("bool.json", R"({"settings": {"combing": 1}})"), "combing: expected true or false");
+  expect_profile_error(write_temp("range.json", R"({"settings": {"layer_height": 5}})"), "layer_height: 5 is outside 0.01..2 mm");
+  expect_profile_error(write_temp("choice.json", R"({"settings": {"infill_pattern": "gyroid"}})"),
+                       "infill_pattern: 'gyroid' is not one of lines, grid");
+  expect_profile_error(write_temp("null.json", R"({"settings": {"machine_name": null}})"), "machine_name: expected");
+  expect_profile_error(::testing::TempDir(), "folder");
+}
+
+TEST(SettingsErrors, UnknownProfileNamesListTheShippedOnes) {
+  const InputError e = error_of([] { cli::read_settings(options("ultimaker4")); });
+  EXPECT_EQ(e.path(), "ultimaker4");
+  EXPECT_TRUE(contains(e.reason(), "ultimaker3")) << e.reason();
+  EXPECT_TRUE(contains(e.reason(), "generic-dual-marlin")) << e.reason();
+  // With a '/' or ".json" it is a path, taken as given.
+  const InputError f = error_of([] { cli::read_settings(options("nowhere/ultimaker3")); });
+  EXPECT_EQ(f.path(), "nowhere/ultimaker3");
+}
+
+// --- the stages' settings ----------------------------------------------------------------
+
+TEST(StageSettings, DefaultsAreThePapersValues) {
+  const Settings s;
+  const hatch::HatchSettings h = cli::hatch_settings(s);
+  EXPECT_EQ(h.sampling_mm, 0.1);
+  EXPECT_EQ(h.static_offset_mm, 0.1);  // C
+  EXPECT_EQ(h.amplitude_mm, 0.08);     // a
+  EXPECT_EQ(h.diagonal_weight, 0.95);  // k
+  EXPECT_EQ(h.max_slope_deg, 80);      // theta_max
+  EXPECT_EQ(h.bevel_ratio, 1.1);       // b
+  EXPECT_TRUE(h.sag_table.empty());
+  EXPECT_TRUE(h.vertical);
+  EXPECT_TRUE(h.diagonal);
+  EXPECT_TRUE(h.even_layers_black);
+
+  const gcode::Machine m = cli::machine(s);
+  const toolpath::ToolpathSettings t = cli::toolpath_settings(s, m);
+  EXPECT_EQ(t.hatch_line_distance, 0.7);  // d
+  EXPECT_EQ(t.hatch_sampling, 0.4);       // s_h
+  EXPECT_EQ(t.hatch_flow, 0.875);         // c
+  EXPECT_EQ(t.outer_wall_speed, 15);
+  EXPECT_EQ(t.line_width, 0.35);
+  EXPECT_DOUBLE_EQ(t.infill_density, 0.10);
+  EXPECT_DOUBLE_EQ(t.prime_tower_density, 0.20);
+  EXPECT_EQ(t.black_extruder, 0);
+  EXPECT_EQ(t.white_extruder, 1);
+
+  const slice::SliceOptions o = cli::slice_options(s);
+  EXPECT_EQ(o.layer_height, 0.1);
+  EXPECT_EQ(o.first_layer_height, 0.1);
+  EXPECT_EQ(o.plane_position, 0.5);
+  EXPECT_EQ(m.fan_speed, 1.0);
+}
+
+TEST(StageSettings, PercentagesBecomeFractions) {
+  Settings s;
+  s.apply_override("infill_density=25");
+  s.apply_override("prime_tower_density=40");
+  s.apply_override("fan_speed=50");
+  const gcode::Machine m = cli::machine(s);
+  const auto t = cli::toolpath_settings(s, m);
+  EXPECT_DOUBLE_EQ(t.infill_density, 0.25);
+  EXPECT_DOUBLE_EQ(t.prime_tower_density, 0.40);
+  EXPECT_DOUBLE_EQ(m.fan_speed, 0.5);
+  EXPECT_EQ(error_of([&] { s.apply_override("infill_density=0.25x"); }).path(), "--set infill_density=0.25x");
+  EXPECT_EQ(error_of([&] { s.apply_override("infill_density=150"); }).reason(), "infill_density: 150 is outside 0..100 %");
+}
+
+TEST(StageSettings, WithoutHatchingTheOutlinesStayAtTheSliceOutline) {
+  Settings s;
+  s.set("hatching", "false", "--no-hatching");
+  const hatch::HatchSettings h = cli::hatch_settings(s);
+  EXPECT_EQ(h.static_offset_mm, 0);
+  EXPECT_FALSE(h.vertical);
+  EXPECT_FALSE(h.diagonal);
+  EXPECT_EQ(hatch::hatch_offset(0.0, 0.1, {0.3, 0, 0.95}, hatch::Colour::white, h), 0.0);
+}
+
+TEST(StageSettings, ThePrimeTowerMovesFromBedToLayerCoordinates) {
+  Settings s;  // 220 x 220 bed, origin front-left: the object's centre at (110, 110)
+  gcode::Machine m = cli::machine(s);
+  EXPECT_EQ(m.origin_x, 110);
+  EXPECT_EQ(m.origin_y, 110);
+  auto t = cli::toolpath_settings(s, m);
+  EXPECT_EQ(t.prime_tower_x, 220 - 25 - 110.0);  // auto: 25 mm inside the back-right corner
+  EXPECT_EQ(t.prime_tower_y, 220 - 25 - 110.0);
+
+  s.apply_override("object_x=-20");
+  s.apply_override("object_y=5");
+  s.apply_override("prime_tower_x=30");
+  s.apply_override("prime_tower_y=40");
+  m = cli::machine(s);
+  EXPECT_EQ(m.origin_x, 90);
+  EXPECT_EQ(m.origin_y, 115);
+  t = cli::toolpath_settings(s, m);
+  EXPECT_EQ(t.prime_tower_x, 30 - 90.0);
+  EXPECT_EQ(t.prime_tower_y, 40 - 115.0);
+
+  Settings centred;  // a bed whose (0, 0) is its centre
+  centred.apply_override("machine_origin_at_center=true");
+  m = cli::machine(centred);
+  EXPECT_EQ(m.origin_x, 0);
+  t = cli::toolpath_settings(centred, m);
+  EXPECT_EQ(t.prime_tower_x, 110 - 25.0);
+  EXPECT_EQ(t.prime_tower_y, 110 - 25.0);
+}
+
+TEST(StageSettings, SettingsThatDoNotFitTogetherAreRefused) {
+  const auto refused = [](std::vector<std::string> overrides, const std::string& path, const std::string& part) {
+    const Settings s = cli::read_settings(options("", overrides));
+    const InputError e = error_of([&] {
+      cli::slice_options(s);
+      cli::toolpath_settings(s, cli::machine(s));
+    });
+    EXPECT_EQ(e.path(), path);
+    EXPECT_TRUE(contains(e.reason(), part)) << e.reason();
+  };
+  refused({"white_extruder=0"}, "--set white_extruder=0", "each colour needs its own extruder");
+  refused({"line_width=1"}, "--set line_width=1", "line_width 1 mm does not suit extruder0.nozzle_diameter 0.4 mm");
+  refused({"extruder1.nozzle_diameter=0.1"}, "--set extruder1.nozzle_diameter=0.1", "does not suit extruder1");
+  refused({"min_speed=200"}, "--set min_speed=200", "min_speed 200 mm/s must be below max_speed 150 mm/s");
+  refused({"prime_tower_x=215"}, "--set prime_tower_x=215", "leaves the bed");
+  refused({"layer_height=0.5"}, "--set layer_height=0.5", "thicker than extruder0.nozzle_diameter");
+  refused({"object_x=120"}, "--set object_x=120", "off the 220 mm wide bed");
+  // The same tower position is fine without a tower.
+  EXPECT_NO_THROW(cli::toolpath_settings(cli::read_settings(options("", {"prime_tower_x=215", "prime_tower=false"})),
+                                         cli::machine(Settings())));
+}
+
+// --- hatch3d settings ------------------------------------------------------------------
+
+// The line of `text` that lists `key`.
+std::string line_of(const std::string& text, const std::string& key) {
+  const auto at = text.find(" " + key + " ");
+  if (at == std::string::npos) return "";
+  const auto begin = text.rfind('\n', at) + 1;
+  return text.substr(begin, text.find('\n', at) - begin);
+}
+
+TEST(SettingsCli, ListsEveryKeyUnderItsSection) {
+  const auto r = test::run_cli("settings");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const auto& info : settings::all_settings()) {
+    EXPECT_FALSE(line_of(r.out, info.key).empty()) << info.key;
+    EXPECT_TRUE(contains(r.out, "\n" + info.section + "\n")) << info.section;
+  }
+  const std::string line = line_of(r.out, "outer_wall_speed");
+  EXPECT_TRUE(contains(line, "15 mm/s")) << line;
+  EXPECT_TRUE(contains(line, "outer wall")) << line;
+}
+
+TEST(SettingsCli, JsonWithAProfileHasEveryKeyWithItsValue) {
+  const auto r = test::run_cli("settings --json --profile ultimaker3 --set extruder1.offset_x=19");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.is_array());
+  ASSERT_EQ(j.size(), settings::all_settings().size());
+  std::map<std::string, nlohmann::json> by_key;
+  for (const auto& item : j) {
+    for (const char* field : {"key", "section", "type", "value", "unit", "default", "meaning"}) {
+      EXPECT_TRUE(item.contains(field)) << field;
+    }
+    by_key[item.at("key").get<std::string>()] = item;
+  }
+  EXPECT_EQ(by_key.at("gcode_flavour").at("value"), "griffin");
+  EXPECT_EQ(by_key.at("gcode_flavour").at("default"), "marlin");
+  EXPECT_EQ(by_key.at("extruder0.filament_diameter").at("value"), 2.85);
+  EXPECT_EQ(by_key.at("extruder1.offset_x").at("value"), 19);
+  EXPECT_EQ(by_key.at("extruder1.offset_x").at("set_by"), "--set extruder1.offset_x=19");
+  EXPECT_EQ(by_key.at("layer_height").at("min"), 0.01);
+  EXPECT_EQ(by_key.at("hatching").at("value"), true);
+}
+
+TEST(SettingsCli, OneKeyShowsItsValueRangeAndOrigin) {
+  const auto r = test::run_cli("settings --set layer_height=0.2 layer_height");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "layer_height = 0.2 mm")) << r.out;
+  EXPECT_TRUE(contains(r.out, "0.01..2 mm")) << r.out;
+  EXPECT_TRUE(contains(r.out, "--set layer_height=0.2")) << r.out;
+  const auto j = test::run_cli("settings --json gcode_flavour --profile generic-dual-marlin");
+  ASSERT_EQ(j.code, 0) << j.err;
+  EXPECT_EQ(nlohmann::json::parse(j.out).at("value"), "marlin");
+}
+
+TEST(SettingsCli, ErrorsAreOneLineWithExitCode2) {
+  for (const std::string args : {"settings --profile ultimaker4", "settings --set layer_heigth=0.2", "settings layer_heigth",
+                                 "settings --set layer_height=nan", "settings --profile /nonexistent/x.json",
+                                 "settings --set white_extruder=0"}) {
+    SCOPED_TRACE(args);
+    const auto r = test::run_cli(args);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
+    EXPECT_EQ(test::count(r.err, "\n"), 1u) << r.err;
+  }
+  EXPECT_TRUE(contains(test::run_cli("settings --profile ultimaker4").err, "error: ultimaker4: "));
+  EXPECT_TRUE(contains(test::run_cli("settings layer_heigth").err, "did you mean layer_height?"));
+  // The listing makes the checks a print makes: settings that cannot print are named.
+  EXPECT_TRUE(contains(test::run_cli("settings --set white_extruder=0").err, "error: --set white_extruder=0: "));
+}
+
+}  // namespace
+}  // namespace hatch3d
