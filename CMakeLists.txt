@@ -26,8 +26,11 @@ find_package(tinyobjloader REQUIRED)
 find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(nlohmann_json REQUIRED CONFIG)
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 find_package(PkgConfig REQUIRED)
-# OpenImageIO's own CMake config lists an absent OpenCV include dir on Debian; pkg-config works.
+# OpenImageIO (only in a plugin, see src/texture): its own CMake config lists an absent OpenCV
+# include dir on Debian; pkg-config works.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
 # Warnings for our code only (third-party headers come in as system includes).

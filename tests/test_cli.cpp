@@ -83,6 +83,32 @@ TEST(Cli, UnreadableImageIsAWarning) {
   EXPECT_EQ(t.err.rfind("warning: ", 0), 0u) << t.err;
 }
 
+// PNG and JPEG are decoded without OpenImageIO, which would cost every run about 120 MB; the
+// other formats still load, through the OpenImageIO plugin.
+TEST(Cli, OpenImageIOIsLoadedOnlyForTheFormatsThatNeedIt) {
+  FILE* ldd = ::popen(("ldd " + quoted(HATCH3D_CLI) + " 2>&1").c_str(), "r");
+  ASSERT_TRUE(ldd);
+  std::string libraries;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, ldd)) libraries += buffer;
+  ::pclose(ldd);
+  ASSERT_NE(libraries.find("libc.so"), std::string::npos) << libraries;
+  EXPECT_EQ(libraries.find("OpenImageIO"), std::string::npos) << libraries;
+
+  // A 2 x 1 grey TGA (type 3, top-left origin), black and white.
+  const std::string tga{0, 0, 3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 2, 0, 1, 0, 8, 0x20, 0, char(0xFF)};
+  test::write_temp("twotone.tga", tga);
+  const std::string obj = test::write_temp("tgatex.obj", "mtllib tgatex.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl a\nf 1/1 2/1 3/1\n");
+  test::write_temp("tgatex.mtl", "newmtl a\nmap_Kd twotone.tga\n");
+  const CliRun r = run("info " + quoted(obj));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["textures"][0]["loaded"].get<bool>()) << r.out;
+  EXPECT_EQ(j["textures"][0]["width"].get<int>(), 2) << r.out;
+  EXPECT_EQ(j["tone_from"]["texture"].get<int>(), 1) << r.out;
+}
+
 TEST(Cli, BadInputsGiveOneLineAndExitCode2) {
   const std::string nan_obj = test::write_temp("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
   const std::string bad_range = test::write_temp("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");

@@ -85,12 +85,12 @@ TEST(MeshLoad, RealObjFilesMatchTheirFaceLines) {
     EXPECT_EQ(repaired.triangle_count() + repaired.report.triangles_removed - repaired.report.triangles_added,
               expected.triangles);
     EXPECT_LE(m.uv_triangle_count(), expected.uv_triangles);
-    if (m.report.repairs.empty()) EXPECT_EQ(m.uv_triangle_count(), expected.uv_triangles);
+    if (m.report.repairs.empty()) { EXPECT_EQ(m.uv_triangle_count(), expected.uv_triangles); }
     EXPECT_EQ(m.materials.size(), expected.newmtl);
     // Welding never merges distinct positions, never keeps two copies of one; the only extra
     // vertices are copies made to split non-manifold vertices.
     EXPECT_GE(m.vertex_count(), expected.used_positions);
-    if (m.report.non_manifold_vertices == 0) EXPECT_EQ(m.vertex_count(), expected.used_positions);
+    if (m.report.non_manifold_vertices == 0) { EXPECT_EQ(m.vertex_count(), expected.used_positions); }
   }
 }
 
@@ -330,7 +330,7 @@ TEST(MeshLoad, SeveralMaterialsArePerFace) {
   const auto samples = expected_samples();
   for (const auto& e : samples["can"]["materials"]) {
     for (std::size_t i = 0; i < m.materials.size(); ++i) {
-      if (m.materials[i].name == e["name"].get<std::string>()) EXPECT_EQ(per_material[i], e["triangles"].get<std::size_t>());
+      if (m.materials[i].name == e["name"].get<std::string>()) { EXPECT_EQ(per_material[i], e["triangles"].get<std::size_t>()); }
     }
   }
 }
@@ -404,13 +404,13 @@ TEST(MeshLoad, SharedManifestNotesAgree) {
     SCOPED_TRACE(file + ": " + notes);
     const auto m = load_mesh(shared_data(file));
     EXPECT_EQ(m.report.file_triangles, std::stoul(match[1]));
-    if (notes.find("closed") != std::string::npos) EXPECT_TRUE(m.report.closed);
-    if (std::regex_search(notes, match, border)) EXPECT_EQ(m.report.border_edges, std::stoul(match[1]));
+    if (notes.find("closed") != std::string::npos) { EXPECT_TRUE(m.report.closed); }
+    if (std::regex_search(notes, match, border)) { EXPECT_EQ(m.report.border_edges, std::stoul(match[1])); }
     if (notes.find("self-intersecting") != std::string::npos || notes.find("parts intersect") != std::string::npos) {
       EXPECT_EQ(m.report.self_intersecting, std::optional<bool>(true));
     }
-    if (notes.find("no self-isect") != std::string::npos) EXPECT_EQ(m.report.self_intersecting, std::optional<bool>(false));
-    if (notes.find("1 component") != std::string::npos) EXPECT_EQ(m.report.objects, 1u);
+    if (notes.find("no self-isect") != std::string::npos) { EXPECT_EQ(m.report.self_intersecting, std::optional<bool>(false)); }
+    if (notes.find("1 component") != std::string::npos) { EXPECT_EQ(m.report.objects, 1u); }
     ++checked;
   }
   EXPECT_GE(checked, 15u);

@@ -53,7 +53,7 @@ TEST(SurfaceMesh, OpenMeshHasLinkedBorderCycles) {
   for (auto v : sm.vertices()) {
     bool on_border = false;
     for (auto h : CGAL::halfedges_around_target(sm.halfedge(v), sm)) on_border |= sm.is_border(h);
-    if (on_border) EXPECT_TRUE(sm.is_border(sm.halfedge(v)));
+    if (on_border) { EXPECT_TRUE(sm.is_border(sm.halfedge(v))); }
   }
   expect_uvs_match(m, sm);
 }

@@ -1,12 +1,16 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Stage 2, texture sampling: tones of colours, images, and meshes.
 #include <OpenImageIO/imageio.h>
+#include <png.h>
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <limits>
 #include <stdexcept>
@@ -496,6 +500,203 @@ TEST(LoadToneImageShared, DuckTga) {
   const std::string path = hatch3d::test::shared_data("textured/duck/duckCM.tga");
   HATCH3D_REQUIRE_SHARED(path);
   check_real_image(path);
+}
+
+// ---------------------------------------------------------------------------------------------
+// load_tone_image: PNG, JPEG and PNM have decoders of their own (OpenImageIO is a plugin for the
+// rest); every layout must read as OpenImageIO reads it.
+
+namespace {
+
+// Tones of every pixel as OpenImageIO reads the file: the oracle for the decoders.
+std::vector<float> oracle_tones(const std::string& path, int* width, int* height) {
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path, &config);
+  EXPECT_TRUE(in) << OIIO::geterror();
+  if (!in) return {};
+  const OIIO::ImageSpec spec = in->spec();
+  *width = spec.width;
+  *height = spec.height;
+  const int n = spec.nchannels;
+  std::vector<float> px(static_cast<std::size_t>(spec.width) * spec.height * n);
+  EXPECT_TRUE(in->read_image(0, 0, 0, n, OIIO::TypeFloat, px.data()));
+  std::vector<float> tones(static_cast<std::size_t>(spec.width) * spec.height);
+  for (std::size_t k = 0; k < tones.size(); ++k) {
+    const float* p = px.data() + k * n;
+    const double r = p[0], g = n >= 3 ? p[1] : p[0], b = n >= 3 ? p[2] : p[0];
+    tones[k] = static_cast<float>(reference_lightness(r, g, b));
+  }
+  return tones;
+}
+
+void expect_same_as_oracle(const std::string& path) {
+  int w = 0, h = 0;
+  const std::vector<float> expected = oracle_tones(path, &w, &h);
+  const ToneImage im = load_tone_image(file_texture(path), ToneSource::lightness);
+  ASSERT_EQ(im.width, w) << path;
+  ASSERT_EQ(im.height, h) << path;
+  ASSERT_EQ(im.tone.size(), expected.size()) << path;
+  std::size_t differ = 0;
+  for (std::size_t k = 0; k < expected.size(); ++k) differ += std::abs(im.tone[k] - expected[k]) > 1e-5f;
+  EXPECT_EQ(differ, 0u) << path << ": pixels whose tone differs from OpenImageIO's reading";
+}
+
+// Writes a PNG with libpng in layouts OpenImageIO does not write: palette with transparency,
+// 1, 2 and 4-bit grey, Adam7 interlacing. `index(i, j)` is the stored sample value.
+void write_png_raw(const std::string& path, int width, int height, int color_type, int depth, bool interlaced,
+                   const std::function<unsigned(int, int, int)>& sample, int palette_size = 0) {
+  FILE* f = std::fopen(path.c_str(), "wb");
+  ASSERT_TRUE(f);
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  ASSERT_FALSE(setjmp(png_jmpbuf(png)));
+  png_init_io(png, f);
+  png_set_IHDR(png, info, width, height, depth, color_type, interlaced ? PNG_INTERLACE_ADAM7 : PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  std::vector<png_color> colours;
+  std::vector<png_byte> alphas;
+  if (color_type == PNG_COLOR_TYPE_PALETTE) {
+    for (int c = 0; c < palette_size; ++c) {
+      colours.push_back({static_cast<png_byte>(c * 37 % 256), static_cast<png_byte>(c * 91 % 256),
+                         static_cast<png_byte>(255 - c * 53 % 256)});
+      alphas.push_back(static_cast<png_byte>(c * 29 % 256));
+    }
+    png_set_PLTE(png, info, colours.data(), palette_size);
+    png_set_tRNS(png, info, alphas.data(), palette_size, nullptr);
+  }
+  png_write_info(png, info);
+  const int channels = color_type == PNG_COLOR_TYPE_RGB ? 3 : color_type == PNG_COLOR_TYPE_RGB_ALPHA ? 4
+                       : color_type == PNG_COLOR_TYPE_GRAY_ALPHA ? 2 : 1;
+  const std::size_t row_bytes = (std::size_t(width) * channels * depth + 7) / 8;
+  std::vector<png_byte> image(row_bytes * height, 0);
+  for (int j = 0; j < height; ++j) {
+    for (int i = 0; i < width; ++i) {
+      for (int c = 0; c < channels; ++c) {
+        const unsigned v = sample(i, j, c);
+        const std::size_t bit = (std::size_t(i) * channels + c) * depth;
+        png_byte* row = image.data() + std::size_t(j) * row_bytes;
+        if (depth == 16) {
+          row[bit / 8] = static_cast<png_byte>(v >> 8);
+          row[bit / 8 + 1] = static_cast<png_byte>(v & 0xFF);
+        } else {
+          row[bit / 8] |= static_cast<png_byte>(v << (8 - depth - bit % 8));
+        }
+      }
+    }
+  }
+  std::vector<png_bytep> rows(height);
+  for (int j = 0; j < height; ++j) rows[j] = image.data() + std::size_t(j) * row_bytes;
+  png_write_image(png, rows.data());
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  std::fclose(f);
+}
+
+}  // namespace
+
+TEST(LoadToneImageDecoders, PngLayoutsReadAsOpenImageIOReadsThem) {
+  TempDir dir;
+  const int w = 37, h = 23;  // odd sizes, so Adam7's passes and sub-byte rows have partial ends
+  auto pattern = [](unsigned modulus) {
+    return [modulus](int i, int j, int c) { return unsigned(i * 7 + j * 13 + c * 5) % modulus; };
+  };
+  for (const bool interlaced : {false, true}) {
+    const std::string tag = interlaced ? "_adam7" : "";
+    for (const int depth : {1, 2, 4, 8, 16}) {
+      const std::string grey = dir.file("grey" + std::to_string(depth) + tag + ".png");
+      write_png_raw(grey, w, h, PNG_COLOR_TYPE_GRAY, depth, interlaced, pattern(1u << depth));
+      expect_same_as_oracle(grey);
+    }
+    for (const int depth : {1, 2, 4, 8}) {
+      const std::string palette = dir.file("palette" + std::to_string(depth) + tag + ".png");
+      write_png_raw(palette, w, h, PNG_COLOR_TYPE_PALETTE, depth, interlaced, pattern(1u << depth), 1 << depth);
+      expect_same_as_oracle(palette);
+    }
+    for (const int type : {PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB, PNG_COLOR_TYPE_RGB_ALPHA}) {
+      for (const int depth : {8, 16}) {
+        const std::string path = dir.file("type" + std::to_string(type) + "_" + std::to_string(depth) + tag + ".png");
+        write_png_raw(path, w, h, type, depth, interlaced, pattern(depth == 8 ? 256u : 65536u - 7u));
+        expect_same_as_oracle(path);
+      }
+    }
+  }
+  // Palette transparency becomes alpha, as stored (colour not premultiplied).
+  const std::string palette = dir.file("palette8.png");
+  const ToneImage alpha = load_tone_image(file_texture(palette), ToneSource::alpha);
+  const unsigned index = (3 * 7 + 2 * 13) % 256;
+  EXPECT_NEAR(tone_px(alpha, 3, 2), (index * 29 % 256) / 255.0, 1e-6);
+  const ToneImage red = load_tone_image(file_texture(palette), ToneSource::red);
+  EXPECT_NEAR(tone_px(red, 3, 2), (index * 37 % 256) / 255.0, 1e-6);
+}
+
+TEST(LoadToneImageDecoders, JpegAndPnmReadAsOpenImageIOReadsThem) {
+  TempDir dir;
+  const int w = 61, h = 33;
+  for (const int channels : {1, 3}) {
+    std::vector<float> px(std::size_t(w) * h * channels);
+    for (std::size_t k = 0; k < px.size(); ++k) px[k] = static_cast<float>((k * 37 % 256) / 255.0);
+    for (const std::string ext : {"jpg", "pnm"}) {
+      for (const OIIO::TypeDesc type : {OIIO::TypeDesc(OIIO::TypeDesc::UINT8), OIIO::TypeDesc(OIIO::TypeDesc::UINT16)}) {
+        if (ext == "jpg" && type == OIIO::TypeDesc::UINT16) continue;
+        const std::string path = dir.file("c" + std::to_string(channels) + "_" + std::to_string(type.size()) + "." + ext);
+        write_image(path, w, h, channels, px, type);
+        expect_same_as_oracle(path);
+      }
+    }
+  }
+}
+
+TEST(LoadToneImageDecoders, OtherFormatsReadThroughTheOpenImageIOPlugin) {
+  TempDir dir;
+  const std::vector<float> px{0.0f, 51 / 255.0f, 1.0f, 119 / 255.0f, 200 / 255.0f, 10 / 255.0f};
+  for (const std::string ext : {"tga", "bmp", "tif", "exr"}) {
+    const std::string path = dir.file("grey." + ext);
+    write_image(path, 3, 2, 1, px, ext == "exr" ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT8);
+    expect_same_as_oracle(path);
+    const ToneImage im = load_tone_image(file_texture(path), ToneSource::lightness);
+    ASSERT_EQ(im.tone.size(), 6u) << ext;
+    EXPECT_NEAR(im.tone[2], 1.0, 1e-3) << ext;
+    EXPECT_NEAR(im.tone[0], 0.0, 1e-3) << ext;
+  }
+}
+
+TEST(LoadToneImageDecoders, EverySharedPngAndJpegReadsAsOpenImageIOReadsIt) {
+  const std::string root = hatch3d::test::shared_data("");
+  HATCH3D_REQUIRE_SHARED(root);
+  std::size_t checked = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(root)) {
+    std::string ext = entry.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (!entry.is_regular_file() || (ext != ".png" && ext != ".jpg" && ext != ".jpeg")) continue;
+    expect_same_as_oracle(entry.path().string());
+    ++checked;
+  }
+  EXPECT_GE(checked, 10u);
+}
+
+TEST(LoadToneImageDecoders, TruncatedJpegAndPnmAreErrors) {
+  TempDir dir;
+  const int w = 64, h = 64;
+  std::vector<float> px(std::size_t(w) * h * 3);
+  for (std::size_t k = 0; k < px.size(); ++k) px[k] = static_cast<float>((k * 97 % 256) / 255.0);
+  for (const std::string ext : {"jpg", "ppm"}) {
+    const std::string full = dir.file("full." + ext);
+    write_image(full, w, h, 3, px);
+    std::vector<unsigned char> bytes = read_bytes(full);
+    bytes.resize(bytes.size() / 2);
+    const std::string cut = dir.file("cut." + ext);
+    write_bytes(cut, bytes);
+    expect_unreadable(file_texture(cut), cut);
+  }
+  // A PNM header that claims far more pixels than the file holds allocates nothing.
+  TextureRef liar;
+  liar.name = "liar";
+  const std::string header = "P6\n60000 60000\n255\n";
+  liar.bytes.assign(header.begin(), header.end());
+  liar.bytes.resize(liar.bytes.size() + 100, 7);
+  liar.exists = true;
+  expect_unreadable(liar, "liar");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -1,13 +1,30 @@
 # Stage 2, texture sampling: tone (lightness) of any point of a textured mesh.
 # SPDX-License-Identifier: GPL-3.0-or-later
+
+# OpenImageIO in a plugin of its own, loaded only for formats other than PNG, JPEG and PNM:
+# linking it costs every process about 120 MB of memory (see image_decoders.h).
+add_library(hatch3d_oiio MODULE oiio_plugin.cpp oiio_plugin_abi.h)
+set_target_properties(hatch3d_oiio PROPERTIES PREFIX "" OUTPUT_NAME hatch3d_oiio
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/hatch3d CXX_VISIBILITY_PRESET hidden)
+target_include_directories(hatch3d_oiio PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(hatch3d_oiio PRIVATE PkgConfig::OIIO hatch3d_warnings)
+
 add_library(hatch3d_texture STATIC
   tone_source.cpp
   tone_of_color.cpp
   load_tone_image.cpp
+  decode_png.cpp
+  decode_jpeg.cpp
+  decode_pnm.cpp
+  decode_with_openimageio.cpp
   sample_bilinear.cpp
   prepare_tones.cpp
   tone_at.cpp
+  image_decoders.h
+  oiio_plugin_abi.h
   texture.h)
 target_link_libraries(hatch3d_texture
   PUBLIC hatch3d_mesh hatch3d_core
-  PRIVATE PkgConfig::OIIO hatch3d_warnings)
+  PRIVATE PNG::PNG JPEG::JPEG ${CMAKE_DL_LIBS} hatch3d_warnings)
+target_compile_definitions(hatch3d_texture PRIVATE HATCH3D_OIIO_PLUGIN_PATH="$<TARGET_FILE:hatch3d_oiio>")
+add_dependencies(hatch3d_texture hatch3d_oiio)

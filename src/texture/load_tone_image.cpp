@@ -1,21 +1,22 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
-#include <cstdio>
 #include <cctype>
 #include <filesystem>
-#include <memory>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
 
 #include "core/error.h"
+#include "texture/image_decoders.h"
 #include "texture/texture.h"
 
 namespace hatch3d::texture {
 namespace {
+
+using detail::ImageBytes;
+using detail::ImageError;
+using detail::ImageHeader;
 
 // OIIO chooses its reader from the file name's extension, so embedded bytes get a synthetic
 // name: from the hint ("png", ".png", "image/png"), else from the magic bytes.
@@ -30,9 +31,7 @@ std::string embedded_filename(const mesh::TextureRef& texture) {
     auto starts = [&b](std::initializer_list<unsigned char> magic) {
       return b.size() >= magic.size() && std::equal(magic.begin(), magic.end(), b.begin());
     };
-    if (starts({0x89, 'P', 'N', 'G'})) ext = "png";
-    else if (starts({0xFF, 0xD8, 0xFF})) ext = "jpg";
-    else if (starts({'G', 'I', 'F', '8'})) ext = "gif";
+    if (starts({'G', 'I', 'F', '8'})) ext = "gif";
     else if (starts({'B', 'M'})) ext = "bmp";
     else if (b.size() >= 12 && starts({'R', 'I', 'F', 'F'}) && b[8] == 'W' && b[9] == 'E' &&
              b[10] == 'B' && b[11] == 'P')
@@ -42,7 +41,7 @@ std::string embedded_filename(const mesh::TextureRef& texture) {
   return "embedded." + ext;
 }
 
-// OIIO error texts may span several lines; InputError reasons are one line.
+// Error texts of the decoders may span several lines; InputError reasons are one line.
 std::string one_line(std::string message) {
   for (char& c : message)
     if (c == '\n' || c == '\r') c = ' ';
@@ -52,29 +51,55 @@ std::string one_line(std::string message) {
   return message.empty() ? "unknown error" : message;
 }
 
-// libpng prints its errors to stderr itself before OIIO reports them (with the same words):
-// while an image is decoded, stderr goes to /dev/null so a bad texture gives one warning line.
-class QuietStderr {
+std::vector<unsigned char> read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ImageError("cannot open the file");
+  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw ImageError("cannot read the file");
+  return bytes;
+}
+
+// Turns rows of stored values into tones, each colour multiplied by the tint first.
+class ToneSink : public detail::ImageSink {
  public:
-  QuietStderr() {
-    std::fflush(stderr);
-    saved_ = ::dup(STDERR_FILENO);
-    const int null = ::open("/dev/null", O_WRONLY);
-    if (saved_ >= 0 && null >= 0) ::dup2(null, STDERR_FILENO);
-    if (null >= 0) ::close(null);
+  ToneSink(ToneImage& image, ToneSource source, const mesh::Rgba& tint)
+      : image_(image), source_(source), tint_(tint) {}
+
+  void header(const ImageHeader& h) override {
+    if (h.width <= 0 || h.height <= 0) throw ImageError("image has zero size");
+    if (h.channels < 1 || h.channels > 4) throw ImageError("image has no usable channels");
+    // A header can claim any size: refuse what cannot be meant for a texture (512 MB of tones).
+    constexpr std::size_t kMaxPixels = std::size_t(1) << 27;
+    if (std::size_t(h.width) * std::size_t(h.height) > kMaxPixels) {
+      throw ImageError("image of " + std::to_string(h.width) + " x " + std::to_string(h.height) +
+                       " pixels is larger than the 134 megapixels a texture may have");
+    }
+    channels_ = h.channels;
+    image_.width = h.width;
+    image_.height = h.height;
+    image_.tone.assign(std::size_t(h.width) * h.height, 0.0f);
   }
-  ~QuietStderr() {
-    std::fflush(stderr);
-    if (saved_ >= 0) {
-      ::dup2(saved_, STDERR_FILENO);
-      ::close(saved_);
+
+  void row(int y, const float* p) override {
+    float* out = image_.tone.data() + std::size_t(y) * image_.width;
+    // Layouts: 1 = grey, 2 = grey + alpha, 3 = RGB, 4 = RGBA.
+    for (int x = 0; x < image_.width; ++x, p += channels_) {
+      mesh::Rgba c;
+      if (channels_ <= 2) {
+        c = {p[0], p[0], p[0], channels_ == 2 ? p[1] : 1.0};
+      } else {
+        c = {p[0], p[1], p[2], channels_ == 4 ? p[3] : 1.0};
+      }
+      for (int i = 0; i < 4; ++i) c[i] *= tint_[i];
+      out[x] = static_cast<float>(tone_of_color(c, source_));
     }
   }
-  QuietStderr(const QuietStderr&) = delete;
-  QuietStderr& operator=(const QuietStderr&) = delete;
 
  private:
-  int saved_ = -1;
+  ToneImage& image_;
+  ToneSource source_;
+  mesh::Rgba tint_;
+  int channels_ = 0;
 };
 
 }  // namespace
@@ -93,71 +118,29 @@ ToneImage load_tone_image(const mesh::TextureRef& texture, ToneSource source,
     std::error_code ec;
     if (!std::filesystem::is_regular_file(texture.path, ec)) fail("file not found");
   }
-
-  // Keep colours as stored: by default OIIO premultiplies colour by alpha (PNG, TGA), which
-  // would darken transparent texels although the tone is meant to be the painted colour.
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);
-  // The proxy must outlive the ImageInput that reads through it. OIIO 2.4 ignores open()'s
-  // ioproxy argument when a config is given, so the proxy goes into the config instead.
-  std::unique_ptr<OIIO::Filesystem::IOMemReader> proxy;
-  std::string filename = texture.path;
-  if (embedded) {
-    proxy = std::make_unique<OIIO::Filesystem::IOMemReader>(texture.bytes.data(),
-                                                            texture.bytes.size());
-    void* pointer = proxy.get();
-    config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &pointer);
-    filename = embedded_filename(texture);
-  }
-  QuietStderr quiet;
-  auto input = OIIO::ImageInput::open(filename, &config);
-  if (!input) fail(OIIO::geterror());
-
-  const OIIO::ImageSpec& spec = input->spec();
-  if (spec.width <= 0 || spec.height <= 0) fail("image has zero size");
-  if (spec.deep) fail("deep images are not supported");
-  if (spec.depth > 1) fail("volume images are not supported");
-  if (spec.nchannels <= 0) fail("image has no channels");
-
-  const int channels = std::min(spec.nchannels, 4);
-  const std::size_t count = static_cast<std::size_t>(spec.width) * spec.height;
-  // A header can claim any size: refuse what cannot be meant for a texture (512 MB of tones).
-  constexpr std::size_t kMaxPixels = std::size_t(1) << 27;
-  if (count > kMaxPixels) {
-    fail("image of " + std::to_string(spec.width) + " x " + std::to_string(spec.height) +
-         " pixels is larger than the 134 megapixels a texture may have");
-  }
   ToneImage image;
-  image.width = spec.width;
-  image.height = spec.height;
-  image.tone.resize(count);
-  // Read in bands of rows, so the float colours never take more than a band's memory.
-  const int band = std::max(1, static_cast<int>((std::size_t(1) << 22) / (std::size_t(spec.width) * channels)));
-  std::vector<float> pixels(std::size_t(std::min(band, spec.height)) * spec.width * channels);
-  for (int y0 = 0; y0 < spec.height; y0 += band) {
-    const int y1 = std::min(spec.height, y0 + band);
-    if (!input->read_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, 0, channels, OIIO::TypeFloat, pixels.data())) {
-      std::string message = input->geterror();
-      if (message.empty()) message = OIIO::geterror();
-      fail(message);
-    }
-    // Layouts: 1 = grey, 2 = grey + alpha, 3 = RGB, 4 (or more, extra ones ignored) = RGBA.
-    const float* p = pixels.data();
-    float* out = image.tone.data() + std::size_t(y0) * spec.width;
-    const std::size_t n = std::size_t(y1 - y0) * spec.width;
-    for (std::size_t k = 0; k < n; ++k, p += channels) {
-      mesh::Rgba c;
-      if (channels <= 2) {
-        c = {p[0], p[0], p[0], channels == 2 ? p[1] : 1.0};
+  try {
+    std::vector<unsigned char> file;
+    if (!embedded) file = read_file(texture.path);
+    const std::vector<unsigned char>& data = embedded ? texture.bytes : file;
+    const ImageBytes bytes{data.data(), data.size()};
+    if (bytes.size == 0) throw ImageError("the file is empty");
+    ToneSink sink(image, source, tint);
+    // The common formats are decoded here; the rest loads OpenImageIO (see image_decoders.h).
+    if (!detail::decode_png(bytes, sink) && !detail::decode_jpeg(bytes, sink) && !detail::decode_pnm(bytes, sink)) {
+      if (embedded) {
+        detail::decode_with_openimageio(embedded_filename(texture), bytes, sink);
       } else {
-        c = {p[0], p[1], p[2], channels == 4 ? p[3] : 1.0};
+        file.clear();
+        file.shrink_to_fit();
+        detail::decode_with_openimageio(texture.path, {}, sink);
       }
-      for (int i = 0; i < 4; ++i) c[i] *= tint[i];
-      out[k] = static_cast<float>(tone_of_color(c, source));
     }
+  } catch (const ImageError& e) {
+    fail(e.what());
+  } catch (const std::bad_alloc&) {
+    fail("out of memory");
   }
-  input->close();
-  OIIO::geterror();  // clear messages a successful read may have left (e.g. from probing)
   return image;
 }
 

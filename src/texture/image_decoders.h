@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Internal to the texture stage: image decoders that hand over rows of stored values.
+//
+// PNG, JPEG and binary PNM are decoded here with libpng and libjpeg(-turbo); every other format
+// goes to OpenImageIO, which lives in a plugin (hatch3d_oiio.so) loaded only when such an image
+// is met: linking OpenImageIO alone costs a process about 120 MB (its format libraries' static
+// initialisation), more than a whole slice of a 200k-triangle sphere.
+#pragma once
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+
+namespace hatch3d::texture::detail {
+
+// A corrupt or unsupported image; what() is one line, for "cannot read image: ...".
+struct ImageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct ImageHeader {
+  int width = 0;
+  int height = 0;
+  int channels = 0;  // 1 grey, 2 grey + alpha, 3 RGB, 4 RGBA
+};
+
+// Receives the header once, then every row from the top, `channels` values per pixel as stored
+// (no colour conversion, alpha not premultiplied), scaled to [0, 1].
+class ImageSink {
+ public:
+  virtual ~ImageSink() = default;
+  virtual void header(const ImageHeader& header) = 0;  // may throw ImageError (e.g. too large)
+  virtual void row(int y, const float* values) = 0;
+};
+
+struct ImageBytes {
+  const unsigned char* data = nullptr;
+  std::size_t size = 0;
+};
+
+// Each returns false when the bytes are not of its format (nothing sent to the sink), true when
+// the whole image went to the sink, and throws ImageError when the image is corrupt.
+bool decode_png(ImageBytes bytes, ImageSink& sink);
+bool decode_jpeg(ImageBytes bytes, ImageSink& sink);
+bool decode_pnm(ImageBytes bytes, ImageSink& sink);  // binary P5 (grey) and P6 (RGB)
+
+// Any format OpenImageIO reads, through the plugin: the file `filename` when `bytes` is empty,
+// else `bytes` (embedded data), with `filename` a synthetic name whose extension picks OIIO's
+// reader. Throws ImageError, also when the plugin cannot be found.
+void decode_with_openimageio(const std::string& filename, ImageBytes bytes, ImageSink& sink);
+
+}  // namespace hatch3d::texture::detail
