@@ -40,3 +40,7 @@ set(HATCH3D_PRINTRUN_DIR "${PROJECT_SOURCE_DIR}/.deps/printrun/usr/lib/python3/d
 hatch3d_test(test_gcode SOURCES test_gcode.cpp gcoder.h LIBS hatch3d_gcode nlohmann_json::nlohmann_json)
 target_compile_definitions(test_gcode PRIVATE HATCH3D_PRINTRUN_PATH="${HATCH3D_PRINTRUN_DIR}"
   HATCH3D_GCODE_READ="${CMAKE_CURRENT_SOURCE_DIR}/gcode_read.py")
+hatch3d_test(test_cli_gcode SOURCES test_cli_gcode.cpp cli_run.h gcoder.h LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_gcode hatch3d)
+target_compile_definitions(test_cli_gcode PRIVATE HATCH3D_PRINTRUN_PATH="${HATCH3D_PRINTRUN_DIR}"
+  HATCH3D_GCODE_READ="${CMAKE_CURRENT_SOURCE_DIR}/gcode_read.py")

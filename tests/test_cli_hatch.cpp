@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_run.h"
+#include "obj_text.h"
 #include "test_paths.h"
 
 namespace fs = std::filesystem;
@@ -250,18 +251,23 @@ TEST(CliHatch, HelpListsTheCommand) {
 namespace hatch3d {
 namespace {
 
-// On the can the label's dark strokes make neighbouring offsets cross: those crossings are
-// resolved and counted, and the totals add up the layers'.
+// Two cubes 0.1 mm apart: on the white layers their outward offsets (C + a each side) overlap,
+// so the offset outlines cross; those crossings are resolved and counted, and the totals add up
+// the layers'.
 TEST(CliHatch, CrossingsResolvedAreCounted) {
+  const std::string obj = test::write_temp("two_cubes_close.obj", test::cube_obj({0, 0, 2}, 2, 1) + test::cube_obj({4.1, 0, 2}, 2, 9));
   const std::string dir = out_dir();
-  const CliRun r = run("hatch-outlines -q --layers 190:210 " + quoted(test::project_data("samples/can/can.obj")) + " -o " +
-                       quoted(dir));
+  const CliRun r = run("hatch-outlines -q --layers 10:20 " + quoted(obj) + " -o " + quoted(dir));
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(slurp(dir + "/hatched.json"));
-  std::size_t sum = 0;
-  for (const auto& layer : j["layers"]) sum += layer["crossings_resolved"].get<std::size_t>();
+  std::size_t sum = 0, crossed_layers = 0;
+  for (const auto& layer : j["layers"]) {
+    sum += layer["crossings_resolved"].get<std::size_t>();
+    crossed_layers += layer["crossings_resolved"].get<std::size_t>() > 0 ? 1 : 0;
+  }
   EXPECT_EQ(j["totals"]["crossings_resolved"].get<std::size_t>(), sum);
   EXPECT_GT(sum, 0u);
+  EXPECT_GE(crossed_layers, 4u);  // at least the white ones among the 11
 }
 
 }  // namespace

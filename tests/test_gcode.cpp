@@ -693,6 +693,26 @@ TEST(Gcode, PlansTheMachineCannotPrintAreRefusedAndLeaveNoFile) {
   EXPECT_THROW(gcode::estimate_print({}, m), InputError) << "nothing to print";
 }
 
+TEST(Gcode, UnknownPlaceholdersAreFoundByTheMachineCheckAndNamedAsTheSetting) {
+  // Found by validate(), which runs before any layer is planned (a sweep found `--set
+  // start_gcode={nope}` refused only when the file was finished, naming "start_code").
+  for (const bool end : {false, true}) {
+    Machine m = dual_machine();
+    (end ? m.end_code : m.start_code) = "M104 S{nozzle_temperature}";
+    try {
+      gcode::validate(m);
+      ADD_FAILURE() << "unknown placeholder accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.path(), end ? "end_gcode" : "start_gcode");
+      EXPECT_NE(e.reason().find("{nozzle_temperature}"), std::string::npos) << e.what();
+    }
+  }
+  Machine known = dual_machine();
+  known.start_code = "M104 T1 S{standby_temperature_1}\nM190 S{bed_temperature}";
+  known.end_code = "M104 T0 S0 ; was {print_temperature_0}";
+  EXPECT_NO_THROW(gcode::validate(known));
+}
+
 TEST(Gcode, AFailedWriteLeavesNothingAndKeepsAnOldFile) {
   const Machine m = dual_machine();
   const auto layers = tower(alternating(2));

@@ -10,7 +10,9 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "hatch/displace.h"
 #include "hatch/hatch.h"
+#include "polygon/polygon.h"
 #include "mesh/mesh.h"
 #include "preview/outlines.h"
 #include "slice/slice.h"
@@ -414,6 +416,94 @@ TEST(CornerRules, NearlyStraightCornersAverageLikeTheReference) {
     ++cases;
   }
   EXPECT_EQ(cases, 9u);
+}
+
+}  // namespace
+}  // namespace hatch3d::hatch
+
+namespace hatch3d::hatch {
+namespace {
+
+constexpr double kTestPi = 3.14159265358979323846;
+
+// Eq. 3 split into miter and slide has no cancellation: two normals that differ by rounding
+// give the plain normal offset, not a corner thrown along the outline.
+TEST(CornerShift, NearlyEqualNormalsGiveTheNormalOffset) {
+  const Vec2 n{0.6, -0.8};
+  const Vec2 m{0.6 + 1e-16, -0.8};
+  const CornerShift s = corner_shift(n, m, -0.175, -0.175);
+  EXPECT_NEAR(s.miter[0], -0.175 * 0.6, 1e-12);
+  EXPECT_NEAR(s.miter[1], 0.175 * 0.8, 1e-12);
+  EXPECT_EQ(s.slide[0], 0.0);
+  EXPECT_EQ(s.slide[1], 0.0);
+  // Different offsets slide along the outline, by 2 h / angle for a small angle.
+  const double angle = 1e-3;
+  const Vec2 r{std::cos(angle), std::sin(angle)};
+  const CornerShift t = corner_shift({1, 0}, r, 0.18, 0.02);
+  EXPECT_NEAR(std::hypot(t.slide[0], t.slide[1]), 2 * 0.08 / angle, 1e-3 * 2 * 0.08 / angle);
+  EXPECT_NEAR(std::hypot(t.miter[0], t.miter[1]), 0.1, 1e-6);
+}
+
+// Insets of a 96-gon whose sides carry an extra vertex at 37 %: turns there are straight up to
+// rounding. Eq. 3 with cancellation threw such corners along the outline and the next inset
+// bulged out of the part (spikes to 3.41 mm on a 3.3 mm polygon).
+TEST(CornerRules, InsetsOfAPolygonWithStraightExtraVerticesStayInside) {
+  const double R = 3.3;
+  const int N = 96;
+  Region polygon;
+  for (int i = 0; i < N; ++i) {
+    const double a0 = 2 * kTestPi * i / N, a1 = 2 * kTestPi * (i + 1) / N;
+    const Vec2 p{R * std::cos(a0), R * std::sin(a0)}, q{R * std::cos(a1), R * std::sin(a1)};
+    polygon.outer.push_back(p);
+    polygon.outer.push_back({p[0] + 0.37 * (q[0] - p[0]), p[1] + 0.37 * (q[1] - p[1])});
+  }
+  HatchSettings inset;
+  inset.sampling_mm = 10;
+  const double apothem = R * std::cos(kTestPi / N);
+  const std::vector<Region> wall0 = offset_regions({polygon}, -0.175, inset);
+  const std::vector<Region> wall1 = offset_regions(wall0, -0.35, inset);
+  for (const auto& [regions, depth] : {std::pair{&wall0, 0.175}, std::pair{&wall1, 0.525}}) {
+    ASSERT_EQ(regions->size(), 1u) << depth;
+    for (const Vec2& p : (*regions)[0].outer) {
+      const double r = std::hypot(p[0], p[1]);
+      EXPECT_GE(r, apothem - depth - 1e-9) << depth;
+      EXPECT_LE(r, (apothem - depth) / std::cos(kTestPi / N) + 1e-9) << depth;
+    }
+    EXPECT_TRUE(subtract_regions(*regions, {polygon}).empty()) << "an inset reaches outside the polygon";
+  }
+}
+
+// A fine circle (0.13 mm segments) whose offsets jump between 0.18 and 0.02 mm in blocks, as at
+// the edges of a texture's stripes: eq. 3 would slide those nearly straight corners by up to
+// 2 h / angle = 20 mm; the corner takes the mean offset instead, and no point leaves the band
+// between the two offsets.
+TEST(CornerRules, OffsetJumpsOnAFineOutlineMakeNoSpikes) {
+  const double R = 20;
+  const int N = 1000;
+  slice::Loop loop;
+  for (int i = 0; i < N; ++i) {
+    slice::OutlinePoint q;
+    q.xy = {R * std::cos(2 * kTestPi * i / N), R * std::sin(2 * kTestPi * i / N)};
+    loop.points.push_back(q);
+    loop.segments.push_back({});
+  }
+  HatchSettings s;
+  DisplaceStats stats;
+  const auto d = displace_loop(loop, [](std::size_t i, double) { return (i / 37) % 2 ? 0.18 : 0.02; }, s, stats);
+  ASSERT_FALSE(d.points.empty());
+  const double apothem = R * std::cos(kTestPi / N);
+  for (const Vec2& p : d.points) {
+    const double r = std::hypot(p[0], p[1]);
+    EXPECT_GE(r, apothem + 0.02 - 1e-9);
+    EXPECT_LE(r, R + 0.18 * s.bevel_ratio + 1e-9);
+  }
+  EXPECT_GT(stats.mean_offset_corners, 0u);
+  // The resolved outline keeps to the band too: one ring, no loose islands.
+  std::vector<polygon::Ring> rings(1);
+  rings[0].points = d.points;
+  rings[0].ids = d.segment;
+  const auto resolved = polygon::resolve_positive_winding(rings, nullptr);
+  EXPECT_EQ(resolved.size(), 1u);
 }
 
 }  // namespace

@@ -5,9 +5,12 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -56,12 +59,6 @@ hatch::HatchSettings plain(hatch::HatchSettings s) {
   return s;
 }
 
-std::size_t sum_stats(const std::vector<toolpath::LayerPlan>& plans, std::size_t toolpath::LayerStats::*field) {
-  std::size_t n = 0;
-  for (const auto& p : plans) n += p.stats.*field;
-  return n;
-}
-
 nlohmann::json summary_json(const gcode::EmitSummary& s) {
   nlohmann::json features = nlohmann::json::object();
   for (std::size_t f = 0; f < toolpath::kFeatureCount; ++f)
@@ -98,7 +95,7 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
   mesh::TexturedMesh m;
   texture::MeshTones tones;
   slice::LayerStack stack;
-  std::vector<toolpath::LayerPlan> plans;
+  std::size_t hatched_skin_segments = 0, clamped = 0;
   gcode::EmitSummary summary;
   std::optional<gcode::EmitSummary> plain_summary;
   {
@@ -114,19 +111,12 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
     if (stack.layers.empty()) throw InputError(mesh_options.path, "the mesh has no layers to print (is it flat?)");
 
     const hatch::LightnessAt lightness = preview::mesh_segment_tone(m, tones);
-    if (s.progress) s.progress("hatching", 0.0);
-    std::vector<hatch::HatchedLayer> layers = hatch::hatch_layers(stack, lightness, hatched ? hatching : plain(hatching));
-    clock.lap("hatch");
-
     const slice::VerticalProbe probe(m);
     const toolpath::SkinLightness skin = [&](double x, double y, double z, bool upward) -> std::optional<double> {
       const slice::SurfaceHit hit = probe.first_hit(x, y, z, upward);
       if (hit.triangle == slice::kNone) return std::nullopt;
       return texture::tone_at(tones, m, hit.triangle, hit.barycentric);
     };
-    planning.progress = bar.callback();
-    plans = toolpath::plan_toolpaths(layers, skin, planning);
-    clock.lap("toolpaths");
 
     gcode::JobInfo job;
     job.source = mesh_options.path;
@@ -135,24 +125,69 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
       for (const char c : value) line += c == '\n' ? std::string("\\n") : std::string(1, c);  // one comment line each
       job.settings.push_back(line);
     }
-    job.progress = bar.callback();
-    summary = gcode::write_gcode(o.output, plans, printer, job);
-    clock.lap("gcode");
-
+    const std::size_t n = stack.layers.size();
+    gcode::GcodeWriter writer(o.output, printer, job, n);
     // The same print without hatching, for the time it costs (only for the report).
-    if (!o.report.empty() && hatched) {
-      layers = hatch::hatch_layers(stack, lightness, plain(hatching));
-      toolpath::ToolpathSettings p = planning;
-      p.horizontal_hatching = false;
-      p.progress = nullptr;
-      plain_summary = gcode::estimate_print(toolpath::plan_toolpaths(layers, skin, p), printer);
-      clock.lap("estimate without hatching");
+    std::optional<gcode::GcodeWriter> plain_writer;
+    toolpath::ToolpathSettings plain_planning = planning;
+    plain_planning.horizontal_hatching = false;
+    if (!o.report.empty() && hatched) plain_writer.emplace("", printer, gcode::JobInfo{}, n);
+
+    // Layers are independent once sliced, except that a layer's skins look at its neighbours:
+    // a window of layers at a time (each window in parallel), with its neighbours as context,
+    // keeps the memory of a few windows however tall the print.
+    double thinnest = std::numeric_limits<double>::infinity();
+    for (const auto& layer : stack.layers) thinnest = std::min(thinnest, layer.z_top - layer.z_bottom);
+    const std::size_t context =
+        std::max(toolpath::skin_context_layers(planning, thinnest), toolpath::skin_context_layers(plain_planning, thinnest));
+    const std::size_t window = 64;
+    struct Rolling {  // hatched layers [first, first + layers.size()) of the stack
+      std::size_t first = 0;
+      std::vector<hatch::HatchedLayer> layers;
+    };
+    auto advance = [&](Rolling& r, const hatch::HatchSettings& h, std::size_t lo, std::size_t hi) {
+      const std::size_t have = r.first + r.layers.size();
+      if (hi > have) {
+        std::vector<hatch::HatchedLayer> more = hatch::hatch_layers(stack, lightness, h, std::max(have, lo), hi);
+        if (lo > have) r.layers.clear(), r.first = lo;
+        for (auto& layer : more) r.layers.push_back(std::move(layer));
+      }
+      if (lo > r.first) {
+        r.layers.erase(r.layers.begin(), r.layers.begin() + static_cast<std::ptrdiff_t>(std::min(lo - r.first, r.layers.size())));
+        r.first = lo;
+      }
+    };
+    Rolling rolling, plain_rolling;
+    toolpath::ToolpathSettings quiet = planning;
+    quiet.progress = nullptr;
+    plain_planning.progress = nullptr;
+    const hatch::HatchSettings hatch_with = hatched ? hatching : plain(hatching);
+    for (std::size_t a = 0; a < n; a += window) {
+      if (s.progress) s.progress("hatching, planning and writing", static_cast<double>(a) / static_cast<double>(n));
+      const std::size_t b = std::min(n, a + window);
+      const std::size_t lo = a > context ? a - context : 0, hi = std::min(n, b + context);
+      advance(rolling, hatch_with, lo, hi);
+      for (auto& plan : toolpath::plan_toolpaths(rolling.layers, skin, quiet, a - rolling.first, b - rolling.first)) {
+        hatched_skin_segments += plan.stats.hatched_skin_segments;
+        clamped += plan.stats.clamped_segments;
+        writer.add(std::move(plan));
+      }
+      if (plain_writer) {
+        advance(plain_rolling, plain(hatching), lo, hi);
+        for (auto& plan : toolpath::plan_toolpaths(plain_rolling.layers, skin, plain_planning, a - plain_rolling.first,
+                                                   b - plain_rolling.first))
+          plain_writer->add(std::move(plan));
+      }
     }
+    if (s.progress) s.progress("hatching, planning and writing", 1.0);
+    clock.lap(plain_writer ? "hatch, toolpaths and estimate without hatching" : "hatch and toolpaths");
+    summary = writer.finish();
+    if (plain_writer) plain_summary = plain_writer->finish();
+    clock.lap("gcode");
   }
   print_warnings(mesh_options, m.report.warnings);
   print_warnings(mesh_options, tones.warnings);
   print_warnings(mesh_options, stack.report.diagnostics);
-  const std::size_t clamped = sum_stats(plans, &toolpath::LayerStats::clamped_segments);
 
   if (!o.report.empty()) {
     nlohmann::json r;
@@ -172,7 +207,7 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
     }
     r["extruders"] = extruders;
     r.update(summary_json(summary));
-    r["hatched_skin_segments"] = sum_stats(plans, &toolpath::LayerStats::hatched_skin_segments);
+    r["hatched_skin_segments"] = hatched_skin_segments;
     r["clamped_segments"] = clamped;
     r["bounding_box_mm"] = {{"min", summary.min}, {"max", summary.max}};
     if (plain_summary) {

@@ -3,6 +3,8 @@
 // the motion planner that times them, the text of the body and the header.
 #pragma once
 #include <cstdint>
+#include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -79,13 +81,39 @@ struct BodyInfo {
   double layer_height = 0;
 };
 
-// The body: start code, layers, end code and settings comments; fills `summary` (not `lines`).
-// Throws InputError(where, reason) for plans it cannot print.
-std::string emit_body(const std::vector<toolpath::LayerPlan>& layers, const Machine& machine, const JobInfo& job,
-                      const std::string& where, EmitSummary& summary, BodyInfo& info);
+// The body, a layer at a time: each layer's text goes to `sink` (none: only the numbers) as soon
+// as what follows it is known. finish() gives the text before the layers (start code, extrusion
+// mode, first tool, layer count) and after them (end code, settings comments) and completes the
+// summary. Throws InputError(where, reason) for plans it cannot print.
+class Emitter {
+ public:
+  Emitter(const Machine& machine, const JobInfo& job, std::string where, std::size_t layer_count, std::FILE* sink);
+  ~Emitter();
+  Emitter(const Emitter&) = delete;
+  Emitter& operator=(const Emitter&) = delete;
+  void add(toolpath::LayerPlan layer);
+  void finish(std::string& prefix, std::string& suffix);
+  EmitSummary& summary();
+  const BodyInfo& info() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+// FNV-1a over the body's bytes, from two bases: the slice's UUID depends only on the body.
+struct BodyDigest {
+  std::uint64_t a = 14695981039346656037ull, b = 0x84222325cbf29ce4ull;
+  void update(const char* data, std::size_t size) {
+    for (std::size_t i = 0; i < size; ++i) {
+      a = (a ^ static_cast<unsigned char>(data[i])) * 1099511628211ull;
+      b = (b ^ static_cast<unsigned char>(data[i])) * 1099511628211ull;
+    }
+  }
+};
 
 // The flavour's header for a finished body.
-std::string make_header(const std::string& body, const Machine& machine, const JobInfo& job,
+std::string make_header(const BodyDigest& body, const Machine& machine, const JobInfo& job,
                         const EmitSummary& summary, const BodyInfo& info);
 
 // Start and end code with {placeholders} substituted (the flavour's default when empty).

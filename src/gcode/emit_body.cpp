@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -39,14 +41,6 @@ struct Insert {
   std::string text;  // whole lines
 };
 
-// What the checks found out about the plan.
-struct PlanFacts {
-  std::vector<int> tool;             // per layer: the tool it prints with (empty layers keep the last)
-  std::vector<bool> has_moves;       // per layer: any segment at all
-  std::vector<std::ptrdiff_t> first_layer;  // per extruder: first layer it prints, -1 if none
-  std::size_t segments = 0;
-};
-
 bool has_segments(const LayerPlan& layer) {
   for (const Path& p : layer.paths) {
     if (p.segment_count() > 0) return true;
@@ -64,96 +58,107 @@ std::string range_text(double lo, double hi) {
   return s + " mm";
 }
 
-// Everything that would make a wrong file, before a line is written.
-PlanFacts check_plan(const std::vector<LayerPlan>& layers, const Machine& m, const std::string& where) {
-  PlanFacts facts;
-  facts.tool.assign(layers.size(), -1);
-  facts.has_moves.assign(layers.size(), false);
-  facts.first_layer.assign(m.extruders.size(), -1);
-  double lo[3], hi[3];
-  std::fill(lo, lo + 3, std::numeric_limits<double>::infinity());
-  std::fill(hi, hi + 3, -std::numeric_limits<double>::infinity());
-  double previous_z = -std::numeric_limits<double>::infinity();
-  int tool = -1;
-  for (std::size_t i = 0; i < layers.size(); ++i) {
-    const LayerPlan& layer = layers[i];
-    if (layer.extruder < 0 || static_cast<std::size_t>(layer.extruder) >= m.extruders.size()) {
-      throw InputError(where, layer_name(i) + " uses extruder " + std::to_string(layer.extruder) + " but the machine has " +
-                                  std::to_string(m.extruders.size()) + " (numbered from 0)");
+// The checks that would otherwise make a wrong file, layer by layer as the layers arrive; the
+// box is checked against the build volume in finish(), before the file appears.
+class PlanChecker {
+ public:
+  PlanChecker(const Machine& m, const std::string& where) : m_(m), where_(where) {
+    first_layer.assign(m.extruders.size(), -1);
+    std::fill(lo_, lo_ + 3, std::numeric_limits<double>::infinity());
+    std::fill(hi_, hi_ + 3, -std::numeric_limits<double>::infinity());
+  }
+
+  std::vector<std::ptrdiff_t> first_layer;  // per extruder: first layer it prints, -1 if none
+  std::map<std::int64_t, std::size_t> heights;  // um -> printing layers of that height
+
+  // Whether layer i prints anything; throws InputError for what cannot be printed.
+  bool check(const LayerPlan& layer, std::size_t i) {
+    if (layer.extruder < 0 || static_cast<std::size_t>(layer.extruder) >= m_.extruders.size()) {
+      throw InputError(where_, layer_name(i) + " uses extruder " + std::to_string(layer.extruder) + " but the machine has " +
+                                   std::to_string(m_.extruders.size()) + " (numbered from 0)");
     }
-    if (!std::isfinite(layer.z)) throw InputError(where, "non-finite coordinate in layer " + std::to_string(i));
-    if (!has_segments(layer)) continue;
-    facts.has_moves[i] = true;
-    if (layer.z < previous_z) {
-      throw InputError(where, layer_name(i) + " is at z = " + std::to_string(layer.z) + ", below the layer before it (z = " +
-                                  std::to_string(previous_z) + "); layers must go up");
+    if (!std::isfinite(layer.z)) throw InputError(where_, "non-finite coordinate in layer " + std::to_string(i));
+    if (!has_segments(layer)) return false;
+    if (layer.z < previous_z_) {
+      throw InputError(where_, layer_name(i) + " is at z = " + std::to_string(layer.z) + ", below the layer before it (z = " +
+                                   std::to_string(previous_z_) + "); layers must go up");
     }
-    previous_z = layer.z;
-    const Extruder& x = m.extruders[static_cast<std::size_t>(layer.extruder)];
-    const double dx = m.origin_x - (m.apply_nozzle_offsets ? x.offset_x : 0);
-    const double dy = m.origin_y - (m.apply_nozzle_offsets ? x.offset_y : 0);
+    previous_z_ = layer.z;
+    const Extruder& x = m_.extruders[static_cast<std::size_t>(layer.extruder)];
+    const double dx = m_.origin_x - (m_.apply_nozzle_offsets ? x.offset_x : 0);
+    const double dy = m_.origin_y - (m_.apply_nozzle_offsets ? x.offset_y : 0);
     auto point = [&](const Vec2& p) {
       if (!std::isfinite(p[0]) || !std::isfinite(p[1])) {
-        throw InputError(where, "non-finite coordinate in layer " + std::to_string(i));
+        throw InputError(where_, "non-finite coordinate in layer " + std::to_string(i));
       }
-      lo[0] = std::min(lo[0], p[0] + dx), hi[0] = std::max(hi[0], p[0] + dx);
-      lo[1] = std::min(lo[1], p[1] + dy), hi[1] = std::max(hi[1], p[1] + dy);
+      lo_[0] = std::min(lo_[0], p[0] + dx), hi_[0] = std::max(hi_[0], p[0] + dx);
+      lo_[1] = std::min(lo_[1], p[1] + dy), hi_[1] = std::max(hi_[1], p[1] + dy);
     };
     for (const Path& path : layer.paths) {
       const std::size_t n = path.segment_count();
       if (n == 0) continue;
       if (path.width.size() != n || path.speed.size() != n) {
-        throw InputError(where, layer_name(i) + ": a path has " + std::to_string(path.width.size()) + " widths and " +
-                                    std::to_string(path.speed.size()) + " speeds for " + std::to_string(n) + " segments");
+        throw InputError(where_, layer_name(i) + ": a path has " + std::to_string(path.width.size()) + " widths and " +
+                                     std::to_string(path.speed.size()) + " speeds for " + std::to_string(n) + " segments");
       }
       for (const Vec2& p : path.travel_via) point(p);
       for (const Vec2& p : path.points) point(p);
       for (std::size_t k = 0; k < n; ++k) {
         if (!std::isfinite(path.width[k]) || path.width[k] < 0) {
-          throw InputError(where, layer_name(i) + ": a bead width is negative or not finite");
+          throw InputError(where_, layer_name(i) + ": a bead width is negative or not finite");
         }
         if (!std::isfinite(path.speed[k]) || path.speed[k] < kMinSpeed) {
-          throw InputError(where, layer_name(i) + ": a speed is below 0.01 mm/s or not finite");
+          throw InputError(where_, layer_name(i) + ": a speed is below 0.01 mm/s or not finite");
         }
         if (path.width[k] > 0 && !(std::isfinite(layer.height) && layer.height > 0)) {
-          throw InputError(where, layer_name(i) + ": the layer height must be positive to extrude");
+          throw InputError(where_, layer_name(i) + ": the layer height must be positive to extrude");
         }
       }
-      facts.segments += n;
     }
-    lo[2] = std::min(lo[2], layer.z), hi[2] = std::max(hi[2], layer.z);
-    tool = layer.extruder;
-    if (facts.first_layer[static_cast<std::size_t>(tool)] < 0) {
-      facts.first_layer[static_cast<std::size_t>(tool)] = static_cast<std::ptrdiff_t>(i);
+    lo_[2] = std::min(lo_[2], layer.z), hi_[2] = std::max(hi_[2], layer.z);
+    if (first_layer[static_cast<std::size_t>(layer.extruder)] < 0) {
+      first_layer[static_cast<std::size_t>(layer.extruder)] = static_cast<std::ptrdiff_t>(i);
     }
+    if (std::isfinite(layer.height)) ++heights[um(layer.height)];
+    printing_ = true;
+    return true;
   }
-  if (tool < 0) throw InputError(where, "nothing to print: no layer has a path");
-  // Empty layers take the tool of the layer before (leading ones that of the first printed).
-  int current = -1;
-  for (std::size_t i = 0; i < layers.size(); ++i) {
-    if (facts.has_moves[i]) current = layers[i].extruder;
-    facts.tool[i] = current;
-  }
-  for (std::size_t i = 0; i < layers.size() && facts.tool[i] < 0; ++i) {
-    std::size_t j = i;
-    while (!facts.has_moves[j]) ++j;
-    facts.tool[i] = layers[j].extruder;
-  }
-  // Compared in the units printed: a model exactly as wide as the bed fits.
-  const double c = m.origin_at_center ? 0.5 : 0;
-  const double bed_lo[3] = {-c * m.width, -c * m.depth, 0}, bed_hi[3] = {bed_lo[0] + m.width, bed_lo[1] + m.depth, m.height};
-  const char* axis[3] = {"x", "y", "z"};
-  for (int a = 0; a < 3; ++a) {
-    const bool below = a == 2 ? um(lo[a]) <= 0 : um(lo[a]) < um(bed_lo[a]);
-    if (below || um(hi[a]) > um(bed_hi[a])) {
-      throw InputError(where, std::string("the print does not fit the build volume: ") + axis[a] + " runs from " +
-                                  range_text(lo[a], hi[a]) + " on the bed (nozzle offsets applied), the machine's " +
-                                  axis[a] + " from " + range_text(bed_lo[a], bed_hi[a]) +
-                                  (a == 2 ? " (z must be above 0)" : ""));
+
+  void finish() const {
+    if (!printing_) throw InputError(where_, "nothing to print: no layer has a path");
+    // Compared in the units printed: a model exactly as wide as the bed fits.
+    const double c = m_.origin_at_center ? 0.5 : 0;
+    const double bed_lo[3] = {-c * m_.width, -c * m_.depth, 0};
+    const double bed_hi[3] = {bed_lo[0] + m_.width, bed_lo[1] + m_.depth, m_.height};
+    const char* axis[3] = {"x", "y", "z"};
+    for (int a = 0; a < 3; ++a) {
+      const bool below = a == 2 ? um(lo_[a]) <= 0 : um(lo_[a]) < um(bed_lo[a]);
+      if (below || um(hi_[a]) > um(bed_hi[a])) {
+        throw InputError(where_, std::string("the print does not fit the build volume: ") + axis[a] + " runs from " +
+                                     range_text(lo_[a], hi_[a]) + " on the bed (nozzle offsets applied), the machine's " +
+                                     axis[a] + " from " + range_text(bed_lo[a], bed_hi[a]) +
+                                     (a == 2 ? " (z must be above 0)" : ""));
+      }
     }
   }
-  return facts;
-}
+
+  // The layer height most layers have (a thicker first layer is not "the" layer height).
+  double common_layer_height() const {
+    std::int64_t best = 0;
+    std::size_t most = 0;
+    for (const auto& [h, c] : heights) {
+      if (c > most) best = h, most = c;
+    }
+    return mm(best);
+  }
+
+ private:
+  const Machine& m_;
+  std::string where_;
+  double lo_[3], hi_[3];
+  double previous_z_ = -std::numeric_limits<double>::infinity();
+  bool printing_ = false;
+};
 
 bool has_tool_command(const std::string& code) {
   std::size_t at = 0;
@@ -466,69 +471,128 @@ class BodyWriter {
   bool have_box_ = false;
 };
 
-// The layer height most layers have (a thicker first layer is not "the" layer height).
-double common_layer_height(const std::vector<LayerPlan>& layers, const PlanFacts& facts) {
-  std::map<std::int64_t, std::size_t> count;
-  for (std::size_t i = 0; i < layers.size(); ++i) {
-    if (facts.has_moves[i] && std::isfinite(layers[i].height)) ++count[um(layers[i].height)];
-  }
-  std::int64_t best = 0;
-  std::size_t most = 0;
-  for (const auto& [h, c] : count) {
-    if (c > most) best = h, most = c;
-  }
-  return mm(best);
-}
-
 }  // namespace
 
-std::string emit_body(const std::vector<LayerPlan>& layers, const Machine& m, const JobInfo& job, const std::string& where,
-                      EmitSummary& s, BodyInfo& info) {
-  const PlanFacts facts = check_plan(layers, m, where);
-  s = EmitSummary{};
-  s.layers = layers.size();
-  s.filament_mm.assign(m.extruders.size(), 0.0);
-  info.first_tool = facts.tool[0];
-  info.used.assign(m.extruders.size(), false);
-  for (std::size_t t = 0; t < m.extruders.size(); ++t) info.used[t] = facts.first_layer[t] >= 0;
-  info.layer_height = common_layer_height(layers, facts);
-
-  BodyWriter w(m, s);
-  w.out.reserve(64 * 1024 + facts.segments * 32);
-  const std::string start = start_code(m, info);
-  w.out += start;
-  w.out += m.relative_e ? "M83 ;relative extrusion mode\n" : "M82 ;absolute extrusion mode\n";
-  if (!has_tool_command(start)) w.out += "T" + std::to_string(info.first_tool) + "\n";
-  w.out += ";LAYER_COUNT:" + std::to_string(layers.size()) + "\n";
-  w.start(info.first_tool);
-
-  // The next layer that prints, for each layer: whose tool to pre-heat.
-  std::vector<std::ptrdiff_t> next(layers.size(), -1);
-  for (std::size_t i = layers.size(); i-- > 1;) next[i - 1] = facts.has_moves[i] ? static_cast<std::ptrdiff_t>(i) : next[i];
-
-  std::size_t reported = 0;
-  for (std::size_t i = 0; i < layers.size(); ++i) {
-    const int tool = facts.tool[i];
-    const bool first_of_tool = facts.first_layer[static_cast<std::size_t>(tool)] == static_cast<std::ptrdiff_t>(i);
-    const LayerPlan* following = next[i] >= 0 ? &layers[static_cast<std::size_t>(next[i])] : nullptr;
-    const bool following_first =
-        following != nullptr && facts.first_layer[static_cast<std::size_t>(following->extruder)] == next[i];
-    w.layer(layers[i], i, tool, first_of_tool, static_cast<int>(i) == m.fan_layer, facts.has_moves[i] ? following : nullptr,
-            following_first);
-    if (job.progress && (100 * (i + 1)) / layers.size() != reported) {
-      reported = (100 * (i + 1)) / layers.size();
-      job.progress("writing G-code", static_cast<double>(i + 1) / static_cast<double>(layers.size()));
-    }
+// Layers are held back only as long as the text of a layer needs what comes after it: a
+// printing layer waits for the next printing layer (whose tool it pre-heats), empty layers for
+// the printing layer before or after them (whose tool they keep).
+struct Emitter::State {
+  State(const Machine& m, const JobInfo& j, std::string w, std::size_t count, std::FILE* out)
+      : machine(m), job(j), where(std::move(w)), layer_count(count), sink(out), checker(machine, where),
+        writer(machine, summary) {
+    summary.layers = count;
+    summary.filament_mm.assign(machine.extruders.size(), 0.0);
   }
-  w.finish();
-  w.out += end_code(m, info);
-  w.out += ";End of Gcode\n";
-  for (const std::string& line : job.settings) w.out += ";SETTING " + one_line(line) + "\n";
 
-  s.time_s = w.elapsed();
-  s.filament_mm3.resize(s.filament_mm.size());
-  for (std::size_t t = 0; t < s.filament_mm.size(); ++t) s.filament_mm3[t] = s.filament_mm[t] * w.filament_area()[t];
-  return std::move(w.out);
+  const Machine& machine;
+  const JobInfo& job;
+  std::string where;
+  std::size_t layer_count;
+  std::FILE* sink;
+  EmitSummary summary;
+  BodyInfo info;
+  PlanChecker checker;
+  BodyWriter writer;
+  std::size_t added = 0;
+  std::size_t reported = 0;
+  int tool = -1;  // of the last printing layer
+  bool have_pending = false;
+  LayerPlan pending;  // the last printing layer, not yet written
+  std::size_t pending_index = 0;
+  std::vector<std::pair<std::size_t, LayerPlan>> empty;  // empty layers after it (or before the first)
+
+  void flush() {
+    summary.lines += static_cast<std::size_t>(std::count(writer.out.begin(), writer.out.end(), '\n'));
+    if (sink && !writer.out.empty() && std::fwrite(writer.out.data(), 1, writer.out.size(), sink) != writer.out.size()) {
+      throw InputError(where, "cannot write the temporary file of the layers (disk full?)");
+    }
+    writer.out.clear();
+  }
+
+  void write(const LayerPlan& layer, std::size_t index, int with_tool, const LayerPlan* next, bool next_first) {
+    const bool first_of_tool = checker.first_layer[static_cast<std::size_t>(with_tool)] == static_cast<std::ptrdiff_t>(index);
+    writer.layer(layer, index, with_tool, first_of_tool, static_cast<int>(index) == machine.fan_layer, next, next_first);
+    flush();
+  }
+
+  void write_empty(int with_tool) {
+    for (const auto& [index, layer] : empty) write(layer, index, with_tool, nullptr, false);
+    empty.clear();
+  }
+};
+
+Emitter::Emitter(const Machine& machine, const JobInfo& job, std::string where, std::size_t layer_count, std::FILE* sink)
+    : state_(std::make_unique<State>(machine, job, std::move(where), layer_count, sink)) {}
+
+Emitter::~Emitter() = default;
+
+void Emitter::add(LayerPlan layer) {
+  State& st = *state_;
+  const std::size_t i = st.added++;
+  if (i >= st.layer_count) throw InputError(st.where, "more layers than the " + std::to_string(st.layer_count) + " announced");
+  if (!st.checker.check(layer, i)) {
+    st.empty.emplace_back(i, std::move(layer));
+  } else {
+    const bool first_of_tool = st.checker.first_layer[static_cast<std::size_t>(layer.extruder)] == static_cast<std::ptrdiff_t>(i);
+    if (!st.have_pending) {
+      // The first printing layer: its tool is the first tool, also of the empty layers before it.
+      st.info.first_tool = layer.extruder;
+      st.writer.start(layer.extruder);
+      st.write_empty(layer.extruder);
+    } else {
+      st.write(st.pending, st.pending_index, st.tool, &layer, first_of_tool);
+      st.write_empty(st.tool);
+    }
+    st.tool = layer.extruder;
+    st.pending = std::move(layer);
+    st.pending_index = i;
+    st.have_pending = true;
+  }
+  if (st.job.progress && (100 * (i + 1)) / st.layer_count != st.reported) {
+    st.reported = (100 * (i + 1)) / st.layer_count;
+    st.job.progress("writing G-code", static_cast<double>(i + 1) / static_cast<double>(st.layer_count));
+  }
 }
+
+void Emitter::finish(std::string& prefix, std::string& suffix) {
+  State& st = *state_;
+  if (st.added != st.layer_count) {
+    throw InputError(st.where, std::to_string(st.added) + " layers of the " + std::to_string(st.layer_count) + " announced");
+  }
+  st.checker.finish();
+  st.write(st.pending, st.pending_index, st.tool, nullptr, false);
+  // Empty layers at the top (features too thin for a bead) are left out: the file announces and
+  // holds the layers up to the last one that prints, as printers and viewers count them.
+  const std::size_t written = st.layer_count - st.empty.size();
+  st.empty.clear();
+  st.summary.layers = written;
+
+  const Machine& m = st.machine;
+  st.info.used.assign(m.extruders.size(), false);
+  for (std::size_t t = 0; t < m.extruders.size(); ++t) st.info.used[t] = st.checker.first_layer[t] >= 0;
+  st.info.layer_height = st.checker.common_layer_height();
+
+  prefix = start_code(m, st.info);
+  prefix += m.relative_e ? "M83 ;relative extrusion mode\n" : "M82 ;absolute extrusion mode\n";
+  if (!has_tool_command(prefix)) prefix += "T" + std::to_string(st.info.first_tool) + "\n";
+  prefix += ";LAYER_COUNT:" + std::to_string(written) + "\n";
+
+  st.writer.finish();
+  suffix = std::move(st.writer.out);
+  st.writer.out.clear();
+  suffix += end_code(m, st.info);
+  suffix += ";End of Gcode\n";
+  for (const std::string& line : st.job.settings) suffix += ";SETTING " + one_line(line) + "\n";
+  st.summary.lines += static_cast<std::size_t>(std::count(prefix.begin(), prefix.end(), '\n') +
+                                               std::count(suffix.begin(), suffix.end(), '\n'));
+
+  EmitSummary& s = st.summary;
+  s.time_s = st.writer.elapsed();
+  s.filament_mm3.resize(s.filament_mm.size());
+  for (std::size_t t = 0; t < s.filament_mm.size(); ++t) s.filament_mm3[t] = s.filament_mm[t] * st.writer.filament_area()[t];
+}
+
+EmitSummary& Emitter::summary() { return state_->summary; }
+const BodyInfo& Emitter::info() const { return state_->info; }
 
 }  // namespace hatch3d::gcode::detail

@@ -9,6 +9,7 @@
 #pragma once
 #include <array>
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -61,7 +62,7 @@ struct Machine {
 void validate(const Machine& machine);
 
 struct EmitSummary {
-  std::size_t layers = 0;
+  std::size_t layers = 0;                      // written: up to the last layer that prints
   std::size_t tool_changes = 0;
   std::size_t lines = 0;                       // lines of G-code written
   double time_s = 0;                           // estimated print time (trapezoidal, with jerk)
@@ -79,7 +80,29 @@ struct JobInfo {
   ProgressCallback progress;
 };
 
-// Writes `path` (atomically). Throws InputError(path, reason) if it cannot.
+// Writes G-code layer by layer, so a print of any size needs the memory of a few layers only:
+// the layers' text goes to an anonymous temporary file, and finish() writes the header (which
+// needs the totals), the start code, the layers and the end code into a temporary beside `path`
+// that is renamed over it. Layers come in order, exactly `layer_count` of them. With an empty
+// `path` nothing is written: the same numbers, for an estimate. A writer that is destroyed
+// before finish() (an exception) leaves no file behind.
+class GcodeWriter {
+ public:
+  GcodeWriter(std::string path, Machine machine, JobInfo job, std::size_t layer_count);
+  ~GcodeWriter();
+  GcodeWriter(const GcodeWriter&) = delete;
+  GcodeWriter& operator=(const GcodeWriter&) = delete;
+  // Throws InputError(path, reason) for a layer that cannot be printed.
+  void add(toolpath::LayerPlan layer);
+  // Throws InputError(path, reason) for a print that cannot be (nothing to print, too large).
+  EmitSummary finish();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+// All at once: writes `path` (atomically). Throws InputError(path, reason) if it cannot.
 EmitSummary write_gcode(const std::string& path, const std::vector<toolpath::LayerPlan>& layers,
                         const Machine& machine, const JobInfo& job);
 

@@ -26,12 +26,8 @@ std::string number(double v, int decimals = 3) {
 }
 
 // A UUID-shaped name that depends only on the body: identical slices, identical files.
-std::string slice_uuid(const std::string& body) {
-  std::uint64_t a = 14695981039346656037ull, b = 0x84222325cbf29ce4ull;  // FNV-1a, two bases
-  for (const char c : body) {
-    a = (a ^ static_cast<unsigned char>(c)) * 1099511628211ull;
-    b = (b ^ static_cast<unsigned char>(c)) * 1099511628211ull;
-  }
+std::string slice_uuid(const BodyDigest& body) {
+  std::uint64_t a = body.a, b = body.b;
   b ^= a >> 29;  // the two runs differ only by their start: mix them
   static const char* hex = "0123456789abcdef";
   std::string digits;
@@ -45,7 +41,7 @@ std::string slice_uuid(const std::string& body) {
 
 }  // namespace
 
-std::string make_header(const std::string& body, const Machine& m, const JobInfo& job, const EmitSummary& s,
+std::string make_header(const BodyDigest& body, const Machine& m, const JobInfo& job, const EmitSummary& s,
                         const BodyInfo& info) {
   const std::string generated = std::string(";Generated with hatch3d ") + HATCH3D_VERSION + "\n" +
                                 (job.source.empty() ? "" : ";Source: " + one_line(job.source) + "\n");

@@ -42,7 +42,7 @@ bool lookup(const std::string& name, const Machine& m, const BodyInfo& info, std
   return false;
 }
 
-// Replaces every {identifier}; other braces are left as they are.
+// Replaces every {identifier}; other braces are left as they are. `which` names the setting.
 std::string substitute(const std::string& code, const char* which, const Machine& m, const BodyInfo& info) {
   std::string out;
   out.reserve(code.size() + 64);
@@ -73,7 +73,7 @@ std::string substitute(const std::string& code, const char* which, const Machine
 }  // namespace
 
 std::string start_code(const Machine& m, const BodyInfo& info) {
-  if (!m.start_code.empty()) return substitute(m.start_code, "start_code", m, info);
+  if (!m.start_code.empty()) return substitute(m.start_code, "start_gcode", m, info);
   const int first = info.first_tool;
   const Extruder& x = m.extruders[static_cast<std::size_t>(first)];
   std::string s;
@@ -105,7 +105,7 @@ std::string start_code(const Machine& m, const BodyInfo& info) {
 }
 
 std::string end_code(const Machine& m, const BodyInfo& info) {
-  if (!m.end_code.empty()) return substitute(m.end_code, "end_code", m, info);
+  if (!m.end_code.empty()) return substitute(m.end_code, "end_gcode", m, info);
   std::string s;
   for (std::size_t i = 0; i < m.extruders.size(); ++i) s += "M104 T" + std::to_string(i) + " S0\n";
   s += "M140 S0\n";

@@ -58,6 +58,12 @@ void validate(const Machine& m) {
     require(in(x.tool_change_retraction, 0, 200), p + "tool_change_retraction", "must lie in [0, 200] mm");
     require(in(x.prime_after_change, 0, 200), p + "prime_after_change", "must lie in [0, 200] mm");
   }
+  // An unknown {placeholder} in the start or end code is a mistake in the profile: found here,
+  // before any layer is planned, not when the file is finished.
+  detail::BodyInfo any;
+  any.used.assign(m.extruders.size(), true);
+  (void)detail::start_code(m, any);
+  (void)detail::end_code(m, any);
 }
 
 }  // namespace hatch3d::gcode

@@ -1,9 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The entry points: the body first (into memory), then the header that summarises it, then
-// both into a temporary that is renamed over the target. estimate_print runs the same code
-// and keeps only the numbers, so the two always agree.
+// The entry points: the layers' text into an anonymous temporary as they come, then the header
+// that summarises them, the start code, the layers and the end code into a temporary that is
+// renamed over the target. estimate_print runs the same code and keeps only the numbers, so
+// the two always agree.
 #include <algorithm>
+#include <cstdio>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -11,39 +15,93 @@
 
 namespace hatch3d::gcode {
 
-namespace {
+struct GcodeWriter::State {
+  State(std::string p, Machine m, JobInfo j, std::size_t count)
+      : path(std::move(p)), machine(std::move(m)), job(std::move(j)) {
+    validate(machine);  // its errors name the setting, which says more than the output path
+    if (!path.empty()) {
+      layers = std::tmpfile();  // deleted by the system when closed, also if the process dies
+      if (!layers) throw InputError(path, "cannot create a temporary file for the layers");
+    }
+    emitter = std::make_unique<detail::Emitter>(machine, job, path.empty() ? "toolpaths" : path, count, layers);
+  }
+  ~State() {
+    if (layers) std::fclose(layers);
+  }
 
-struct Result {
-  std::string header, body;
-  EmitSummary summary;
+  std::string path;
+  Machine machine;
+  JobInfo job;
+  std::FILE* layers = nullptr;
+  std::unique_ptr<detail::Emitter> emitter;
+  bool finished = false;
 };
 
-Result run(const std::vector<toolpath::LayerPlan>& layers, const Machine& machine, const JobInfo& job,
-           const std::string& where) {
-  validate(machine);  // its errors name the setting, which says more than the output path
-  Result r;
-  detail::BodyInfo info;
-  r.body = detail::emit_body(layers, machine, job, where, r.summary, info);
-  r.header = detail::make_header(r.body, machine, job, r.summary, info);
-  r.summary.lines = static_cast<std::size_t>(std::count(r.header.begin(), r.header.end(), '\n') +
-                                             std::count(r.body.begin(), r.body.end(), '\n'));
-  return r;
+GcodeWriter::GcodeWriter(std::string path, Machine machine, JobInfo job, std::size_t layer_count)
+    : state_(std::make_unique<State>(std::move(path), std::move(machine), std::move(job), layer_count)) {}
+
+GcodeWriter::~GcodeWriter() = default;
+
+void GcodeWriter::add(toolpath::LayerPlan layer) {
+  if (state_->finished) throw InputError(state_->path, "a layer after the G-code was finished");
+  state_->emitter->add(std::move(layer));
+}
+
+EmitSummary GcodeWriter::finish() {
+  State& st = *state_;
+  if (st.finished) throw InputError(st.path, "the G-code was finished already");
+  st.finished = true;
+  std::string prefix, suffix;
+  st.emitter->finish(prefix, suffix);
+  EmitSummary summary = std::move(st.emitter->summary());
+
+  // The header names the body by its digest: one pass over the layers for it, one to copy them.
+  std::vector<char> buffer(std::size_t(1) << 20);
+  auto for_each_block = [&](auto&& use) {
+    if (!st.layers) return;  // an estimate: no text was kept
+    if (std::fflush(st.layers) != 0 || std::fseek(st.layers, 0, SEEK_SET) != 0) {
+      throw InputError(st.path, "cannot read back the temporary file of the layers");
+    }
+    std::size_t n;
+    while ((n = std::fread(buffer.data(), 1, buffer.size(), st.layers)) > 0) use(buffer.data(), n);
+    if (std::ferror(st.layers)) throw InputError(st.path, "cannot read back the temporary file of the layers");
+  };
+  detail::BodyDigest digest;
+  digest.update(prefix.data(), prefix.size());
+  for_each_block([&](const char* data, std::size_t n) { digest.update(data, n); });
+  digest.update(suffix.data(), suffix.size());
+  const std::string header = detail::make_header(digest, st.machine, st.job, summary, st.emitter->info());
+  summary.lines += static_cast<std::size_t>(std::count(header.begin(), header.end(), '\n'));
+  if (st.path.empty()) return summary;
+
+  write_file_atomically(st.path, [&](std::ostream& out) {
+    out.write(header.data(), static_cast<std::streamsize>(header.size()));
+    out.write(prefix.data(), static_cast<std::streamsize>(prefix.size()));
+    for_each_block([&](const char* data, std::size_t n) { out.write(data, static_cast<std::streamsize>(n)); });
+    out.write(suffix.data(), static_cast<std::streamsize>(suffix.size()));
+  });
+  return summary;
+}
+
+namespace {
+
+EmitSummary run(const std::string& path, const std::vector<toolpath::LayerPlan>& layers, const Machine& machine,
+                const JobInfo& job) {
+  GcodeWriter writer(path, machine, job, layers.size());
+  for (const toolpath::LayerPlan& layer : layers) writer.add(layer);
+  return writer.finish();
 }
 
 }  // namespace
 
 EmitSummary write_gcode(const std::string& path, const std::vector<toolpath::LayerPlan>& layers, const Machine& machine,
                         const JobInfo& job) {
-  Result r = run(layers, machine, job, path);
-  write_file_atomically(path, [&](std::ostream& out) {
-    out.write(r.header.data(), static_cast<std::streamsize>(r.header.size()));
-    out.write(r.body.data(), static_cast<std::streamsize>(r.body.size()));
-  });
-  return std::move(r.summary);
+  if (path.empty()) throw InputError("-o", "an output G-code file is required");
+  return run(path, layers, machine, job);
 }
 
 EmitSummary estimate_print(const std::vector<toolpath::LayerPlan>& layers, const Machine& machine) {
-  return run(layers, machine, JobInfo{}, "toolpaths").summary;
+  return run("", layers, machine, JobInfo{});
 }
 
 }  // namespace hatch3d::gcode

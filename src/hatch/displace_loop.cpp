@@ -19,6 +19,9 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 // within about 6 degrees of straight for equal offsets).
 constexpr double kMaxMiter = 10.0;
 
+// mm: far below the machine's 1 um, far above the rounding of coordinates of a few metres.
+constexpr double kMergeDistance = 1e-6;
+
 struct Segment {
   Vec2 from, direction, normal;  // unit direction; outward (right-hand) unit normal
   double length = 0;
@@ -33,11 +36,31 @@ void note_offset(DisplaceStats& stats, double d) {
 
 }  // namespace
 
-DisplacedLoop displace_ring(const std::vector<Vec2>& points, const OffsetAt& offset, const HatchSettings& settings,
+DisplacedLoop displace_ring(const std::vector<Vec2>& input, const OffsetAt& offset_of_input, const HatchSettings& settings,
                             DisplaceStats& stats) {
   DisplacedLoop out;
+  // Points closer than a nanometre merge (into the later one's segment): the resolution leaves
+  // such pieces where it rounds a crossing, and their direction is rounding noise, no geometry
+  // to offset along. `source[j]` is the input segment whose offset point j's segment takes.
+  std::vector<Vec2> points;
+  std::vector<std::size_t> source;
+  for (std::size_t k = 0; k < input.size(); ++k) {
+    if (!points.empty() && std::hypot(input[k][0] - points.back()[0], input[k][1] - points.back()[1]) < kMergeDistance) {
+      source.back() = k;
+      continue;
+    }
+    points.push_back(input[k]);
+    source.push_back(k);
+  }
+  while (points.size() > 1 &&
+         std::hypot(points.back()[0] - points.front()[0], points.back()[1] - points.front()[1]) < kMergeDistance) {
+    points.pop_back();
+    source.pop_back();
+  }
   const std::size_t n = points.size();
   if (n < 3) return out;
+  const OffsetAt offset = [&source, &offset_of_input](std::size_t i, double t) { return offset_of_input(source[i], t); };
+  std::vector<std::uint32_t> local;  // per output point: its segment here (source[] of it is out.segment)
   std::vector<Segment> seg(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2& a = points[i];
@@ -61,14 +84,31 @@ DisplacedLoop displace_ring(const std::vector<Vec2>& points, const OffsetAt& off
     note_offset(stats, d_out);
     const bool collinear = seg[p].length == 0 || seg[i].length == 0 ||
                            CGAL::collinear(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]), K::Point_2(c[0], c[1]));
-    const Vec2 shift = collinear ? Vec2{0, 0} : corner_offset(a, b, c, d_in, d_out);
+    const CornerShift parts = collinear ? CornerShift{} : corner_shift(seg[p].normal, seg[i].normal, d_in, d_out);
+    const double largest = std::max(std::abs(d_in), std::abs(d_out));
+    const double miter = std::hypot(parts.miter[0], parts.miter[1]);
+    const double slide = std::hypot(parts.slide[0], parts.slide[1]);
+    // Eq. 3 holds while the moved corner stays on its own two segments. Where the offsets differ
+    // at a nearly straight corner it slides along the outline like 2 h / angle (to infinity on a
+    // straight one, and with rounding noise on one straight up to rounding): beyond the shorter
+    // segment, or beyond kMaxMiter offsets, the corner takes the mean offset on its bisector.
+    if (!collinear && !(miter <= kMaxMiter * largest && slide <= kMaxMiter * largest &&
+                        slide <= std::min(seg[p].length, seg[i].length))) {
+      if (miter <= kMaxMiter * largest) {
+        corner[i].push_back({b[0] + parts.miter[0], b[1] + parts.miter[1]});
+        ++stats.mean_offset_corners;
+        continue;
+      }
+    }
+    const Vec2 shift{parts.miter[0] + parts.slide[0], parts.miter[1] + parts.slide[1]};
     const double reach = std::hypot(shift[0], shift[1]);
-    // Nearly straight on, eq. 3's miter grows without bound (oracles/eq3_near_collinear.tsv):
+    // Folding back (or nearly), eq. 3's miter grows without bound (oracles/eq3_near_collinear.tsv):
     // there, as for exactly collinear neighbours, the two normal offsets are averaged.
-    const bool nearly_straight = !collinear && !(reach <= kMaxMiter * std::max(std::abs(d_in), std::abs(d_out)));
+    const bool nearly_straight = !collinear && !(reach <= kMaxMiter * largest);
     if (collinear || nearly_straight) {
-      // Straight on (or folding back): the average of the two normal offsets.
-      const Vec2& nrm = seg[i].length > 0 ? seg[i].normal : seg[p].normal;
+      // Straight on (or folding back): the average of the two normal offsets, along the normal
+      // of the longer segment (a short one folding back has no say in where the outline is).
+      const Vec2& nrm = seg[i].length >= seg[p].length ? seg[i].normal : seg[p].normal;
       const double d = 0.5 * (d_in + d_out);
       corner[i].push_back({b[0] + d * nrm[0], b[1] + d * nrm[1]});
       continue;
@@ -76,7 +116,15 @@ DisplacedLoop displace_ring(const std::vector<Vec2>& points, const OffsetAt& off
     // Along BA and BC (unit vectors -direction_in and direction_out).
     const double back = -(shift[0] * seg[p].direction[0] + shift[1] * seg[p].direction[1]);
     const double ahead = shift[0] * seg[i].direction[0] + shift[1] * seg[i].direction[1];
-    if (back > 0 || ahead > 0) {
+    if ((back > seg[p].length || ahead > seg[i].length) && settings.inward_corners_through_vertex) {
+      // An inward corner of a constant offset that swallows a whole segment: end of one offset
+      // segment, the corner, start of the next. The loop this makes winds the other way, and
+      // the resolution cuts it exactly, however many short segments the offset swallows.
+      corner[i].push_back({b[0] + d_in * seg[p].normal[0], b[1] + d_in * seg[p].normal[1]});
+      corner[i].push_back(b);
+      corner[i].push_back({b[0] + d_out * seg[i].normal[0], b[1] + d_out * seg[i].normal[1]});
+      ++stats.shortcut_corners;
+    } else if (back > 0 || ahead > 0) {
       // Inward (shortcut) corner: samples that the moved corner passes are dropped, not moved.
       seg[p].drop_end = std::max(seg[p].drop_end, back);
       seg[i].drop_start = std::max(seg[i].drop_start, ahead);
@@ -101,7 +149,8 @@ DisplacedLoop displace_ring(const std::vector<Vec2>& points, const OffsetAt& off
   for (std::size_t i = 0; i < n; ++i) {
     for (const Vec2& q : corner[i]) {
       out.points.push_back(q);
-      out.segment.push_back(static_cast<std::uint32_t>(i));
+      out.segment.push_back(static_cast<std::uint32_t>(source[i]));
+      local.push_back(static_cast<std::uint32_t>(i));
     }
     const Segment& s = seg[i];
     for (; next < s.length; next += step) {
@@ -115,7 +164,8 @@ DisplacedLoop displace_ring(const std::vector<Vec2>& points, const OffsetAt& off
       ++stats.samples;
       out.points.push_back({s.from[0] + next * s.direction[0] + d * s.normal[0],
                             s.from[1] + next * s.direction[1] + d * s.normal[1]});
-      out.segment.push_back(static_cast<std::uint32_t>(i));
+      out.segment.push_back(static_cast<std::uint32_t>(source[i]));
+      local.push_back(static_cast<std::uint32_t>(i));
     }
     next -= s.length;
   }
@@ -125,7 +175,7 @@ DisplacedLoop displace_ring(const std::vector<Vec2>& points, const OffsetAt& off
   std::size_t forward = 0, backward = 0;
   for (std::size_t j = 0; j < out.points.size(); ++j) {
     const std::size_t k = (j + 1) % out.points.size();
-    const std::uint32_t i = out.segment[j];  // the edge from point j runs along segment i's offset
+    const std::uint32_t i = local[j];  // the edge from point j runs along segment i's offset
     const double along = (out.points[k][0] - out.points[j][0]) * seg[i].direction[0] +
                          (out.points[k][1] - out.points[j][1]) * seg[i].direction[1];
     (along > 0 ? forward : backward) += along != 0 ? 1 : 0;

@@ -34,6 +34,10 @@ struct HatchSettings {
   bool even_layers_black = true;  // layer parity decides the colour
   bool vertical = true;           // use eq. 1 (vertical hatching)
   bool diagonal = true;           // use eq. 2 (diagonal hatching), weighted by k
+  // Inward corners: eq. 3's shortcut (the paper's rule, for hatching), or, for constant insets,
+  // the two offset segments joined through the corner itself, so that the winding rule cuts
+  // the loop exactly wherever the offset swallows short segments (offset_regions sets this).
+  bool inward_corners_through_vertex = false;
 };
 
 // Throws InputError(setting, reason) for absurd settings.
@@ -56,10 +60,21 @@ double hatch_offset(double lightness, double layer_height, const Vec3& normal, C
 // (d_ab |BA| BC + d_bc |BC| BA) / det[BA BC]. Undefined for collinear BA, BC (det = 0).
 Vec2 corner_offset(const Vec2& a, const Vec2& b, const Vec2& c, double d_ab, double d_bc);
 
+// Eq. 3 in a form without cancellation. With the unit outward normals n_in, n_out of the two
+// segments and c = n_in . n_out, the displacement is the miter of the mean offset m,
+// m (n_in + n_out) / (1 + c), plus a slide along the outline by the half difference h,
+// h (n_in - n_out) / (1 - c): near a straight corner the slide grows like 2 h / angle, the miter
+// stays near m. Equal offsets never slide (slide = 0).
+struct CornerShift {
+  Vec2 miter{}, slide{};
+};
+CornerShift corner_shift(const Vec2& n_in, const Vec2& n_out, double d_in, double d_out);
+
 struct DisplaceStats {
   std::size_t samples = 0;
   std::size_t shortcut_corners = 0;  // inward corners whose nearby samples were dropped
   std::size_t bevelled_corners = 0;  // sharp outward corners cut at the bevel ratio
+  std::size_t mean_offset_corners = 0;  // eq. 3 would slide them off their segments: mean offset
   std::size_t dropped_samples = 0;
   std::size_t collapsed_loops = 0;   // insets deeper than the outline is wide: dropped
   double min_offset = 0, max_offset = 0;  // over samples and corners
@@ -109,6 +124,9 @@ using LightnessAt = std::function<double(const slice::OutlineSegment& segment, d
 // offset_layer below with the same engine.
 std::vector<HatchedLayer> hatch_layers(const slice::LayerStack& stack, const LightnessAt& lightness,
                                        const HatchSettings& settings);
+// Only layers [begin, end) of the stack (each layer is hatched on its own).
+std::vector<HatchedLayer> hatch_layers(const slice::LayerStack& stack, const LightnessAt& lightness,
+                                       const HatchSettings& settings, std::size_t begin, std::size_t end);
 
 // Region arithmetic, exact (the polygon stage's winding-number resolution), for skins and
 // infill areas. Each input set must be resolved regions (as produced here).

@@ -39,17 +39,25 @@ void accumulate(DisplaceStats& a, const DisplaceStats& b) {
   a.samples += b.samples;
   a.shortcut_corners += b.shortcut_corners;
   a.bevelled_corners += b.bevelled_corners;
+  a.mean_offset_corners += b.mean_offset_corners;
   a.dropped_samples += b.dropped_samples;
   a.collapsed_loops += b.collapsed_loops;
 }
 
 std::vector<HatchedLayer> hatch_layers(const slice::LayerStack& stack, const LightnessAt& lightness,
                                        const HatchSettings& settings) {
+  return hatch_layers(stack, lightness, settings, 0, stack.layers.size());
+}
+
+std::vector<HatchedLayer> hatch_layers(const slice::LayerStack& stack, const LightnessAt& lightness,
+                                       const HatchSettings& settings, std::size_t begin, std::size_t end) {
   validate(settings);
-  std::vector<HatchedLayer> out(stack.layers.size());
-  tbb::parallel_for(std::size_t(0), stack.layers.size(), [&](std::size_t k) {
+  end = std::min(end, stack.layers.size());
+  begin = std::min(begin, end);
+  std::vector<HatchedLayer> out(end - begin);
+  tbb::parallel_for(begin, end, [&](std::size_t k) {
     const slice::Layer& layer = stack.layers[k];
-    HatchedLayer& h = out[k];
+    HatchedLayer& h = out[k - begin];
     h.index = layer.index;
     h.z = layer.z;
     h.z_bottom = layer.z_bottom;
@@ -69,8 +77,10 @@ std::vector<HatchedLayer> hatch_layers(const slice::LayerStack& stack, const Lig
   return out;
 }
 
-std::vector<Region> offset_regions(const std::vector<Region>& regions, double offset, const HatchSettings& settings) {
-  validate(settings);
+std::vector<Region> offset_regions(const std::vector<Region>& regions, double offset, const HatchSettings& given) {
+  validate(given);
+  HatchSettings settings = given;
+  settings.inward_corners_through_vertex = true;
   std::vector<DisplacedLoop> loops;
   DisplaceStats stats;
   const OffsetAt constant = [offset](std::size_t, double) { return offset; };

@@ -72,11 +72,21 @@ double hatch_offset(double L, double h, const Vec3& n, Colour colour, const Hatc
   return d;
 }
 
+CornerShift corner_shift(const Vec2& n_in, const Vec2& n_out, double d_in, double d_out) {
+  const double c = n_in[0] * n_out[0] + n_in[1] * n_out[1];
+  const double mean = 0.5 * (d_in + d_out), half = 0.5 * (d_in - d_out);
+  CornerShift s;
+  s.miter = {mean * (n_in[0] + n_out[0]) / (1 + c), mean * (n_in[1] + n_out[1]) / (1 + c)};
+  if (half != 0) s.slide = {half * (n_in[0] - n_out[0]) / (1 - c), half * (n_in[1] - n_out[1]) / (1 - c)};
+  return s;
+}
+
 Vec2 corner_offset(const Vec2& a, const Vec2& b, const Vec2& c, double d_ab, double d_bc) {
-  const Vec2 ba{a[0] - b[0], a[1] - b[1]}, bc{c[0] - b[0], c[1] - b[1]};
-  const double det = ba[0] * bc[1] - ba[1] * bc[0];
-  const double lab = std::hypot(ba[0], ba[1]), lbc = std::hypot(bc[0], bc[1]);
-  return {(d_ab * lab * bc[0] + d_bc * lbc * ba[0]) / det, (d_ab * lab * bc[1] + d_bc * lbc * ba[1]) / det};
+  const double lab = std::hypot(b[0] - a[0], b[1] - a[1]), lbc = std::hypot(c[0] - b[0], c[1] - b[1]);
+  // Outward (right-hand) unit normals of A -> B and B -> C.
+  const Vec2 n_in{(b[1] - a[1]) / lab, -(b[0] - a[0]) / lab}, n_out{(c[1] - b[1]) / lbc, -(c[0] - b[0]) / lbc};
+  const CornerShift s = corner_shift(n_in, n_out, d_ab, d_bc);
+  return {s.miter[0] + s.slide[0], s.miter[1] + s.slide[1]};
 }
 
 }  // namespace hatch3d::hatch

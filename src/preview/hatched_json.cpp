@@ -94,6 +94,7 @@ std::string hatched_json(const slice::LayerStack& stack, const std::vector<hatch
     e["samples"] = st.samples;
     e["shortcut_corners"] = st.shortcut_corners;
     e["bevelled_corners"] = st.bevelled_corners;
+    e["mean_offset_corners"] = st.mean_offset_corners;
     e["dropped_samples"] = st.dropped_samples;
     e["collapsed_loops"] = st.collapsed_loops;
     e["min_offset_mm"] = offset_or_null(st, st.min_offset);
@@ -131,6 +132,7 @@ std::string hatched_json(const slice::LayerStack& stack, const std::vector<hatch
                  {"samples", all.samples},
                  {"shortcut_corners", all.shortcut_corners},
                  {"bevelled_corners", all.bevelled_corners},
+                 {"mean_offset_corners", all.mean_offset_corners},
                  {"dropped_samples", all.dropped_samples},
                  {"collapsed_loops", all.collapsed_loops},
                  {"min_offset_mm", offset_or_null(all, all.min_offset)},

@@ -12,6 +12,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -102,6 +103,29 @@ struct LayerStack {
 // Slices the mesh into layers from z = 0 up to its top. Throws InputError("--layer-height", ...)
 // and the like for absurd options.
 LayerStack slice_mesh(const mesh::TexturedMesh& mesh, const SliceOptions& options = {});
+
+// Slices a range of layers at a time, for pipelines that keep only a window of layers in memory.
+// The constructor does what all ranges share (planes, face normals, the faces of each layer) and
+// throws InputError for absurd options; slice(begin, end) gives layers [begin, end), the same as
+// slice_mesh's, in parallel. Keeps a reference to `mesh`, which must outlive it.
+class Slicer {
+ public:
+  Slicer(const mesh::TexturedMesh& mesh, const SliceOptions& options);
+  ~Slicer();
+  Slicer(const Slicer&) = delete;
+  Slicer& operator=(const Slicer&) = delete;
+  std::size_t layer_count() const;
+  const std::vector<Layer>& planes() const;  // every layer's index and extent, without outlines
+  std::vector<Layer> slice(std::size_t begin, std::size_t end) const;
+  const std::vector<std::pair<std::string, double>>& timings_s() const;  // of the shared steps
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Adds a sliced layer's counts and diagnostics to a report.
+void add_to_report(const Layer& layer, SliceReport& report);
 
 // The layers' planes and extents for a mesh top at `z_max` (the same rule slice_mesh uses).
 std::vector<Layer> layer_planes(double z_max, const SliceOptions& options);

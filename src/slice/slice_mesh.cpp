@@ -9,6 +9,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <memory>
 #include <chrono>
 #include <cmath>
 
@@ -373,28 +374,46 @@ void nest(Layer& layer) {
 
 }  // namespace
 
-LayerStack slice_mesh(const mesh::TexturedMesh& m, const SliceOptions& options) {
+// What every range of layers shares: the planes, the face normals, the faces of each layer.
+struct Slicer::Impl {
+  Impl(const mesh::TexturedMesh& mesh, const SliceOptions& o, std::vector<std::uint32_t> adjacency)
+      : m(mesh), options(o), computed(std::move(adjacency)), c{mesh, computed.empty() ? mesh.opposite_corner : computed, {}} {}
+
+  const mesh::TexturedMesh& m;
+  SliceOptions options;
+  std::vector<std::uint32_t> computed;  // adjacency, when the mesh came without it
+  Context c;
+  std::vector<Layer> planes;
+  std::vector<std::uint32_t> bucket;   // faces by the layers whose plane they cross (compressed rows)
+  std::vector<std::size_t> offset;
+  bool known_simple = false;
+  std::vector<std::pair<std::string, double>> timings_s;
+};
+
+Slicer::Slicer(const mesh::TexturedMesh& m, const SliceOptions& options) {
   using clock = std::chrono::steady_clock;
-  LayerStack stack;
   auto last = clock::now();
-  auto mark = [&stack, &last](const char* step) {
-    const auto now = clock::now();
-    stack.report.timings_s.emplace_back(step, std::chrono::duration<double>(now - last).count());
-    last = now;
-  };
   double z_max = -INFINITY;
   for (const auto& p : m.positions) z_max = std::max(z_max, p[2]);
-  stack.layers = layer_planes(m.positions.empty() ? 0.0 : z_max, options);
+  std::vector<Layer> planes = layer_planes(m.positions.empty() ? 0.0 : z_max, options);  // validates the options
   // load_mesh fills the adjacency; a mesh made by hand gets it here.
   std::vector<std::uint32_t> computed;
   if (m.opposite_corner.size() != 3 * m.triangles.size()) computed = mesh::opposite_corners(m);
-  Context c{m, computed.empty() ? m.opposite_corner : computed, {}};
+  impl_ = std::make_unique<Impl>(m, options, std::move(computed));
+  Impl& d = *impl_;
+  d.planes = std::move(planes);
+  auto mark = [&d, &last](const char* step) {
+    const auto now = clock::now();
+    d.timings_s.emplace_back(step, std::chrono::duration<double>(now - last).count());
+    last = now;
+  };
+  Context& c = d.c;
   c.normals.resize(m.triangles.size());
   for (std::size_t t = 0; t < m.triangles.size(); ++t) {
     const auto& a = m.positions[m.triangles[t][0]];
     const auto& b = m.positions[m.triangles[t][1]];
-    const auto& d = m.positions[m.triangles[t][2]];
-    const Vec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+    const auto& e = m.positions[m.triangles[t][2]];
+    const Vec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{e[0] - a[0], e[1] - a[1], e[2] - a[2]};
     Vec3 n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
     const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     if (length > 0) n = {n[0] / length, n[1] / length, n[2] / length};
@@ -403,46 +422,62 @@ LayerStack slice_mesh(const mesh::TexturedMesh& m, const SliceOptions& options) 
   mark("normals");
 
   // Faces by the layers whose plane they cross: zmin < plane <= zmax (compressed rows).
-  std::vector<double> planes(stack.layers.size());
-  for (std::size_t k = 0; k < planes.size(); ++k) planes[k] = stack.layers[k].z;
+  std::vector<double> z(d.planes.size());
+  for (std::size_t k = 0; k < z.size(); ++k) z[k] = d.planes[k].z;
   std::vector<std::uint32_t> first(m.triangles.size()), last_layer(m.triangles.size());
-  std::vector<std::size_t> offset(planes.size() + 1, 0);
+  d.offset.assign(z.size() + 1, 0);
   for (std::size_t t = 0; t < m.triangles.size(); ++t) {
     double lo = INFINITY, hi = -INFINITY;
     for (auto v : m.triangles[t]) {
       lo = std::min(lo, m.positions[v][2]);
       hi = std::max(hi, m.positions[v][2]);
     }
-    first[t] = static_cast<std::uint32_t>(std::upper_bound(planes.begin(), planes.end(), lo) - planes.begin());
-    last_layer[t] = static_cast<std::uint32_t>(std::upper_bound(planes.begin(), planes.end(), hi) - planes.begin());
-    for (std::uint32_t k = first[t]; k < last_layer[t]; ++k) ++offset[k + 1];
+    first[t] = static_cast<std::uint32_t>(std::upper_bound(z.begin(), z.end(), lo) - z.begin());
+    last_layer[t] = static_cast<std::uint32_t>(std::upper_bound(z.begin(), z.end(), hi) - z.begin());
+    for (std::uint32_t k = first[t]; k < last_layer[t]; ++k) ++d.offset[k + 1];
   }
-  for (std::size_t k = 0; k < planes.size(); ++k) offset[k + 1] += offset[k];
-  std::vector<std::uint32_t> bucket(offset.back());
+  for (std::size_t k = 0; k < z.size(); ++k) d.offset[k + 1] += d.offset[k];
+  d.bucket.resize(d.offset.back());
   {
-    std::vector<std::size_t> fill(offset.begin(), offset.end() - 1);
+    std::vector<std::size_t> fill(d.offset.begin(), d.offset.end() - 1);
     for (std::size_t t = 0; t < m.triangles.size(); ++t)
-      for (std::uint32_t k = first[t]; k < last_layer[t]; ++k) bucket[fill[k]++] = static_cast<std::uint32_t>(t);
+      for (std::uint32_t k = first[t]; k < last_layer[t]; ++k) d.bucket[fill[k]++] = static_cast<std::uint32_t>(t);
   }
   mark("buckets");
-  if (options.progress) options.progress("slicing", 0.2);
-
   // A mesh the loader found free of self-intersections has outlines that never cross.
-  const bool known_simple = m.report.self_intersecting == std::optional<bool>(false);
+  d.known_simple = m.report.self_intersecting == std::optional<bool>(false);
+}
+
+Slicer::~Slicer() = default;
+
+std::size_t Slicer::layer_count() const { return impl_->planes.size(); }
+
+const std::vector<Layer>& Slicer::planes() const { return impl_->planes; }
+
+const std::vector<std::pair<std::string, double>>& Slicer::timings_s() const { return impl_->timings_s; }
+
+std::vector<Layer> Slicer::slice(std::size_t begin, std::size_t end) const {
+  const Impl& d = *impl_;
+  const mesh::TexturedMesh& m = d.m;
+  const Context& c = d.c;
+  end = std::min(end, d.planes.size());
+  begin = std::min(begin, end);
+  std::vector<Layer> layers(d.planes.begin() + static_cast<std::ptrdiff_t>(begin),
+                            d.planes.begin() + static_cast<std::ptrdiff_t>(end));
   tbb::enumerable_thread_specific<std::vector<std::uint32_t>> stamps(
       [&m]() { return std::vector<std::uint32_t>(m.triangles.size(), kNone); });
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, stack.layers.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end), [&](const tbb::blocked_range<std::size_t>& r) {
     std::vector<std::uint32_t>& stamp = stamps.local();
     for (std::size_t k = r.begin(); k != r.end(); ++k) {
-      Layer& layer = stack.layers[k];
+      Layer& layer = layers[k - begin];
       const double z = layer.z;
       const auto layer_id = static_cast<std::uint32_t>(k);
       std::vector<Chain> open;
       std::vector<Chain> chains;
       // Open chains first: they start where the outline enters the surface through a border.
       for (int pass = 0; pass < 2; ++pass) {
-        for (std::size_t i = offset[k]; i < offset[k + 1]; ++i) {
-          const std::uint32_t f = bucket[i];
+        for (std::size_t i = d.offset[k]; i < d.offset[k + 1]; ++i) {
+          const std::uint32_t f = d.bucket[i];
           if (stamp[f] == layer_id) continue;
           const std::uint32_t in = find_halfedge(c, f, z, /*entering=*/true);
           if (in == kNone) continue;
@@ -463,11 +498,11 @@ LayerStack slice_mesh(const mesh::TexturedMesh& m, const SliceOptions& options) 
         loop.segments = std::move(chain.segments);
         layer.loops.push_back(std::move(loop));
       }
-      close_gaps(open, options.max_gap_mm, layer);
+      close_gaps(open, d.options.max_gap_mm, layer);
       // Outlines can only cross where the mesh intersects itself, or across a joined gap.
       bool gap = false;
       for (const Loop& loop : layer.loops) gap = gap || loop.closed_gap;
-      const bool may_cross = !known_simple || gap;
+      const bool may_cross = !d.known_simple || gap;
       if (may_cross && !layer.loops.empty() && loops_meet(layer)) {
         resolve_crossing_loops(layer);
         layer.resolved = true;
@@ -479,27 +514,38 @@ LayerStack slice_mesh(const mesh::TexturedMesh& m, const SliceOptions& options) 
       nest(layer);
     }
   });
-  mark("walk and nest");
+  return layers;
+}
 
-  SliceReport& r = stack.report;
-  r.layers = stack.layers.size();
-  for (const Layer& layer : stack.layers) {
-    r.loops += layer.loops.size();
-    for (const Loop& loop : layer.loops) {
-      r.points += loop.points.size();
-      r.closed_gaps += loop.closed_gap ? 1 : 0;
-      for (const OutlinePoint& p : loop.points) r.vertices_on_planes += p.vertex != kNone ? 1 : 0;
-    }
-    r.skipped_open += layer.skipped.size();
-    r.resolved_layers += layer.resolved ? 1 : 0;
-    for (const OpenOutline& s : layer.skipped) {
-      if (r.diagnostics.size() < 100) {
-        r.diagnostics.push_back("layer " + std::to_string(layer.index) + " (z " + std::to_string(layer.z) +
-                                " mm): open outline of " + std::to_string(s.points) + " points with a gap of " +
-                                std::to_string(s.gap_mm) + " mm skipped");
-      }
+void add_to_report(const Layer& layer, SliceReport& r) {
+  ++r.layers;
+  r.loops += layer.loops.size();
+  for (const Loop& loop : layer.loops) {
+    r.points += loop.points.size();
+    r.closed_gaps += loop.closed_gap ? 1 : 0;
+    for (const OutlinePoint& p : loop.points) r.vertices_on_planes += p.vertex != kNone ? 1 : 0;
+  }
+  r.skipped_open += layer.skipped.size();
+  r.resolved_layers += layer.resolved ? 1 : 0;
+  for (const OpenOutline& s : layer.skipped) {
+    if (r.diagnostics.size() < 100) {
+      r.diagnostics.push_back("layer " + std::to_string(layer.index) + " (z " + std::to_string(layer.z) +
+                              " mm): open outline of " + std::to_string(s.points) + " points with a gap of " +
+                              std::to_string(s.gap_mm) + " mm skipped");
     }
   }
+}
+
+LayerStack slice_mesh(const mesh::TexturedMesh& m, const SliceOptions& options) {
+  const Slicer slicer(m, options);
+  if (options.progress) options.progress("slicing", 0.2);
+  LayerStack stack;
+  const auto start = std::chrono::steady_clock::now();
+  stack.layers = slicer.slice(0, slicer.layer_count());
+  stack.report.timings_s = slicer.timings_s();
+  stack.report.timings_s.emplace_back("walk and nest",
+                                      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  for (const Layer& layer : stack.layers) add_to_report(layer, stack.report);
   if (options.progress) options.progress("done", 1.0);
   return stack;
 }

@@ -20,6 +20,8 @@ struct LayerAreas {
 
 // Walls by constant insets of each layer's (hatched) outline; skin where the layers within the
 // skin thicknesses above or below do not all cover; infill in the rest. In parallel.
-std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& layers, const ToolpathSettings& settings);
+// Only layers [begin, end) get areas (the others, context for their skins, stay empty).
+std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& layers, const ToolpathSettings& settings,
+                                    std::size_t begin = 0, std::size_t end = static_cast<std::size_t>(-1));
 
 }  // namespace hatch3d::toolpath

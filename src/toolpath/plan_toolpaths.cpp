@@ -245,21 +245,23 @@ LayerPlan plan_layer(const hatch::HatchedLayer& layer, const LayerAreas& a, cons
 }  // namespace
 
 std::vector<LayerPlan> plan_toolpaths(const std::vector<hatch::HatchedLayer>& layers, const SkinLightness& lightness,
-                                      const ToolpathSettings& settings) {
+                                      const ToolpathSettings& settings, std::size_t begin, std::size_t end) {
   validate(settings);
+  end = std::min(end, layers.size());
+  begin = std::min(begin, end);
   if (settings.progress) settings.progress("planning toolpaths", 0.0);
-  const std::vector<LayerAreas> areas = layer_areas(layers, settings);
+  const std::vector<LayerAreas> areas = layer_areas(layers, settings, begin, end);
   if (settings.progress) settings.progress("planning toolpaths", 0.5);
-  std::vector<LayerPlan> plans(layers.size());
+  std::vector<LayerPlan> plans(end - begin);
   // The skirt goes around the first layer and the tower.
   Regions skirt_around;
-  if (!layers.empty() && settings.skirt_loops > 0) {
-    skirt_around = layers.front().regions;
+  const bool skirt = settings.skirt_loops > 0 && begin < end && layers[begin].index == 0;
+  if (skirt) {
+    skirt_around = layers[begin].regions;
     if (settings.prime_tower) skirt_around = hatch::unite_regions(skirt_around, tower_region(settings));
   }
-  tbb::parallel_for(std::size_t(0), layers.size(), [&](std::size_t i) {
-    plans[i] = plan_layer(layers[i], areas[i], i == 0 && settings.skirt_loops > 0 ? &skirt_around : nullptr, lightness,
-                          settings);
+  tbb::parallel_for(begin, end, [&](std::size_t i) {
+    plans[i - begin] = plan_layer(layers[i], areas[i], skirt && i == begin ? &skirt_around : nullptr, lightness, settings);
   });
   // Travel length, for the report.
   for (auto& plan : plans) {

@@ -12,15 +12,25 @@
 
 namespace hatch3d::toolpath {
 
-std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& layers, const ToolpathSettings& s) {
+std::size_t skin_context_layers(const ToolpathSettings& s, double thinnest_layer) {
+  const double h = std::max(thinnest_layer, 1e-6);
+  std::size_t count = static_cast<std::size_t>(std::ceil(std::max(s.top_skin_thickness, s.bottom_skin_thickness) / h - 1e-9));
+  if (s.horizontal_hatching && s.dense_under_hatched_skin) count = std::max<std::size_t>(count, 2);
+  return std::max<std::size_t>(count, 1);  // horizontal hatching looks at the next layer
+}
+
+std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& layers, const ToolpathSettings& s,
+                                    std::size_t begin, std::size_t end) {
   const std::size_t n = layers.size();
+  end = std::min(end, n);
+  begin = std::min(begin, end);
   std::vector<LayerAreas> areas(n);
   // Constant insets need no sampling along straight pieces: the outline already has a point
   // every sampling distance where it bends.
   hatch::HatchSettings inset;
   inset.sampling_mm = 10;
   const double w = s.line_width;
-  tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+  tbb::parallel_for(begin, end, [&](std::size_t i) {
     LayerAreas& a = areas[i];
     for (int k = 0; k < s.wall_count; ++k) {
       const Regions& from = k == 0 ? layers[i].regions : a.walls.back();
@@ -38,25 +48,30 @@ std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& laye
     if (s.horizontal_hatching && s.dense_under_hatched_skin) count = std::max<std::size_t>(count, 2);
     return count;
   };
-  tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+  tbb::parallel_for(begin, end, [&](std::size_t i) {
     LayerAreas& a = areas[i];
     if (a.inner.empty()) return;
-    // Top: covered by every one of the next `up` layers (none beyond the last layer).
+    // Skin is what is not covered by every one of the next `up` layers above (`down` below), all
+    // of it where the stack has fewer: inner - (L1 n ... n Lk) = (inner - L1) u ... u (inner - Lk).
+    // Each difference is of two ring sets that rarely meet (the inner area lies walls inside
+    // its own outline, and neighbouring outlines are alike), where the intersection would
+    // resolve k nearly coincident outlines at once, the polygon resolver's slowest case (the
+    // alike outlines of a hatched cylinder took most of a second per layer).
     const std::size_t up = layers_for(s.top_skin_thickness, i), down = layers_for(s.bottom_skin_thickness, i);
-    auto cover = [&](std::size_t count, bool above) -> Regions {
-      if (count == 0) return a.inner;
-      if (above ? i + count >= n : i < count) return {};
-      std::vector<const Regions*> sets;
-      for (std::size_t j = 1; j <= count; ++j) sets.push_back(&layers[above ? i + j : i - j].regions);
-      return hatch::covered_by_all(sets);
+    auto uncovered_by = [&](std::size_t j) { return hatch::subtract_regions(a.inner, layers[j].regions); };
+    Regions next_up, next_down;  // inner - the layer just above / below (all of it at the stack's ends)
+    auto exposed = [&](std::size_t count, bool above, Regions& next) -> Regions {
+      next = (above ? i + 1 < n : i > 0) ? uncovered_by(above ? i + 1 : i - 1) : a.inner;
+      if (count == 0) return {};
+      if (above ? i + count >= n : i < count) return a.inner;
+      Regions all = next;
+      for (std::size_t j = 2; j <= count; ++j) all = hatch::unite_regions(all, uncovered_by(above ? i + j : i - j));
+      return all;
     };
-    const Regions top_cover = cover(up, true), bottom_cover = cover(down, false);
-    Regions solid = hatch::unite_regions(hatch::subtract_regions(a.inner, top_cover),
-                                         hatch::subtract_regions(a.inner, bottom_cover));
+    Regions solid = hatch::unite_regions(exposed(up, true, next_up), exposed(down, false, next_down));
     if (s.horizontal_hatching) {
-      static const Regions none;
-      a.hatched_top = hatch::subtract_regions(a.inner, i + 1 < n ? layers[i + 1].regions : none);
-      a.hatched_bottom = hatch::subtract_regions(a.inner, i > 0 ? layers[i - 1].regions : none);
+      a.hatched_top = std::move(next_up);
+      a.hatched_bottom = std::move(next_down);
       // Where a layer is both a top and a bottom (a one-layer plate), the top is hatched.
       a.hatched_bottom = hatch::subtract_regions(a.hatched_bottom, a.hatched_top);
       solid = hatch::subtract_regions(hatch::subtract_regions(solid, a.hatched_top), a.hatched_bottom);

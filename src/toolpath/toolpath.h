@@ -109,9 +109,18 @@ double bead_area(double width, double height);
 // z, by a vertical ray; nullopt where the ray meets nothing.
 using SkinLightness = std::function<std::optional<double>(double x, double y, double z, bool upward)>;
 
-// Plans every layer (in parallel after the skin areas are known).
+// Plans layers [begin, end) of `layers` (all of them by default), in parallel after the skin
+// areas are known, and returns their plans. A layer's skin depends on the layers around it:
+// for the plans of a range to equal those of the whole stack, `layers` must hold at least
+// skin_context_layers() layers on each side of the range, wherever the stack has them. The
+// skirt goes on the layer whose index is 0.
 std::vector<LayerPlan> plan_toolpaths(const std::vector<hatch::HatchedLayer>& layers, const SkinLightness& lightness,
-                                      const ToolpathSettings& settings);
+                                      const ToolpathSettings& settings, std::size_t begin = 0,
+                                      std::size_t end = static_cast<std::size_t>(-1));
+
+// How many layers above and below a layer decide its skins, for layers no thinner than
+// `thinnest_layer` mm.
+std::size_t skin_context_layers(const ToolpathSettings& settings, double thinnest_layer);
 
 // Building blocks, public for tests and the preview.
 
