@@ -2,6 +2,7 @@
 // hatch3d slice MESH -o OUT.gcode: the whole pipeline. Load, slice, hatch (eq. 1-3), plan
 // toolpaths (walls, skins with horizontal hatching, infill, prime tower), write G-code, and on
 // request a JSON report with the estimate of the same print without hatching beside it.
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -94,7 +95,7 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
   StageClock clock;
   mesh::TexturedMesh m;
   texture::MeshTones tones;
-  slice::LayerStack stack;
+  slice::SliceReport slice_report;
   std::size_t hatched_skin_segments = 0, clamped = 0;
   gcode::EmitSummary summary;
   std::optional<gcode::EmitSummary> plain_summary;
@@ -104,11 +105,30 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
     m = std::move(loaded.mesh);
     tones = std::move(loaded.tones);
     clock.lap("load");
+    // A model larger than the machine is refused before the long part (the exact check of every
+    // bead against the build volume, nozzle offsets and all, comes when the G-code is written).
+    {
+      std::array<double, 3> lo{}, hi{};
+      for (std::size_t k = 0; k < m.positions.size(); ++k)
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = k == 0 ? m.positions[k][a] : std::min(lo[a], m.positions[k][a]);
+          hi[a] = k == 0 ? m.positions[k][a] : std::max(hi[a], m.positions[k][a]);
+        }
+      const double size[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+      if (size[0] > printer.width || size[1] > printer.depth || size[2] > printer.height) {
+        auto mm = [](double v) { return std::to_string(static_cast<long>(std::lround(v))); };
+        throw InputError(mesh_options.path, "the model (" + mm(size[0]) + " x " + mm(size[1]) + " x " + mm(size[2]) +
+                                                " mm) is larger than the build volume (" + mm(printer.width) + " x " +
+                                                mm(printer.depth) + " x " + mm(printer.height) + " mm); try --scale or --unit");
+      }
+    }
     slice::SliceOptions s = slicing;
     s.progress = bar.callback();
-    stack = slice::slice_mesh(m, s);
-    clock.lap("slice");
-    if (stack.layers.empty()) throw InputError(mesh_options.path, "the mesh has no layers to print (is it flat?)");
+    // The shared part of slicing (planes, normals, faces per layer); the layers come a window at
+    // a time below.
+    const slice::Slicer slicer(m, s);
+    clock.lap("slice setup");
+    if (slicer.layer_count() == 0) throw InputError(mesh_options.path, "the mesh has no layers to print (is it flat?)");
 
     const hatch::LightnessAt lightness = preview::mesh_segment_tone(m, tones);
     const slice::VerticalProbe probe(m);
@@ -125,7 +145,7 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
       for (const char c : value) line += c == '\n' ? std::string("\\n") : std::string(1, c);  // one comment line each
       job.settings.push_back(line);
     }
-    const std::size_t n = stack.layers.size();
+    const std::size_t n = slicer.layer_count();
     gcode::GcodeWriter writer(o.output, printer, job, n);
     // The same print without hatching, for the time it costs (only for the report).
     std::optional<gcode::GcodeWriter> plain_writer;
@@ -134,60 +154,68 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
     if (!o.report.empty() && hatched) plain_writer.emplace("", printer, gcode::JobInfo{}, n);
 
     // Layers are independent once sliced, except that a layer's skins look at its neighbours:
-    // a window of layers at a time (each window in parallel), with its neighbours as context,
-    // keeps the memory of a few windows however tall the print.
+    // a window of layers at a time (each stage in parallel over the window), with its neighbours
+    // as context, keeps the memory of a few windows however tall the print.
     double thinnest = std::numeric_limits<double>::infinity();
-    for (const auto& layer : stack.layers) thinnest = std::min(thinnest, layer.z_top - layer.z_bottom);
+    for (const auto& layer : slicer.planes()) thinnest = std::min(thinnest, layer.z_top - layer.z_bottom);
     const std::size_t context =
         std::max(toolpath::skin_context_layers(planning, thinnest), toolpath::skin_context_layers(plain_planning, thinnest));
-    const std::size_t window = 64;
+    const std::size_t window = 32;
     struct Rolling {  // hatched layers [first, first + layers.size()) of the stack
       std::size_t first = 0;
       std::vector<hatch::HatchedLayer> layers;
     };
-    auto advance = [&](Rolling& r, const hatch::HatchSettings& h, std::size_t lo, std::size_t hi) {
-      const std::size_t have = r.first + r.layers.size();
+    Rolling rolling, plain_rolling;
+    const hatch::HatchSettings hatch_with = hatched ? hatching : plain(hatching);
+    // Slices and hatches layers up to `hi` (both ways when the estimate without hatching is
+    // wanted), and forgets those below `lo`.
+    auto advance = [&](std::size_t lo, std::size_t hi) {
+      const std::size_t have = rolling.first + rolling.layers.size();
       if (hi > have) {
-        std::vector<hatch::HatchedLayer> more = hatch::hatch_layers(stack, lightness, h, std::max(have, lo), hi);
-        if (lo > have) r.layers.clear(), r.first = lo;
-        for (auto& layer : more) r.layers.push_back(std::move(layer));
+        slice::LayerStack chunk;
+        chunk.layers = slicer.slice(have, hi);
+        for (const auto& layer : chunk.layers) slice::add_to_report(layer, slice_report);
+        const std::size_t count = chunk.layers.size();
+        for (auto& layer : hatch::hatch_layers(chunk, lightness, hatch_with, 0, count)) rolling.layers.push_back(std::move(layer));
+        if (plain_writer) {
+          for (auto& layer : hatch::hatch_layers(chunk, lightness, plain(hatching), 0, count))
+            plain_rolling.layers.push_back(std::move(layer));
+        }
       }
-      if (lo > r.first) {
-        r.layers.erase(r.layers.begin(), r.layers.begin() + static_cast<std::ptrdiff_t>(std::min(lo - r.first, r.layers.size())));
-        r.first = lo;
+      for (Rolling* r : {&rolling, &plain_rolling}) {
+        if (lo <= r->first) continue;
+        r->layers.erase(r->layers.begin(), r->layers.begin() + static_cast<std::ptrdiff_t>(std::min(lo - r->first, r->layers.size())));
+        r->first = lo;
       }
     };
-    Rolling rolling, plain_rolling;
     toolpath::ToolpathSettings quiet = planning;
     quiet.progress = nullptr;
     plain_planning.progress = nullptr;
-    const hatch::HatchSettings hatch_with = hatched ? hatching : plain(hatching);
     for (std::size_t a = 0; a < n; a += window) {
-      if (s.progress) s.progress("hatching, planning and writing", static_cast<double>(a) / static_cast<double>(n));
+      if (s.progress) s.progress("slicing, hatching, planning", static_cast<double>(a) / static_cast<double>(n));
       const std::size_t b = std::min(n, a + window);
       const std::size_t lo = a > context ? a - context : 0, hi = std::min(n, b + context);
-      advance(rolling, hatch_with, lo, hi);
+      advance(lo, hi);
       for (auto& plan : toolpath::plan_toolpaths(rolling.layers, skin, quiet, a - rolling.first, b - rolling.first)) {
         hatched_skin_segments += plan.stats.hatched_skin_segments;
         clamped += plan.stats.clamped_segments;
         writer.add(std::move(plan));
       }
       if (plain_writer) {
-        advance(plain_rolling, plain(hatching), lo, hi);
         for (auto& plan : toolpath::plan_toolpaths(plain_rolling.layers, skin, plain_planning, a - plain_rolling.first,
                                                    b - plain_rolling.first))
           plain_writer->add(std::move(plan));
       }
     }
-    if (s.progress) s.progress("hatching, planning and writing", 1.0);
-    clock.lap(plain_writer ? "hatch, toolpaths and estimate without hatching" : "hatch and toolpaths");
+    if (s.progress) s.progress("slicing, hatching, planning", 1.0);
+    clock.lap(plain_writer ? "slice, hatch, toolpaths and estimate without hatching" : "slice, hatch and toolpaths");
     summary = writer.finish();
     if (plain_writer) plain_summary = plain_writer->finish();
     clock.lap("gcode");
   }
   print_warnings(mesh_options, m.report.warnings);
   print_warnings(mesh_options, tones.warnings);
-  print_warnings(mesh_options, stack.report.diagnostics);
+  print_warnings(mesh_options, slice_report.diagnostics);
 
   if (!o.report.empty()) {
     nlohmann::json r;
@@ -221,7 +249,7 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
     for (const auto& [stage, seconds] : clock.laps()) runtime[stage] = seconds;
     r["runtime_s"] = runtime;
     nlohmann::json warnings = nlohmann::json::array();
-    for (const auto* list : {&m.report.warnings, &tones.warnings, &stack.report.diagnostics})
+    for (const auto* list : {&m.report.warnings, &tones.warnings, &slice_report.diagnostics})
       for (const auto& w : *list) warnings.push_back(w);
     r["warnings"] = warnings;
     write_file_atomically(o.report, [&](std::ostream& out) { out << r.dump(2) << "\n"; });
@@ -245,7 +273,10 @@ Command add_slice_command(CLI::App& app) {
   auto mesh = std::make_shared<MeshOptions>();
   auto o = std::make_shared<SliceCommandOptions>();
   CLI::App* sub = app.add_subcommand("slice", "Slice a textured mesh into dual-extruder G-code with 3D hatching");
-  add_mesh_options(*sub, *mesh);
+  // The whole-mesh self-intersection test costs more than the rest of the load on big meshes;
+  // slicing needs only each layer's exact crossing test, which runs when the mesh is not known
+  // to be free of self-intersections.
+  add_mesh_options(*sub, *mesh, /*self_intersection_test=*/false);
   sub->add_option("-o,--output", o->output, "Output G-code file")->required();
   add_settings_options(*sub, o->settings);
   sub->add_option("--report", o->report, "Also write a JSON report: filament, times (with and without hatching), settings");

@@ -9,7 +9,8 @@
 
 namespace hatch3d::cli {
 
-void add_mesh_options(CLI::App& command, MeshOptions& o) {
+void add_mesh_options(CLI::App& command, MeshOptions& o, bool self_intersection_test) {
+  o.self_intersections_by_default = self_intersection_test;
   command.add_option("MESH", o.path, "Mesh file: OBJ(+MTL), glTF (.gltf/.glb), PLY, STL, 3MF, OFF, ...")->required();
   command.add_option("--unit", o.unit, "Unit of the file's coordinates: mm, cm, m, in, auto (glTF: m, else mm)")
       ->capture_default_str();
@@ -18,7 +19,13 @@ void add_mesh_options(CLI::App& command, MeshOptions& o) {
   command.add_flag("--no-center", o.no_center, "Keep x and y as in the file (default: centre on x = y = 0)");
   command.add_flag("--no-place", o.no_place, "Keep z as in the file (default: min z = 0, on the build plate)");
   command.add_flag("--no-repair", o.no_repair, "Report problems but do not remove duplicate or zero-area faces or reorient");
-  command.add_flag("--no-self-intersections", o.no_self_intersections, "Skip the self-intersection test (faster)");
+  if (self_intersection_test) {
+    command.add_flag("--no-self-intersections", o.no_self_intersections, "Skip the self-intersection test (faster)");
+  } else {
+    command.add_flag("--self-intersections", o.self_intersections,
+                     "Also test the whole mesh for self-intersections (a diagnostic in the report: crossing outlines are "
+                     "found and resolved exactly per layer anyway)");
+  }
   command.add_option("--tone-source", o.tone_source, "lightness (CIE L*), luminance, red, green, blue, alpha")
       ->capture_default_str();
   command.add_option("--default-grey", o.default_grey, "Lightness of faces with no texture, vertex colour or material")
@@ -35,7 +42,7 @@ mesh::LoadOptions MeshOptions::load_options() const {
   lo.center = !no_center;
   lo.place_on_plate = !no_place;
   lo.repair = !no_repair;
-  lo.check_self_intersections = !no_self_intersections;
+  lo.check_self_intersections = self_intersections_by_default ? !no_self_intersections : self_intersections;
   return lo;
 }
 

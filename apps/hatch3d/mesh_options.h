@@ -20,7 +20,9 @@ struct MeshOptions {
   bool no_center = false;
   bool no_place = false;
   bool no_repair = false;
-  bool no_self_intersections = false;
+  bool no_self_intersections = false;  // the commands that test by default
+  bool self_intersections = false;     // the commands that do not (slice)
+  bool self_intersections_by_default = true;
   std::string tone_source = "lightness";
   double default_grey = 0.5;
   bool quiet = false;
@@ -29,7 +31,9 @@ struct MeshOptions {
   texture::ToneOptions tone_options() const;   // throws InputError for bad values
 };
 
-void add_mesh_options(CLI::App& command, MeshOptions& options);
+// `self_intersection_test`: whether the whole-mesh self-intersection test runs unless
+// --no-self-intersections says not (true), or only when --self-intersections asks (false).
+void add_mesh_options(CLI::App& command, MeshOptions& options, bool self_intersection_test = true);
 
 struct LoadedMesh {
   mesh::TexturedMesh mesh;

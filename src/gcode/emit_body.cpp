@@ -116,6 +116,9 @@ class PlanChecker {
       }
     }
     lo_[2] = std::min(lo_[2], layer.z), hi_[2] = std::max(hi_[2], layer.z);
+    // The box only grows: a layer that leaves the build volume ends the print here, not after
+    // every layer above it was planned (a mesh in metres read as millimetres, a 2 m part).
+    check_volume(" (by " + layer_name(i) + ")");
     if (first_layer[static_cast<std::size_t>(layer.extruder)] < 0) {
       first_layer[static_cast<std::size_t>(layer.extruder)] = static_cast<std::ptrdiff_t>(i);
     }
@@ -126,6 +129,11 @@ class PlanChecker {
 
   void finish() const {
     if (!printing_) throw InputError(where_, "nothing to print: no layer has a path");
+    check_volume("");
+  }
+
+  // Throws unless the box so far lies in the build volume; `when` ends the message.
+  void check_volume(const std::string& when) const {
     // Compared in the units printed: a model exactly as wide as the bed fits.
     const double c = m_.origin_at_center ? 0.5 : 0;
     const double bed_lo[3] = {-c * m_.width, -c * m_.depth, 0};
@@ -137,7 +145,7 @@ class PlanChecker {
         throw InputError(where_, std::string("the print does not fit the build volume: ") + axis[a] + " runs from " +
                                      range_text(lo_[a], hi_[a]) + " on the bed (nozzle offsets applied), the machine's " +
                                      axis[a] + " from " + range_text(bed_lo[a], bed_hi[a]) +
-                                     (a == 2 ? " (z must be above 0)" : ""));
+                                     (a == 2 ? " (z must be above 0)" : "") + when);
       }
     }
   }
