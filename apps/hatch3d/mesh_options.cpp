@@ -23,8 +23,8 @@ void add_mesh_options(CLI::App& command, MeshOptions& o, bool self_intersection_
     command.add_flag("--no-self-intersections", o.no_self_intersections, "Skip the self-intersection test (faster)");
   } else {
     command.add_flag("--self-intersections", o.self_intersections,
-                     "Also test the whole mesh for self-intersections (a diagnostic in the report: crossing outlines are "
-                     "found and resolved exactly per layer anyway)");
+                     "Also run the whole-mesh self-intersection test (slow on big meshes; crossing outlines are found "
+                     "and resolved exactly per layer anyway)");
   }
   command.add_option("--tone-source", o.tone_source, "lightness (CIE L*), luminance, red, green, blue, alpha")
       ->capture_default_str();
