@@ -693,6 +693,66 @@ TEST(Gcode, PlansTheMachineCannotPrintAreRefusedAndLeaveNoFile) {
   EXPECT_THROW(gcode::estimate_print({}, m), InputError) << "nothing to print";
 }
 
+TEST(Gcode, APrintLeavingTheBuildVolumeIsRefusedAtTheFirstLayerOutside) {
+  // A sweep fed 1 m models (glTF in metres read as mm) and a 2 m tall one: every layer was
+  // planned (minutes, 13 GB) before the box was compared with the machine. The box only grows,
+  // so the layer that leaves the volume ends the print; nothing is written.
+  const std::string file = temp_file("outside.gcode");
+  Machine low = dual_machine();
+  low.height = 0.5;  // layers at z = 0.2, 0.4 fit; 0.6 does not
+  auto layers = tower(alternating(5));
+  gcode::GcodeWriter writer(file, low, {}, layers.size());
+  writer.add(layers[0]);
+  writer.add(layers[1]);
+  try {
+    writer.add(layers[2]);
+    ADD_FAILURE() << "layer 2 above the machine accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.reason().rfind("the print does not fit the build volume: z", 0), 0u) << e.what();
+    EXPECT_NE(e.reason().find("(by layer 2)"), std::string::npos) << e.what();
+  }
+  expect_nothing_written(file);
+
+  Machine narrow = dual_machine();
+  narrow.width = 30;  // the part (x -10..10 around origin 110) is off a 30 mm bed from layer 0
+  gcode::GcodeWriter off(file, narrow, {}, layers.size());
+  EXPECT_THROW(off.add(layers[0]), InputError);
+  expect_nothing_written(file);
+}
+
+TEST(Gcode, AnUnwritableTargetIsRefusedBeforeAnyLayerIsPlanned) {
+  // A sweep: `slice -o /nonexistent/x.gcode` ran the whole pipeline before it was told.
+  const fs::path here = fs::path(temp_file("x")).parent_path();
+  const std::string missing = (here / "no such folder" / "out.gcode").string();
+  try {
+    gcode::GcodeWriter writer(missing, dual_machine(), {}, 3);
+    ADD_FAILURE() << "a file in a missing folder accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), missing);
+  }
+  EXPECT_THROW({ gcode::GcodeWriter writer(here.string(), dual_machine(), {}, 3); }, InputError) << "a folder";
+  EXPECT_NO_THROW({ gcode::GcodeWriter writer("", dual_machine(), {}, 3); }) << "an estimate writes nothing";
+}
+
+TEST(Gcode, APrintOfOnlyThePrimeTowerAndSkirtIsRefused) {
+  // A sweep sliced a cube with one face missing: every outline open, and 1000 layers of prime
+  // tower came out with exit 0. Layers that hold only tower and skirt print nothing of the part.
+  const Machine m = dual_machine();
+  const std::string file = temp_file("tower_only.gcode");
+  auto layers = tower(alternating(4));
+  for (auto& l : layers) {
+    l.paths.resize(1);  // the prime tower
+    l.paths.push_back(square(0, 0, 30, Feature::skirt, kWidth, 20));
+  }
+  EXPECT_NE(refusal(layers, m, file).find("nothing of the part to print"), std::string::npos);
+  // An estimate is no file: it is given (`slice --report` estimates the print without hatching,
+  // whose thinnest parts may have no wall left where the hatched print has one).
+  EXPECT_NO_THROW(gcode::estimate_print(layers, m));
+  // One segment of the part on one layer is a print.
+  layers[2].paths.push_back(path_of({{-5, 0}, {5, 0}}, false, Feature::wall_outer, kWidth, 15));
+  EXPECT_NO_THROW(gcode::write_gcode(file, layers, m, {}));
+}
+
 TEST(Gcode, UnknownPlaceholdersAreFoundByTheMachineCheckAndNamedAsTheSetting) {
   // Found by validate(), which runs before any layer is planned (a sweep found `--set
   // start_gcode={nope}` refused only when the file was finished, naming "start_code").

@@ -116,7 +116,9 @@ TEST(Toolpath, WallsAtTheirInsets) {
   EXPECT_NEAR(outer[0], (20 - 0.35) * (20 - 0.35), 1e-6);
   EXPECT_NEAR(inner[0], (20 - 3 * 0.35) * (20 - 3 * 0.35), 1e-6);
   for (const Path& path : p.paths) {
-    if (path.feature == Feature::wall_outer) EXPECT_DOUBLE_EQ(path.speed[0], 15.0);  // the paper's outer wall speed
+    if (path.feature == Feature::wall_outer) {
+      EXPECT_DOUBLE_EQ(path.speed[0], 15.0);  // the paper's outer wall speed
+    }
   }
 }
 
@@ -225,6 +227,45 @@ TEST(Toolpath, EveryPathStaysInsideTheOutline) {
         const bool in_hole = q[0] > 2 && q[0] < 5 && q[1] > 2 && q[1] < 5;
         EXPECT_TRUE(in_l && !in_hole) << "layer " << p.index << " (" << q[0] << ", " << q[1] << ")";
       }
+}
+
+// A regular n-gon of circumradius r, counter-clockwise, with one more vertex on every edge at
+// parameter t: the outline of a faceted cylinder sliced at some height, whose side quads are
+// split by diagonals that the plane crosses at a point moving with the height.
+hatch::Region faceted_circle(double r, std::size_t n, double t) {
+  hatch::Region c;
+  auto corner = [&](std::size_t k) {
+    const double a = 2 * kPi * static_cast<double>(k % n) / static_cast<double>(n);
+    return Vec2{r * std::cos(a), r * std::sin(a)};
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 p = corner(k), q = corner(k + 1);
+    c.outer.push_back(p);
+    c.outer.push_back({p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])});
+  }
+  return c;
+}
+
+TEST(Toolpath, OutlinesOnTheSameFacetsAreSkinnedByTheRule) {
+  // Each layer's outline runs along the same 360 facets as its neighbours' but with its own
+  // vertices on them (as the slices of an STL cylinder do): nearly every edge overlaps edges of
+  // the other layers. The skin rule once intersected the six layers above (and below) in one
+  // resolution, the polygon resolver's slowest case (a sweep: the 250 layers of
+  // prusa_cylinder.stl, 20 s of toolpaths); now it is a union of differences of the layer's
+  // inner area, which lies walls inside and meets none of them: the same set, 14 times faster
+  // (measured once by hand; speed is for benchmarks, not for a unit test).
+  std::vector<hatch::HatchedLayer> layers = prism({}, 40);
+  for (std::size_t i = 0; i < layers.size(); ++i)
+    layers[i].regions = {faceted_circle(14, 360, static_cast<double>(i + 1) / static_cast<double>(layers.size() + 2))};
+  const auto plans = plan_toolpaths(layers, nullptr, no_tower());
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    const bool skin_expected = i < 6 || i >= 34;
+    EXPECT_EQ(extruded_length(plans[i], Feature::skin) > 0, skin_expected) << "layer " << i;
+    EXPECT_EQ(extruded_length(plans[i], Feature::fill) > 0, !skin_expected) << "layer " << i;
+  }
+  // Under the top (hatched) layer, dense skin fills the inner area.
+  const double r = 14 * std::cos(kPi / 360) - (0.5 + 1 + 0.85) * 0.35;
+  EXPECT_NEAR(extruded_length(plans[37], Feature::skin) * 0.35, kPi * r * r, 0.02 * kPi * r * r);
 }
 
 TEST(Toolpath, AbsurdSettingsAreRefused) {

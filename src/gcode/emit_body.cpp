@@ -18,6 +18,7 @@ namespace hatch3d::gcode::detail {
 
 namespace {
 
+using toolpath::Feature;
 using toolpath::LayerPlan;
 using toolpath::Path;
 using toolpath::Vec2;
@@ -113,6 +114,7 @@ class PlanChecker {
         if (path.width[k] > 0 && !(std::isfinite(layer.height) && layer.height > 0)) {
           throw InputError(where_, layer_name(i) + ": the layer height must be positive to extrude");
         }
+        if (path.width[k] > 0 && path.feature != Feature::prime_tower && path.feature != Feature::skirt) part_ = true;
       }
     }
     lo_[2] = std::min(lo_[2], layer.z), hi_[2] = std::max(hi_[2], layer.z);
@@ -127,8 +129,16 @@ class PlanChecker {
     return true;
   }
 
-  void finish() const {
+  // `writing`: a file, not only an estimate.
+  void finish(bool writing) const {
     if (!printing_) throw InputError(where_, "nothing to print: no layer has a path");
+    // A file of prime tower and skirt alone is no print (every outline of the mesh was open, or
+    // thinner than a line): a sweep got 1000 layers of tower for a cube with a missing face.
+    // An estimate is still given (the plain print beside a hatched one may lose its thinnest walls).
+    if (writing && !part_) {
+      throw InputError(where_, "nothing of the part to print: the layers hold only the prime tower and skirt "
+                               "(are the mesh's outlines open, or all thinner than a line?)");
+    }
     check_volume("");
   }
 
@@ -166,6 +176,7 @@ class PlanChecker {
   double lo_[3], hi_[3];
   double previous_z_ = -std::numeric_limits<double>::infinity();
   bool printing_ = false;
+  bool part_ = false;  // some layer extrudes something besides the prime tower and skirt
 };
 
 bool has_tool_command(const std::string& code) {
@@ -567,7 +578,7 @@ void Emitter::finish(std::string& prefix, std::string& suffix) {
   if (st.added != st.layer_count) {
     throw InputError(st.where, std::to_string(st.added) + " layers of the " + std::to_string(st.layer_count) + " announced");
   }
-  st.checker.finish();
+  st.checker.finish(st.sink != nullptr);
   st.write(st.pending, st.pending_index, st.tool, nullptr, false);
   // Empty layers at the top (features too thin for a bead) are left out: the file announces and
   // holds the layers up to the last one that prints, as printers and viewers count them.
