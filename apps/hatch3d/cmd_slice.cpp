@@ -2,9 +2,12 @@
 // hatch3d slice MESH -o OUT.gcode: the whole pipeline. Load, slice, hatch (eq. 1-3), plan
 // toolpaths (walls, skins with horizontal hatching, infill, prime tower), write G-code, and on
 // request a JSON report with the estimate of the same print without hatching beside it.
+#include <unistd.h>
+
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -74,6 +77,18 @@ nlohmann::json summary_json(const gcode::EmitSummary& s) {
 int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
   // Every setting is checked before the (possibly long) load and before any file is touched.
   if (o.output.empty()) throw InputError("-o", "an output G-code file is required");
+  // The report's folder is checked now: a report that cannot be written after the G-code was
+  // renamed into place would leave a file behind an error.
+  if (!o.report.empty()) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path report(o.report);
+    const fs::path folder = report.parent_path().empty() ? fs::path(".") : report.parent_path();
+    if (fs::is_directory(report, ec)) throw InputError(o.report, "is a folder, not a file");
+    if (!fs::is_directory(folder, ec) || ::access(folder.c_str(), W_OK | X_OK) != 0) {
+      throw InputError(o.report, "cannot write here (does the folder exist and is it writable?)");
+    }
+  }
   settings::Settings settings = read_settings(o.settings);
   if (o.no_hatching) settings.set("hatching", "false", "--no-hatching");
   const slice::SliceOptions slicing = slice_options(settings);

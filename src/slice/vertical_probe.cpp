@@ -22,9 +22,12 @@ VerticalProbe::VerticalProbe(const mesh::TexturedMesh& mesh) : mesh_(&mesh) {
     x1 = std::max(x1, v[0]);
     y1 = std::max(y1, v[1]);
   }
-  // About two triangles per cell on average, at most 2^22 cells.
+  // About two triangles per cell on average, at most 2^22 cells, and at most 2048 along either
+  // axis: a mesh flat in x or y has next to no area, and an area rule alone would cut its long
+  // side into millions of cells.
   const double w = std::max(x1 - x0_, 1e-9), h = std::max(y1 - y0_, 1e-9);
-  cell_ = std::max(std::sqrt(w * h / (0.5 * static_cast<double>(n))), std::sqrt(w * h / 4194304.0));
+  cell_ = std::max({std::sqrt(w * h / (0.5 * static_cast<double>(n))), std::sqrt(w * h / 4194304.0),
+                    std::max(w, h) / 2048.0});
   nx_ = static_cast<std::size_t>(w / cell_) + 1;
   ny_ = static_cast<std::size_t>(h / cell_) + 1;
   auto cells_of = [&](std::size_t t, auto&& visit) {
