@@ -2,12 +2,8 @@
 // hatch3d slice MESH -o OUT.gcode: the whole pipeline. Load, slice, hatch (eq. 1-3), plan
 // toolpaths (walls, skins with horizontal hatching, infill, prime tower), write G-code, and on
 // request a JSON report with the estimate of the same print without hatching beside it.
-#include <unistd.h>
-
-#include <array>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -79,16 +75,7 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
   if (o.output.empty()) throw InputError("-o", "an output G-code file is required");
   // The report's folder is checked now: a report that cannot be written after the G-code was
   // renamed into place would leave a file behind an error.
-  if (!o.report.empty()) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const fs::path report(o.report);
-    const fs::path folder = report.parent_path().empty() ? fs::path(".") : report.parent_path();
-    if (fs::is_directory(report, ec)) throw InputError(o.report, "is a folder, not a file");
-    if (!fs::is_directory(folder, ec) || ::access(folder.c_str(), W_OK | X_OK) != 0) {
-      throw InputError(o.report, "cannot write here (does the folder exist and is it writable?)");
-    }
-  }
+  if (!o.report.empty()) check_can_write(o.report);
   settings::Settings settings = read_settings(o.settings);
   if (o.no_hatching) settings.set("hatching", "false", "--no-hatching");
   const slice::SliceOptions slicing = slice_options(settings);
@@ -123,12 +110,7 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
     // A model larger than the machine is refused before the long part (the exact check of every
     // bead against the build volume, nozzle offsets and all, comes when the G-code is written).
     {
-      std::array<double, 3> lo{}, hi{};
-      for (std::size_t k = 0; k < m.positions.size(); ++k)
-        for (int a = 0; a < 3; ++a) {
-          lo[a] = k == 0 ? m.positions[k][a] : std::min(lo[a], m.positions[k][a]);
-          hi[a] = k == 0 ? m.positions[k][a] : std::max(hi[a], m.positions[k][a]);
-        }
+      const auto& [lo, hi] = m.report.bbox_mm;
       const double size[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
       if (size[0] > printer.width || size[1] > printer.depth || size[2] > printer.height) {
         auto mm = [](double v) { return std::to_string(static_cast<long>(std::lround(v))); };

@@ -34,4 +34,15 @@ void write_file_atomically(const std::string& path, const std::function<void(std
   }
 }
 
+void check_can_write(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path target(path);
+  const fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  if (fs::is_directory(target, ec)) throw InputError(path, "is a folder, not a file");
+  if (!fs::is_directory(folder, ec) || ::access(folder.c_str(), W_OK | X_OK) != 0) {
+    throw InputError(path, "cannot write here (does the folder exist and is it writable?)");
+  }
+}
+
 }  // namespace hatch3d

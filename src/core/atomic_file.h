@@ -13,4 +13,8 @@ namespace hatch3d {
 // and InputError(path, reason) is thrown (or `write`'s own exception rethrown).
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 
+// Throws InputError(path, reason) unless `path` could be written: not a folder, and its folder
+// exists and is writable. For checks before long work whose file is only written at the end.
+void check_can_write(const std::string& path);
+
 }  // namespace hatch3d

@@ -3,13 +3,9 @@
 // that summarises them, the start code, the layers and the end code into a temporary that is
 // renamed over the target. estimate_print runs the same code and keeps only the numbers, so
 // the two always agree.
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
 #include <string>
-#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -24,16 +20,7 @@ struct GcodeWriter::State {
       : path(std::move(p)), machine(std::move(m)), job(std::move(j)) {
     validate(machine);  // its errors name the setting, which says more than the output path
     if (!path.empty()) {
-      // Where the file will go is checked now, not after every layer was planned (the file
-      // itself is only written by finish()).
-      namespace fs = std::filesystem;
-      std::error_code ec;
-      const fs::path target(path);
-      const fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-      if (fs::is_directory(target, ec)) throw InputError(path, "is a folder, not a file");
-      if (!fs::is_directory(folder, ec) || ::access(folder.c_str(), W_OK | X_OK) != 0) {
-        throw InputError(path, "cannot write here (does the folder exist and is it writable?)");
-      }
+      check_can_write(path);  // now, not after every layer was planned (finish() writes the file)
       layers = std::tmpfile();  // deleted by the system when closed, also if the process dies
       if (!layers) throw InputError(path, "cannot create a temporary file for the layers");
     }
