@@ -272,6 +272,51 @@ TEST(MeshLoad, ObjNegativeIndicesQuadsAndNgons) {
   EXPECT_EQ(prism.report.self_intersecting, std::optional<bool>(false));
 }
 
+TEST(MeshLoad, ObjReaderKeepsWhatTheFileSays) {
+  // Faces may name vertices defined after them; `v x y z r g b` colours count only when every
+  // vertex has them; `o`/`g` start parts; a face of 300 corners keeps all of them (a byte-sized
+  // corner count would wrap); `f` lines of one or two corners are skipped with a warning.
+  const std::string tetra_faces = "f 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n";
+  const std::string coloured_v = "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nv 0 0 1 1 1 1\n";
+  const auto forward = load_mesh(test::write_temp("fwd.obj", "o a\n" + tetra_faces + "l 1 2\nf 1 2\n" + coloured_v));
+  EXPECT_EQ(forward.triangle_count(), 4u);
+  EXPECT_NEAR(*forward.report.volume_mm3, 1.0 / 6.0, 1e-12);
+  ASSERT_EQ(forward.vertex_colors.size(), 4u);
+  EXPECT_EQ(forward.report.parts, 1u);
+  bool warned = false;
+  for (const auto& w : forward.report.warnings) warned = warned || w.find("fewer than three corners") != std::string::npos;
+  EXPECT_TRUE(warned);
+  const auto partly = load_mesh(test::write_temp("partly.obj", "v 0 0 0 1 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n" + tetra_faces));
+  EXPECT_TRUE(partly.vertex_colors.empty());
+
+  // Two groups: two parts, each triangle knows its own.
+  const auto two = load_mesh(test::write_temp("two.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\ng first\nf 1 3 2\nf 1 2 4\n"
+                                                         "g second\nf 2 3 4\nf 3 1 4\n"));
+  EXPECT_EQ(two.report.parts, 2u);
+  ASSERT_EQ(two.triangle_part.size(), 4u);
+  EXPECT_EQ(std::count(two.triangle_part.begin(), two.triangle_part.end(), 0), 2);
+  EXPECT_EQ(std::count(two.triangle_part.begin(), two.triangle_part.end(), 1), 2);
+
+  // A 300-gon prism: the cap faces keep their 300 corners (298 triangles each).
+  std::string prism;
+  const int n = 300;
+  for (int z = 0; z < 2; ++z)
+    for (int i = 0; i < n; ++i)
+      prism += "v " + std::to_string(10 * std::cos(2 * M_PI * i / n)) + " " + std::to_string(10 * std::sin(2 * M_PI * i / n)) +
+               " " + std::to_string(z) + "\n";
+  std::string bottom = "f", top = "f";
+  for (int i = 0; i < n; ++i) {
+    bottom += " " + std::to_string(n - i);
+    top += " " + std::to_string(n + 1 + i);
+    prism += "f " + std::to_string(i + 1) + " " + std::to_string((i + 1) % n + 1) + " " + std::to_string(n + (i + 1) % n + 1) +
+             " " + std::to_string(n + i + 1) + "\n";
+  }
+  const auto big = load_mesh(test::write_temp("ngon300.obj", prism + bottom + "\n" + top + "\n"));
+  EXPECT_EQ(big.report.file_faces, static_cast<std::size_t>(n + 2));
+  EXPECT_EQ(big.report.file_triangles, static_cast<std::size_t>(2 * n + 2 * (n - 2)));
+  EXPECT_TRUE(big.report.closed);
+}
+
 TEST(MeshLoad, UvSeamsDoNotSplitVertices) {
   // Two triangles sharing an edge whose corners have different UVs in each face.
   const std::string obj =

@@ -297,6 +297,13 @@ TEST(MeshValidate, BadInputsThrowInputError) {
   expect_error(write_temp("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n"), "refers to vertex 7");
   expect_error(write_temp("uvrange.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/2 3/1\n"), "texture coordinate");
   expect_error(write_temp("lines.obj", "v 0 0 0\nv 1 0 0\nl 1 2\n"), "only lines or points");
+  // Indices past 32 bits used to wrap silently (4294967299 became vertex 3): wrong geometry.
+  expect_error(write_temp("wrap.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4294967299\n"), "beyond");
+  expect_error(write_temp("zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"), "index 0");
+  expect_error(write_temp("back.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n"), "only 3 precede");
+  expect_error(write_temp("cut.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/"), "cut short");
+  expect_error(write_temp("short_v.obj", "v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n"), "fewer than three");
+  expect_error(write_temp("word.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n"), "not an index");
   expect_error(write_temp("bad.stl", "solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 zz\n"), "");
   expect_error(write_temp("bomb.off", "OFF\n3000000000 6 0\n0 0 0\n"), "more than a file");
   const std::string glb = shared_data("textured/box_gltf/BoxTextured.glb");

@@ -86,8 +86,9 @@ bool is_oriented_manifold(const TexturedMesh& mesh);
 // Counts non-manifold edges and vertices. Throws InputError if no mesh can be made.
 void orient_soup(TexturedMesh& mesh);
 
-// Builds the Surface_mesh and validates it: borders, objects, self-intersections, orientation,
-// volume. If options.repair, turns inside-out closed objects outward. Fills mesh.report.
+// Validates the polygon mesh orient_soup made: borders, objects, self-intersections (a
+// Surface_mesh is built only for that check), orientation, volume. If options.repair, turns
+// inside-out closed objects outward. Fills mesh.report and mesh.opposite_corner.
 void validate(TexturedMesh& mesh, const LoadOptions& options);
 
 }  // namespace hatch3d::mesh::detail

@@ -1,15 +1,17 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The one translation unit of src/mesh that instantiates CGAL's Polygon_mesh_processing.
-// Orientation is decided by CGAL on the soup and on a copy of the Surface_mesh; the decision
-// is then applied to our per-corner arrays, so UVs always stay with their corners.
-#include <CGAL/Polygon_mesh_processing/connected_components.h>
+// Orientation is decided by CGAL on the soup and, for nested closed objects, on a Surface_mesh
+// of them; the decision is then applied to our per-corner arrays, so UVs always stay with their
+// corners. Borders and objects come from the corner adjacency itself.
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
+#include <stdexcept>
 
 #include "core/error.h"
 #include "mesh/import.h"
@@ -159,44 +161,89 @@ std::vector<std::uint8_t> nesting_flips(const TexturedMesh& mesh, const std::vec
   return flip;
 }
 
+// Border cycles and connected components from the corner adjacency (no Surface_mesh copy:
+// at a million triangles it was the load's largest allocation). After orient_soup every
+// vertex has at most one border fan, so each border halfedge has exactly one successor.
+struct Topology {
+  std::size_t border_halfedges = 0, border_cycles = 0, components = 0;
+  std::vector<std::size_t> component;         // per triangle
+  std::vector<std::uint8_t> component_open;   // per component: it has a border
+};
+
+Topology topology(const TexturedMesh& mesh) {
+  const std::vector<std::uint32_t>& opposite = mesh.opposite_corner;
+  const std::size_t n = mesh.triangles.size();
+  auto from = [&mesh](std::size_t k) { return mesh.triangles[k / 3][k % 3]; };
+  auto to = [&mesh](std::size_t k) { return mesh.triangles[k / 3][(k % 3 + 1) % 3]; };
+  Topology t;
+  // The border beside corner k runs to(k) -> from(k); the next one leaves from(k).
+  std::vector<std::uint32_t> border_leaving(mesh.positions.size(), kBorder);
+  for (std::size_t k = 0; k < opposite.size(); ++k) {
+    if (opposite[k] != kBorder) continue;
+    ++t.border_halfedges;
+    std::uint32_t& slot = border_leaving[to(k)];
+    if (slot != kBorder) throw std::logic_error("validate: a vertex has two border fans");
+    slot = static_cast<std::uint32_t>(k);
+  }
+  std::vector<std::uint8_t> visited(t.border_halfedges > 0 ? opposite.size() : 0, 0);
+  for (std::size_t k = 0; k < opposite.size() && t.border_halfedges > 0; ++k) {
+    if (opposite[k] != kBorder || visited[k]) continue;
+    ++t.border_cycles;
+    for (std::size_t b = k; !visited[b];) {
+      visited[b] = 1;
+      b = border_leaving[from(b)];
+      if (b == kBorder) throw std::logic_error("validate: a border does not close");
+    }
+  }
+  // Components: flood fill across paired edges, numbered by their lowest triangle.
+  constexpr std::size_t unset = static_cast<std::size_t>(-1);
+  t.component.assign(n, unset);
+  std::vector<std::uint32_t> stack;
+  for (std::size_t seed = 0; seed < n; ++seed) {
+    if (t.component[seed] != unset) continue;
+    const std::size_t id = t.components++;
+    t.component_open.push_back(0);
+    t.component[seed] = id;
+    stack.push_back(static_cast<std::uint32_t>(seed));
+    while (!stack.empty()) {
+      const std::uint32_t f = stack.back();
+      stack.pop_back();
+      for (int c = 0; c < 3; ++c) {
+        const std::uint32_t o = opposite[3 * f + c];
+        if (o == kBorder) {
+          t.component_open[id] = 1;
+          continue;
+        }
+        if (t.component[o / 3] == unset) {
+          t.component[o / 3] = id;
+          stack.push_back(o / 3);
+        }
+      }
+    }
+  }
+  return t;
+}
+
 }  // namespace
 
 void validate(TexturedMesh& mesh, const LoadOptions& options) {
   MeshReport& r = mesh.report;
   StepTimer timer(r, options.progress);
-  SurfaceMesh sm = build_surface_mesh(mesh);
-  timer.mark("build mesh", "finding components", 0.68);
-
-  // Borders: edges with one face, and the cycles they form.
-  std::size_t border_halfedges = 0, cycles = 0;
-  auto visited = sm.add_property_map<Halfedge, bool>("h:visited", false).first;
-  for (Halfedge h : sm.halfedges()) {
-    if (!sm.is_border(h)) continue;
-    ++border_halfedges;
-    if (visited[h]) continue;
-    ++cycles;
-    for (Halfedge g : CGAL::halfedges_around_face(h, sm)) visited[g] = true;
-  }
-  sm.remove_property_map(visited);
-  r.border_edges = border_halfedges;
-  r.borders = cycles;
-  r.closed = border_halfedges == 0;
+  mesh.opposite_corner = opposite_corners(mesh);
+  Topology topo = topology(mesh);
+  timer.mark("components", options.check_self_intersections ? "self-intersections" : "orienting", 0.70);
+  r.border_edges = topo.border_halfedges;
+  r.borders = topo.border_cycles;
+  r.closed = topo.border_halfedges == 0;
   r.manifold = r.non_manifold_edges == 0 && r.non_manifold_vertices == 0;
-
-  // Objects are connected components; each is closed or not.
-  auto fcc = sm.add_property_map<Face, std::size_t>("f:cc", 0).first;
-  const std::size_t components = PMP::connected_components(sm, fcc);
-  std::vector<std::size_t> component(mesh.triangles.size());
-  for (Face f : sm.faces()) component[f] = fcc[f];
-  std::vector<std::uint8_t> component_open(components, 0);
-  for (Halfedge h : sm.halfedges()) {
-    if (sm.is_border(h)) component_open[fcc[sm.face(sm.opposite(h))]] = 1;
-  }
+  const std::size_t components = topo.components;
+  const std::vector<std::size_t>& component = topo.component;
+  const std::vector<std::uint8_t>& component_open = topo.component_open;
   r.objects = components;
   r.closed_objects = static_cast<std::size_t>(std::count(component_open.begin(), component_open.end(), 0));
 
-  timer.mark("components", options.check_self_intersections ? "self-intersections" : "orienting", 0.70);
   if (options.check_self_intersections) {
+    const SurfaceMesh sm = build_surface_mesh(mesh);
     std::vector<std::pair<Face, Face>> pairs;
     PMP::self_intersections<CGAL::Parallel_if_available_tag>(sm.faces(), sm, std::back_inserter(pairs));
     r.self_intersecting_pairs = pairs.size();
@@ -211,7 +258,7 @@ void validate(TexturedMesh& mesh, const LoadOptions& options) {
   if (r.closed_objects >= 2) {
     flip = nesting_flips(mesh, component, component_open);
   } else {
-    for (Face f : sm.faces()) flip[f] = !component_open[fcc[f]] && volume[fcc[f]] < 0 ? 1 : 0;
+    for (std::size_t t = 0; t < flip.size(); ++t) flip[t] = !component_open[component[t]] && volume[component[t]] < 0 ? 1 : 0;
   }
   const std::size_t to_flip = static_cast<std::size_t>(std::count(flip.begin(), flip.end(), 1));
   std::set<std::size_t> flipped_objects;
@@ -223,6 +270,7 @@ void validate(TexturedMesh& mesh, const LoadOptions& options) {
     r.repairs.push_back("reversed " + std::to_string(to_flip) + " triangles of " + std::to_string(flipped_objects.size()) +
                         " inside-out objects so that they face outward");
     volume = signed_volumes(mesh, component, components);
+    mesh.opposite_corner = opposite_corners(mesh);  // a flip renames the triangle's corners
   }
   timer.mark("orientation", "done", 1.0);
   r.outward = r.closed_objects > 0 && (to_flip == 0 || options.repair);

@@ -30,10 +30,22 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 struct Context {
   const mesh::TexturedMesh& mesh;
   const std::vector<std::uint32_t>& opposite;  // mesh::TexturedMesh::opposite_corner
-  std::vector<Vec3> normals;                   // per triangle
   std::uint32_t source(std::uint32_t k) const { return mesh.triangles[k / 3][k % 3]; }
   std::uint32_t target(std::uint32_t k) const { return mesh.triangles[k / 3][(k % 3 + 1) % 3]; }
 };
+
+// Computed where a segment needs it rather than stored: a per-triangle array was 24 MB at a
+// million triangles, and each triangle is met once or twice per layer it crosses.
+Vec3 unit_normal(const mesh::TexturedMesh& m, std::uint32_t t) {
+  const auto& a = m.positions[m.triangles[t][0]];
+  const auto& b = m.positions[m.triangles[t][1]];
+  const auto& e = m.positions[m.triangles[t][2]];
+  const Vec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{e[0] - a[0], e[1] - a[1], e[2] - a[2]};
+  Vec3 n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  if (length > 0) n = {n[0] / length, n[1] / length, n[2] / length};
+  return n;
+}
 
 // Where the plane at height z crosses the edge of halfedge k (one end above, one below).
 OutlinePoint crossing(const Context& c, std::uint32_t k, double z) {
@@ -99,7 +111,7 @@ Chain walk(const Context& c, std::uint32_t f, std::uint32_t h, double z, std::ve
     s.uv_begin = uv_at(c, h, entry.t);
     s.uv_end = uv_at(c, out, exit.t);
     s.has_uv = c.mesh.has_uv[f] != 0;
-    s.normal = c.normals[f];
+    s.normal = unit_normal(c.mesh, f);
     chain.points.push_back(entry);
     chain.segments.push_back(s);
     const std::uint32_t next = c.opposite[out];
@@ -374,10 +386,10 @@ void nest(Layer& layer) {
 
 }  // namespace
 
-// What every range of layers shares: the planes, the face normals, the faces of each layer.
+// What every range of layers shares: the planes and the faces of each layer.
 struct Slicer::Impl {
   Impl(const mesh::TexturedMesh& mesh, const SliceOptions& o, std::vector<std::uint32_t> adjacency)
-      : m(mesh), options(o), computed(std::move(adjacency)), c{mesh, computed.empty() ? mesh.opposite_corner : computed, {}} {}
+      : m(mesh), options(o), computed(std::move(adjacency)), c{mesh, computed.empty() ? mesh.opposite_corner : computed} {}
 
   const mesh::TexturedMesh& m;
   SliceOptions options;
@@ -407,19 +419,6 @@ Slicer::Slicer(const mesh::TexturedMesh& m, const SliceOptions& options) {
     d.timings_s.emplace_back(step, std::chrono::duration<double>(now - last).count());
     last = now;
   };
-  Context& c = d.c;
-  c.normals.resize(m.triangles.size());
-  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
-    const auto& a = m.positions[m.triangles[t][0]];
-    const auto& b = m.positions[m.triangles[t][1]];
-    const auto& e = m.positions[m.triangles[t][2]];
-    const Vec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{e[0] - a[0], e[1] - a[1], e[2] - a[2]};
-    Vec3 n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-    const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    if (length > 0) n = {n[0] / length, n[1] / length, n[2] / length};
-    c.normals[t] = n;
-  }
-  mark("normals");
 
   // Faces by the layers whose plane they cross: zmin < plane <= zmax (compressed rows).
   std::vector<double> z(d.planes.size());

@@ -22,16 +22,19 @@ VerticalProbe::VerticalProbe(const mesh::TexturedMesh& mesh) : mesh_(&mesh) {
     x1 = std::max(x1, v[0]);
     y1 = std::max(y1, v[1]);
   }
-  // About two triangles per cell on average, at most 2^22 cells, and at most 2048 along either
-  // axis: a mesh flat in x or y has next to no area, and an area rule alone would cut its long
-  // side into millions of cells.
+  // About four triangles per cell on average (a triangle lands in two or three cells, so the
+  // lists stay near 3 entries per triangle; rays are few, one per skin sample), at most 2^22
+  // cells, and at most 2048 along either axis: a mesh flat in x or y has next to no area, and
+  // an area rule alone would cut its long side into millions of cells.
   const double w = std::max(x1 - x0_, 1e-9), h = std::max(y1 - y0_, 1e-9);
-  cell_ = std::max({std::sqrt(w * h / (0.5 * static_cast<double>(n))), std::sqrt(w * h / 4194304.0),
+  cell_ = std::max({std::sqrt(w * h / (0.25 * static_cast<double>(n))), std::sqrt(w * h / 4194304.0),
                     std::max(w, h) / 2048.0});
   nx_ = static_cast<std::size_t>(w / cell_) + 1;
   ny_ = static_cast<std::size_t>(h / cell_) + 1;
   auto cells_of = [&](std::size_t t, auto&& visit) {
     const auto& tri = mesh.triangles[t];
+    const auto &a = p[tri[0]], &b = p[tri[1]], &d = p[tri[2]];
+    if ((b[0] - a[0]) * (d[1] - a[1]) - (d[0] - a[0]) * (b[1] - a[1]) == 0) return;  // edge-on: never hit
     double a0 = INFINITY, b0 = INFINITY, a1 = -INFINITY, b1 = -INFINITY;
     for (int c = 0; c < 3; ++c) {
       a0 = std::min(a0, p[tri[c]][0]);
