@@ -4,6 +4,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "hatch/displace.h"
 #include "polygon/polygon.h"
@@ -41,11 +42,30 @@ std::vector<Region> nest_rings(const std::vector<polygon::Ring>& rings) {
     if (area[i] > 0) outers.push_back(i);
   }
   std::sort(outers.begin(), outers.end(), [&area](std::size_t a, std::size_t b) { return area[a] < area[b]; });
+  // Bounding boxes first: a hole lies inside its outer, so its box lies inside the outer's
+  // (exact comparisons). Without this a layer of many islands tested every hole against all.
+  struct Box {
+    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    explicit Box(const std::vector<Vec2>& points) {
+      for (const Vec2& p : points) {
+        x0 = std::min(x0, p[0]), y0 = std::min(y0, p[1]);
+        x1 = std::max(x1, p[0]), y1 = std::max(y1, p[1]);
+      }
+    }
+    bool contains(const Box& b) const { return x0 <= b.x0 && y0 <= b.y0 && b.x1 <= x1 && b.y1 <= y1; }
+  };
   std::vector<Region> regions(outers.size());
-  for (std::size_t k = 0; k < outers.size(); ++k) regions[k].outer = rings[outers[k]].points;
+  std::vector<Box> outer_box;
+  outer_box.reserve(outers.size());
+  for (std::size_t k = 0; k < outers.size(); ++k) {
+    regions[k].outer = rings[outers[k]].points;
+    outer_box.emplace_back(regions[k].outer);
+  }
   for (std::size_t i = 0; i < rings.size(); ++i) {
     if (area[i] > 0) continue;
+    const Box hole_box(rings[i].points);
     for (std::size_t k = 0; k < outers.size(); ++k) {
+      if (!outer_box[k].contains(hole_box)) continue;
       // A vertex of the hole that is not on the outer decides (rings do not cross).
       int w = 0;
       for (const Vec2& p : rings[i].points) {
