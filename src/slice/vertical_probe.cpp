@@ -1,7 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Vertical rays for skin lightness. The answer only selects where the texture is read, so plain
-// doubles suffice here: a ray through an edge shared by two faces reads either, and both give
-// the same UV there (up to a seam).
+// Vertical rays for skin lightness. Whether a ray meets a face is decided exactly: inside (or on
+// the boundary of) the face's shadow by exact orientation predicates, at or beyond the ray's
+// start by the face's corner heights where they decide it. Interpolated doubles failed both
+// ways: a ray through an edge shared by two faces could miss both (each barycentric a rounding
+// below 0), and a flat top exactly at the ray's start could come out a rounding below it (a
+// slab's hatched top read grey 0.5 on 6 % of its pieces, a box's on 93 %). The barycentric
+// weights then only select where the texture is read.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -34,7 +40,10 @@ VerticalProbe::VerticalProbe(const mesh::TexturedMesh& mesh) : mesh_(&mesh) {
   auto cells_of = [&](std::size_t t, auto&& visit) {
     const auto& tri = mesh.triangles[t];
     const auto &a = p[tri[0]], &b = p[tri[1]], &d = p[tri[2]];
-    if ((b[0] - a[0]) * (d[1] - a[1]) - (d[0] - a[0]) * (b[1] - a[1]) == 0) return;  // edge-on: never hit
+    using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+    if (CGAL::orientation(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]), K::Point_2(d[0], d[1])) == CGAL::COLLINEAR) {
+      return;  // edge-on: never hit
+    }
     double a0 = INFINITY, b0 = INFINITY, a1 = -INFINITY, b1 = -INFINITY;
     for (int c = 0; c < 3; ++c) {
       a0 = std::min(a0, p[tri[c]][0]);
@@ -67,14 +76,27 @@ SurfaceHit VerticalProbe::first_hit(double x, double y, double z, bool upward) c
     const std::uint32_t t = cell_triangles_[k];
     const auto& tri = mesh_->triangles[t];
     const auto &a = p[tri[0]], &b = p[tri[1]], &d = p[tri[2]];
+    using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+    const K::Point_2 pa(a[0], a[1]), pb(b[0], b[1]), pd(d[0], d[1]), q(x, y);
+    const CGAL::Orientation face = CGAL::orientation(pa, pb, pd);
+    if (face == CGAL::COLLINEAR) continue;  // seen edge-on
+    const CGAL::Orientation o1 = CGAL::orientation(pa, pb, q), o2 = CGAL::orientation(pb, pd, q),
+                            o3 = CGAL::orientation(pd, pa, q);
+    if ((o1 != face && o1 != CGAL::COLLINEAR) || (o2 != face && o2 != CGAL::COLLINEAR) ||
+        (o3 != face && o3 != CGAL::COLLINEAR)) {
+      continue;
+    }
+    const double z_lo = std::min({a[2], b[2], d[2]}), z_hi = std::max({a[2], b[2], d[2]});
+    if (upward ? z_hi < z : z_lo > z) continue;  // wholly behind the ray's start
     const double det = (b[0] - a[0]) * (d[1] - a[1]) - (d[0] - a[0]) * (b[1] - a[1]);
-    if (det == 0) continue;  // seen edge-on
-    const double l1 = ((x - a[0]) * (d[1] - a[1]) - (d[0] - a[0]) * (y - a[1])) / det;
-    const double l2 = ((b[0] - a[0]) * (y - a[1]) - (x - a[0]) * (b[1] - a[1])) / det;
+    const double l1 = std::clamp(((x - a[0]) * (d[1] - a[1]) - (d[0] - a[0]) * (y - a[1])) / det, 0.0, 1.0);
+    const double l2 = std::clamp(((b[0] - a[0]) * (y - a[1]) - (x - a[0]) * (b[1] - a[1])) / det, 0.0, 1.0 - l1);
     const double l0 = 1 - l1 - l2;
-    if (l0 < 0 || l1 < 0 || l2 < 0) continue;
-    const double hz = l0 * a[2] + l1 * b[2] + l2 * d[2];
-    const double distance = upward ? hz - z : z - hz;
+    const double hz = std::clamp(l0 * a[2] + l1 * b[2] + l2 * d[2], z_lo, z_hi);
+    // A face wholly at or beyond the start is met however its interpolated height rounds.
+    const bool wholly_ahead = upward ? z_lo >= z : z_hi <= z;
+    double distance = upward ? hz - z : z - hz;
+    if (wholly_ahead) distance = std::max(distance, 0.0);
     if (distance < 0 || distance >= best_distance) continue;
     best_distance = distance;
     best.triangle = t;
