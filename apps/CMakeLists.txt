@@ -1,1 +1,2 @@
 add_subdirectory(hatch3d)
+add_subdirectory(tools)

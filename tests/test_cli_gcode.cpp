@@ -1007,6 +1007,64 @@ std::string plaque_args(const std::string& more = "") {
   return "slice -q " + test::quoted(test::project_data(kPlaque)) + " --scale 0.3 --set layer_height=0.2 --set first_layer_height=0.2 " + more;
 }
 
+// Monotone-chain convex hull, counter-clockwise (an independent check of the shield's shape).
+std::vector<std::array<double, 2>> hull_of(std::vector<std::array<double, 2>> p) {
+  std::sort(p.begin(), p.end());
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return p;
+  auto cross = [](const auto& o, const auto& a, const auto& b) {
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+  };
+  std::vector<std::array<double, 2>> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+TEST(CliGcode, OozeShieldIsAWallAroundThePartOnEveryLayerByThatLayersTool) {
+  const std::string dir = test::out_dir();
+  fs::create_directories(dir);
+  const std::string out = dir + "/shield.gcode";
+  const CliResult r = run_hatch3d(plaque_args("--set ooze_shield=true --set ooze_shield_distance=2 --set prime_tower=false "
+                                              "--set skirt_loops=0 -o " + test::quoted(out)),
+                                  dir + "/shield");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Scan scan = scan_gcode(test::slurp(out), 0);
+  ASSERT_GT(scan.layer_comments, 10u);
+  std::map<int, std::vector<std::array<double, 2>>> shield, part;
+  std::map<int, std::set<int>> shield_tools, part_tools;
+  for (const Bead& b : scan.beads) {
+    (b.feature == "SKIRT" ? shield : part)[b.layer].push_back({b.x, b.y});
+    (b.feature == "SKIRT" ? shield_tools : part_tools)[b.layer].insert(b.tool);
+  }
+  std::size_t checked = 0;
+  for (const auto& [layer, points] : part) {
+    ASSERT_TRUE(shield.count(layer)) << "layer " << layer << " has no shield";
+    EXPECT_EQ(shield_tools[layer], part_tools[layer]) << "layer " << layer;
+    const auto ring = hull_of(shield[layer]);
+    ASSERT_GE(ring.size(), 3u);
+    double nearest = INFINITY;  // part beads keep the shield's distance, less the hatching offsets
+    for (const auto& q : points) {
+      for (std::size_t k = 0; k < ring.size(); ++k) {
+        const auto &a = ring[k], &b = ring[(k + 1) % ring.size()];
+        const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
+        nearest = std::min(nearest, ((b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0])) / len);
+      }
+    }
+    EXPECT_GT(nearest, 1.5) << "layer " << layer;
+    ++checked;
+  }
+  EXPECT_EQ(checked, part.size());
+}
+
 TEST(CliGcode, MissingMeshExitsWith2AndWritesNothing) {
   const std::string missing = test::project_data("samples/plaque/no-such-file.obj");
   expect_refused("slice " + test::quoted(missing), missing, test::out_dir());

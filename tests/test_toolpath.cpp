@@ -268,6 +268,80 @@ TEST(Toolpath, OutlinesOnTheSameFacetsAreSkinnedByTheRule) {
   EXPECT_NEAR(extruded_length(plans[37], Feature::skin) * 0.35, kPi * r * r, 0.02 * kPi * r * r);
 }
 
+// Signed distance from q to the boundary of a convex counter-clockwise ring: positive inside.
+double inside_distance(const std::vector<Vec2>& ring, const Vec2& q) {
+  double d = INFINITY;
+  for (std::size_t k = 0; k < ring.size(); ++k) {
+    const Vec2 &a = ring[k], &b = ring[(k + 1) % ring.size()];
+    const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
+    d = std::min(d, ((b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0])) / len);
+  }
+  return d;
+}
+
+TEST(Toolpath, OozeShieldHoldsEveryLayerAndStandsOnItself) {
+  // A sphere of radius 10 as circles every 0.1 mm: the shield of each layer keeps its distance
+  // from that layer's outline, and leans in no more than the angle allows from the one below.
+  ToolpathSettings s;
+  s.ooze_shield = true;
+  s.ooze_shield_distance = 2;
+  s.ooze_shield_angle_deg = 60;
+  const std::size_t n = 200;
+  std::vector<std::vector<Vec2>> points(n + 20);  // 20 empty layers on top: no shield there
+  std::vector<double> heights(n + 20, 0.1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double z = 0.1 * (static_cast<double>(i) + 0.5) - 10;
+    const double r = std::sqrt(100 - z * z);
+    for (int k = 0; k < 90; ++k) points[i].push_back({3 + r * std::cos(2 * kPi * k / 90), -1 + r * std::sin(2 * kPi * k / 90)});
+  }
+  const OozeShields shields = ooze_shields(points, heights, s);
+  ASSERT_EQ(shields.size(), n + 20);
+  const double lean = 0.1 * std::tan(60 * kPi / 180);
+  for (std::size_t i = 0; i < n; ++i) {
+    ASSERT_GE(shields[i].size(), 3u) << i;
+    EXPECT_GT(ring_area(shields[i]), 0) << "counter-clockwise";
+    double nearest = INFINITY;
+    for (const Vec2& p : points[i]) nearest = std::min(nearest, inside_distance(shields[i], p));
+    EXPECT_GE(nearest, 2 - 1e-9) << "layer " << i;
+    if (i + 1 < n) {
+      double out = 0;  // how far the shield above sticks out of this one
+      for (const Vec2& q : shields[i + 1]) out = std::max(out, -inside_distance(shields[i], q));
+      EXPECT_LE(out, lean * 1.001 + 1e-9) << "layer " << i;
+    }
+  }
+  // Below the equator the shield leans out from the small bottom circles toward the equator's
+  // size, not wider: the bottom layer's shield is far smaller than a cylinder around the sphere.
+  const double bottom_area = ring_area(shields[0]), equator_area = ring_area(shields[n / 2]);
+  EXPECT_LT(bottom_area, 0.9 * equator_area);
+  for (std::size_t i = n; i < n + 20; ++i) EXPECT_TRUE(shields[i].empty()) << i;
+}
+
+TEST(Toolpath, OozeShieldIsPrintedOnEveryLayerAroundThePart) {
+  ToolpathSettings s = no_tower();
+  s.ooze_shield = true;
+  s.ooze_shield_distance = 3;
+  s.skirt_loops = 1;
+  s.skirt_distance = 2;
+  const auto plans = plan_toolpaths(prism({square(0, 0, 10)}, 6), nullptr, s);
+  for (const LayerPlan& p : plans) {
+    const Path* shield = nullptr;
+    for (const Path& path : p.paths)
+      if (path.feature == Feature::skirt && path.closed && (p.index > 0 || ring_area(path.points) < 250))
+        shield = &path;
+    ASSERT_NE(shield, nullptr) << "layer " << p.index;
+    for (const Path& path : p.paths) {
+      if (path.feature == Feature::skirt) continue;
+      for (const Vec2& q : path.points) EXPECT_GE(inside_distance(shield->points, q), 3 - 1e-9) << "layer " << p.index;
+    }
+  }
+  // The first layer's skirt goes around the shield (a square of 10 grown by 3: 248.3 mm^2), 2 mm
+  // out plus half a line: 10^2 + 4·10·5.175 + π·5.175^2 = 391 mm^2.
+  double skirt = 0;
+  for (const Path& path : plans[0].paths)
+    if (path.feature == Feature::skirt) skirt = std::max(skirt, ring_area(path.points));
+  EXPECT_NEAR(skirt, 100 + 40 * 5.175 + kPi * 5.175 * 5.175, 2.0);
+}
+
 TEST(Toolpath, AbsurdSettingsAreRefused) {
   ToolpathSettings s;
   s.line_width = -1;

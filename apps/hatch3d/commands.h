@@ -23,5 +23,6 @@ Command add_slice_outlines_command(CLI::App& app);
 Command add_hatch_outlines_command(CLI::App& app);
 Command add_slice_command(CLI::App& app);
 Command add_settings_command(CLI::App& app);
+Command add_preview_command(CLI::App& app);
 
 }  // namespace hatch3d::cli

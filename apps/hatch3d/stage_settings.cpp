@@ -248,6 +248,9 @@ toolpath::ToolpathSettings toolpath_settings(const Settings& s, const gcode::Mac
   t.prime_tower = s.flag("prime_tower");
   t.prime_tower_size = s.number("prime_tower_size");
   t.prime_tower_density = s.number("prime_tower_density") / 100.0;
+  t.ooze_shield = s.flag("ooze_shield");
+  t.ooze_shield_distance = s.number("ooze_shield_distance");
+  t.ooze_shield_angle_deg = s.number("ooze_shield_angle");
   t.skirt_loops = s.integer("skirt_loops");
   t.skirt_distance = s.number("skirt_distance");
   t.black_extruder = s.integer("black_extruder");

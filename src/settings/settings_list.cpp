@@ -152,6 +152,9 @@ std::vector<SettingInfo> make_list() {
                    "Y of the tower's centre on the bed (auto: 25 mm inside the bed's back-right corner)");
   r.number("prime_tower_size", "mm", "15", 1, 100, "side of the square tower");
   r.number("prime_tower_density", "%", "20", 1, 100, "share of the tower's half-width filled with concentric loops, from the outside in");
+  r.boolean("ooze_shield", "false", "print one wall around the part on every layer, with that layer's tool, to catch what the idle nozzle oozes");
+  r.number("ooze_shield_distance", "mm", "2", 0.1, 50, "distance of the ooze shield from the convex hull of each layer's outlines");
+  r.number("ooze_shield_angle", "deg", "60", 0, 89, "steepest lean of the ooze shield's wall from vertical (it follows the part inward above its widest layer)");
   r.integer("skirt_loops", "", "1", 0, 20, "loops around the first layer's parts and tower (0: no skirt)");
   r.number("skirt_distance", "mm", "3", 0, 50, "distance of the skirt from the parts");
 

@@ -60,7 +60,10 @@ void add_hatched_skin(const Regions& regions, bool upward, const hatch::HatchedL
                       std::vector<Path>& out) {
   if (regions.empty()) return;
   const double h = layer.z_top - layer.z_bottom;
-  const double z = upward ? layer.z_top : layer.z_bottom;
+  // Rays start at the layer's slice plane: the surface a top skin shows lies above it (at or
+  // below the layer's top: the top layer's z_top, a sum of heights, can overshoot the mesh's top
+  // by a rounding, and a ray from there missed the top face), a bottom skin's below it.
+  const double z = layer.z;
   const bool white = layer.colour == hatch::Colour::white;
   for (const auto& seg : clip_lines(regions, angle, s.hatch_line_distance)) {
     const double dx = seg[1][0] - seg[0][0], dy = seg[1][1] - seg[0][1];
@@ -144,7 +147,7 @@ std::size_t island_of(const Regions& islands, const Vec2& p) {
 }
 
 LayerPlan plan_layer(const hatch::HatchedLayer& layer, const LayerAreas& a, const Regions* skirt_around,
-                     const SkinLightness& lightness, const ToolpathSettings& s) {
+                     const std::vector<Vec2>* shield, const SkinLightness& lightness, const ToolpathSettings& s) {
   LayerPlan plan;
   plan.index = layer.index;
   plan.z = layer.z_top;
@@ -167,6 +170,7 @@ LayerPlan plan_layer(const hatch::HatchedLayer& layer, const LayerAreas& a, cons
                 speed(s.inner_wall_speed), fixed);
     }
   }
+  if (shield && shield->size() >= 3) fixed.push_back(closed_path(Feature::skirt, *shield, w, speed(s.inner_wall_speed)));
 
   // Paths of the part, grouped per island of the outline, in the order walls (inside out, so the
   // outer wall leans on the inner one), skin, infill.
@@ -245,10 +249,27 @@ LayerPlan plan_layer(const hatch::HatchedLayer& layer, const LayerAreas& a, cons
 }  // namespace
 
 std::vector<LayerPlan> plan_toolpaths(const std::vector<hatch::HatchedLayer>& layers, const SkinLightness& lightness,
-                                      const ToolpathSettings& settings, std::size_t begin, std::size_t end) {
+                                      const ToolpathSettings& settings, std::size_t begin, std::size_t end,
+                                      const OozeShields* shields) {
   validate(settings);
   end = std::min(end, layers.size());
   begin = std::min(begin, end);
+  OozeShields own_shields;
+  if (settings.ooze_shield && !shields) {
+    std::size_t count = 0;
+    for (const auto& layer : layers) count = std::max(count, layer.index + 1);
+    std::vector<std::vector<Vec2>> points(count);
+    std::vector<double> heights(count, 0.0);
+    for (const auto& layer : layers) {
+      heights[layer.index] = layer.z_top - layer.z_bottom;
+      for (const auto& r : layer.regions) points[layer.index].insert(points[layer.index].end(), r.outer.begin(), r.outer.end());
+    }
+    own_shields = ooze_shields(points, heights, settings);
+    shields = &own_shields;
+  }
+  auto shield_of = [&](std::size_t index) -> const std::vector<Vec2>* {
+    return settings.ooze_shield && shields && index < shields->size() ? &(*shields)[index] : nullptr;
+  };
   if (settings.progress) settings.progress("planning toolpaths", 0.0);
   const std::vector<LayerAreas> areas = layer_areas(layers, settings, begin, end);
   if (settings.progress) settings.progress("planning toolpaths", 0.5);
@@ -259,9 +280,12 @@ std::vector<LayerPlan> plan_toolpaths(const std::vector<hatch::HatchedLayer>& la
   if (skirt) {
     skirt_around = layers[begin].regions;
     if (settings.prime_tower) skirt_around = hatch::unite_regions(skirt_around, tower_region(settings));
+    const std::vector<Vec2>* shield = shield_of(layers[begin].index);
+    if (shield && shield->size() >= 3) skirt_around = hatch::unite_regions(skirt_around, {hatch::Region{*shield, {}}});
   }
   tbb::parallel_for(begin, end, [&](std::size_t i) {
-    plans[i - begin] = plan_layer(layers[i], areas[i], skirt && i == begin ? &skirt_around : nullptr, lightness, settings);
+    plans[i - begin] = plan_layer(layers[i], areas[i], skirt && i == begin ? &skirt_around : nullptr,
+                                  shield_of(layers[i].index), lightness, settings);
   });
   // Travel length, for the report.
   for (auto& plan : plans) {

@@ -51,6 +51,8 @@ void validate(const ToolpathSettings& s) {
   require(in(s.prime_tower_size, 1, 200), "prime_tower_size", "must lie in [1, 200] mm");
   require(in(s.prime_tower_density, 0.01, 1), "prime_tower_density", "must lie in [1, 100] %");
   require(std::isfinite(s.prime_tower_x) && std::isfinite(s.prime_tower_y), "prime_tower_x", "must be finite");
+  require(in(s.ooze_shield_distance, 0.1, 100), "ooze_shield_distance", "must lie in [0.1, 100] mm");
+  require(in(s.ooze_shield_angle_deg, 0, 89), "ooze_shield_angle", "must lie in [0, 89] degrees");
   require(s.skirt_loops >= 0 && s.skirt_loops <= 50, "skirt_loops", "must lie in [0, 50]");
   require(in(s.skirt_distance, 0, 100), "skirt_distance", "must lie in [0, 100] mm");
   require(s.black_extruder >= 0 && s.white_extruder >= 0 && s.black_extruder < 16 && s.white_extruder < 16,

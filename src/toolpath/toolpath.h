@@ -93,6 +93,11 @@ struct ToolpathSettings {
   // Skirt: loops around the first layer's parts (and the tower).
   int skirt_loops = 1;
   double skirt_distance = 3;          // mm from the parts
+  // Ooze shield: one wall around the part on every layer, printed by the layer's tool right
+  // after the tower, so what the idle nozzle oozes lands on it, not on the part.
+  bool ooze_shield = false;
+  double ooze_shield_distance = 2;     // mm outside the convex hull of each layer's outlines
+  double ooze_shield_angle_deg = 60;   // steepest lean of the shield wall from vertical
   // Which tool prints which colour.
   int black_extruder = 0, white_extruder = 1;
   ProgressCallback progress;
@@ -109,14 +114,30 @@ double bead_area(double width, double height);
 // z, by a vertical ray; nullopt where the ray meets nothing.
 using SkinLightness = std::function<std::optional<double>(double x, double y, double z, bool upward)>;
 
+// Per layer index: the ooze shield's ring (convex, counter-clockwise; empty: none).
+using OozeShields = std::vector<std::vector<Vec2>>;
+
 // Plans layers [begin, end) of `layers` (all of them by default), in parallel after the skin
 // areas are known, and returns their plans. A layer's skin depends on the layers around it:
 // for the plans of a range to equal those of the whole stack, `layers` must hold at least
 // skin_context_layers() layers on each side of the range, wherever the stack has them. The
-// skirt goes on the layer whose index is 0.
+// skirt goes on the layer whose index is 0 (around the shield too). With settings.ooze_shield,
+// `shields` gives every layer's shield (ooze_shields over the whole stack); if null, they are
+// made from `layers` alone, which is right only when `layers` is the whole stack.
 std::vector<LayerPlan> plan_toolpaths(const std::vector<hatch::HatchedLayer>& layers, const SkinLightness& lightness,
                                       const ToolpathSettings& settings, std::size_t begin = 0,
-                                      std::size_t end = static_cast<std::size_t>(-1));
+                                      std::size_t end = static_cast<std::size_t>(-1), const OozeShields* shields = nullptr);
+
+// The ooze shield of every layer of a stack from the points of each layer's outlines
+// (layer_points[i], layer i's, bottom up) and the layers' heights: each shield holds its
+// layer's convex hull grown by ooze_shield_distance and, from the top down, the shield above
+// shrunk by that layer's height · tan(ooze_shield_angle), so the wall stands on itself.
+// Layers with nothing at or above them get no shield.
+OozeShields ooze_shields(const std::vector<std::vector<Vec2>>& layer_points, const std::vector<double>& layer_heights,
+                         const ToolpathSettings& settings);
+
+// Convex hull of points, counter-clockwise (decided with exact predicates).
+std::vector<Vec2> convex_hull(const std::vector<Vec2>& points);
 
 // How many layers above and below a layer decide its skins, for layers no thinner than
 // `thinnest_layer` mm.

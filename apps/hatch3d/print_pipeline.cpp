@@ -1,0 +1,151 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "apps/hatch3d/print_pipeline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "core/error.h"
+#include "preview/outlines.h"
+
+namespace hatch3d::cli {
+namespace {
+
+// The outlines as they are, for a print without hatching: the same engine with no offset.
+hatch::HatchSettings plain(hatch::HatchSettings s) {
+  s.vertical = false;
+  s.diagonal = false;
+  s.static_offset_mm = 0;
+  return s;
+}
+
+}  // namespace
+
+PrintSetup print_setup(const SettingsOptions& options, bool no_hatching) {
+  PrintSetup p;
+  p.settings = read_settings(options);
+  if (no_hatching) p.settings.set("hatching", "false", "--no-hatching");
+  p.slicing = slice_options(p.settings);
+  p.hatching = hatch_settings(p.settings);
+  p.printer = machine(p.settings);
+  p.planning = toolpath_settings(p.settings, p.printer);
+  p.hatched = p.settings.flag("hatching");
+  if (!p.hatched) p.planning.horizontal_hatching = false;
+  return p;
+}
+
+texture::ToneOptions resolved_tone_options(const settings::Settings& settings, const MeshOptions& mesh_options) {
+  texture::ToneOptions tone = tone_options(settings);
+  const texture::ToneOptions cli = mesh_options.tone_options();
+  const MeshOptions defaults;
+  if (mesh_options.tone_source != defaults.tone_source) tone.source = cli.source;
+  if (mesh_options.default_grey != defaults.default_grey) tone.default_grey = cli.default_grey;
+  return tone;
+}
+
+void check_model_fits(const mesh::TexturedMesh& m, const gcode::Machine& printer, const std::string& path) {
+  const auto& [lo, hi] = m.report.bbox_mm;
+  const double size[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+  if (size[0] > printer.width || size[1] > printer.depth || size[2] > printer.height) {
+    auto mm = [](double v) { return std::to_string(static_cast<long>(std::lround(v))); };
+    throw InputError(path, "the model (" + mm(size[0]) + " x " + mm(size[1]) + " x " + mm(size[2]) +
+                               " mm) is larger than the build volume (" + mm(printer.width) + " x " + mm(printer.depth) +
+                               " x " + mm(printer.height) + " mm); try --scale or --unit");
+  }
+}
+
+PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& tones, const slice::Slicer& slicer,
+                       const PrintSetup& setup, const PlanSink& sink, const PlanSink& plain_sink,
+                       slice::SliceReport& slice_report, const ProgressCallback& progress) {
+  const hatch::LightnessAt lightness = preview::mesh_segment_tone(m, tones);
+  const slice::VerticalProbe probe(m);
+  const toolpath::SkinLightness skin = [&](double x, double y, double z, bool upward) -> std::optional<double> {
+    const slice::SurfaceHit hit = probe.first_hit(x, y, z, upward);
+    if (hit.triangle == slice::kNone) return std::nullopt;
+    return texture::tone_at(tones, m, hit.triangle, hit.barycentric);
+  };
+  const toolpath::ToolpathSettings& planning = setup.planning;
+  toolpath::ToolpathSettings plain_planning = planning;
+  plain_planning.horizontal_hatching = false;
+
+  PlanTotals totals;
+  const std::size_t n = slicer.layer_count();
+  double thinnest = std::numeric_limits<double>::infinity();
+  for (const auto& layer : slicer.planes()) thinnest = std::min(thinnest, layer.z_top - layer.z_bottom);
+  const std::size_t context =
+      std::max(toolpath::skin_context_layers(planning, thinnest), toolpath::skin_context_layers(plain_planning, thinnest));
+  const std::size_t window = 32;
+  struct Rolling {  // hatched layers [first, first + layers.size()) of the stack
+    std::size_t first = 0;
+    std::vector<hatch::HatchedLayer> layers;
+  };
+  Rolling rolling, plain_rolling;
+  const hatch::HatchSettings hatch_with = setup.hatched ? setup.hatching : plain(setup.hatching);
+  // Slices and hatches layers up to `hi` (both ways when the print without hatching is wanted),
+  // and forgets those below `lo`.
+  auto advance = [&](std::size_t lo, std::size_t hi) {
+    const std::size_t have = rolling.first + rolling.layers.size();
+    if (hi > have) {
+      slice::LayerStack chunk;
+      chunk.layers = slicer.slice(have, hi);
+      for (const auto& layer : chunk.layers) slice::add_to_report(layer, slice_report);
+      const std::size_t count = chunk.layers.size();
+      for (auto& layer : hatch::hatch_layers(chunk, lightness, hatch_with, 0, count)) rolling.layers.push_back(std::move(layer));
+      if (plain_sink) {
+        for (auto& layer : hatch::hatch_layers(chunk, lightness, plain(setup.hatching), 0, count))
+          plain_rolling.layers.push_back(std::move(layer));
+      }
+    }
+    for (Rolling* r : {&rolling, &plain_rolling}) {
+      if (lo <= r->first) continue;
+      r->layers.erase(r->layers.begin(), r->layers.begin() + static_cast<std::ptrdiff_t>(std::min(lo - r->first, r->layers.size())));
+      r->first = lo;
+    }
+  };
+  toolpath::ToolpathSettings quiet = planning;
+  quiet.progress = nullptr;
+  plain_planning.progress = nullptr;
+  // An ooze shield leans on the layers above it (top-down), so it needs the whole stack first:
+  // one extra slicing pass, keeping only each layer's outline points (their convex hull decides).
+  toolpath::OozeShields shields;
+  if (planning.ooze_shield) {
+    std::vector<std::vector<toolpath::Vec2>> points(n);
+    std::vector<double> heights(n);
+    for (std::size_t a = 0; a < n; a += window) {
+      const std::size_t b = std::min(n, a + window);
+      for (auto& layer : slicer.slice(a, b)) {
+        heights[layer.index] = layer.z_top - layer.z_bottom;
+        std::vector<toolpath::Vec2> all;
+        for (const auto& loop : layer.loops)
+          for (const auto& p : loop.points) all.push_back(p.xy);
+        points[layer.index] = toolpath::convex_hull(all);
+      }
+    }
+    shields = toolpath::ooze_shields(points, heights, planning);
+  }
+  const toolpath::OozeShields* shield_rings = planning.ooze_shield ? &shields : nullptr;
+  for (std::size_t a = 0; a < n; a += window) {
+    if (progress) progress("slicing, hatching, planning", static_cast<double>(a) / static_cast<double>(n));
+    const std::size_t b = std::min(n, a + window);
+    const std::size_t lo = a > context ? a - context : 0, hi = std::min(n, b + context);
+    advance(lo, hi);
+    for (auto& plan : toolpath::plan_toolpaths(rolling.layers, skin, quiet, a - rolling.first, b - rolling.first, shield_rings)) {
+      totals.hatched_skin_segments += plan.stats.hatched_skin_segments;
+      totals.clamped_segments += plan.stats.clamped_segments;
+      sink(std::move(plan));
+    }
+    if (plain_sink) {
+      for (auto& plan :
+           toolpath::plan_toolpaths(plain_rolling.layers, skin, plain_planning, a - plain_rolling.first, b - plain_rolling.first,
+                                    shield_rings))
+        plain_sink(std::move(plan));
+    }
+  }
+  if (progress) progress("slicing, hatching, planning", 1.0);
+  return totals;
+}
+
+}  // namespace hatch3d::cli

@@ -1,0 +1,8 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Small tools behind scripts/figures (not installed; each writes one picture from the project's
+# own engine).
+
+# Figure 7: the variable offset of a hand-made polygon (sample points, offsets, a shortcut and a
+# bevelled corner, the displaced loop and its positive-winding region), as an SVG.
+add_executable(hatch3d_figure_offsets figure_offsets.cpp)
+target_link_libraries(hatch3d_figure_offsets PRIVATE hatch3d_hatch hatch3d_polygon hatch3d_warnings)

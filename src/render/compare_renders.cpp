@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Input: a target render and a print render of one camera, the eye's kernel, max_slope.
+// Output: both lightness buffers as seen from the viewing distance, the pixels both cover, the
+// surface class of each, and the tone metrics over the view and per class.
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "render/blur_several.h"
+#include "render/render.h"
+
+namespace hatch3d::render {
+namespace {
+
+// Two passes (means first), so that a nearly uniform field does not lose its variance to
+// cancellation.
+ToneStats stats(const std::vector<float>& t, const std::vector<float>& p, const std::vector<std::size_t>& pixels) {
+  ToneStats s;
+  s.pixels = pixels.size();
+  if (pixels.empty()) return s;
+  double st = 0, sp = 0, sad = 0;
+  for (const std::size_t i : pixels) st += t[i], sp += p[i], sad += std::abs(double(p[i]) - double(t[i]));
+  const double n = static_cast<double>(pixels.size());
+  const double mt = st / n, mp = sp / n;
+  double vt = 0, vp = 0, c = 0;
+  for (const std::size_t i : pixels) {
+    const double dt = t[i] - mt, dp = p[i] - mp;
+    vt += dt * dt, vp += dp * dp, c += dt * dp;
+  }
+  s.mae = sad / n;
+  s.target_mean = mt;
+  s.print_mean = mp;
+  // A field that does not vary (a uniform grey, a plain print) has no correlation to speak of.
+  constexpr double kFlat = 1e-10;
+  if (vt / n > kFlat && vp / n > kFlat) s.correlation = std::clamp(c / std::sqrt(vt * vp), -1.0, 1.0);
+  return s;
+}
+
+}  // namespace
+
+Comparison compare_renders(const Render& target, const Render& print, const BlurKernel& kernel, double max_slope_deg) {
+  if (target.width != print.width || target.height != print.height || target.lightness.size() != print.lightness.size()) {
+    throw std::invalid_argument("compare_renders: the renders differ in size");
+  }
+  Comparison c;
+  c.width = target.width, c.height = target.height;
+  auto seen = detail::blur_several({{&target.lightness, &target.coverage}, {&print.lightness, &print.coverage}}, c.width,
+                                   c.height, kernel);
+  c.target_seen = std::move(seen[0]);
+  c.print_seen = std::move(seen[1]);
+  const std::size_t n = target.lightness.size();
+  c.compared.assign(n, 0);
+  c.surface.assign(n, SurfaceClass::none);
+  std::vector<std::size_t> all, by[4];
+  for (std::size_t i = 0; i < n; ++i) {
+    if (target.covered(i)) c.surface[i] = surface_class(target.normal[i], max_slope_deg), ++c.target_pixels;
+    if (print.covered(i)) ++c.print_pixels;
+    if (!target.covered(i) || !print.covered(i)) continue;
+    c.compared[i] = 1;
+    all.push_back(i);
+    by[static_cast<int>(c.surface[i])].push_back(i);
+  }
+  c.all = stats(c.target_seen, c.print_seen, all);
+  c.vertical = stats(c.target_seen, c.print_seen, by[static_cast<int>(SurfaceClass::vertical)]);
+  c.diagonal = stats(c.target_seen, c.print_seen, by[static_cast<int>(SurfaceClass::diagonal)]);
+  c.horizontal = stats(c.target_seen, c.print_seen, by[static_cast<int>(SurfaceClass::horizontal)]);
+  return c;
+}
+
+}  // namespace hatch3d::render

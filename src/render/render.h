@@ -1,0 +1,264 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Appearance previews: what a print looks like, what its texture asks for, and how far apart
+// the two are when seen from a viewing distance.
+//
+// Input: beads (read from G-code, or made from toolpath::LayerPlans without writing any), a
+// textured mesh with its tones, a camera. Output: renders (shaded sRGB picture, unshaded albedo
+// lightness, coverage, normals, depth) on one pixel grid, a comparison of two renders after an
+// eye model's blur, PNG files. Plain values; deterministic: the same input gives the same bytes.
+//
+// Coordinates are model millimetres (the mesh's frame after loading; G-code is moved back into
+// it through the machine transform its ;SETTING lines describe), z up.
+//
+// Camera convention. A view is an azimuth AZ and an elevation EL in degrees. The eye looks at
+// the model from the direction e = (sin AZ cos EL, -cos AZ cos EL, sin EL) (from the model
+// towards the eye) with an orthographic projection; the picture's right is r = (cos AZ, sin AZ, 0)
+// and its up is e x r. So AZ = 0, EL = 0 ("front") looks along +y at the model's -y face with
+// +x to the right and +z up; "right" is AZ = 90 (the +x face, +y to the right), "back" 180,
+// "left" 270, "top" EL = 90 (looking down, +x right, +y up), "iso" AZ = 45, EL = 35.264 (the
+// front, right and top faces at once). Positive EL looks from above.
+#pragma once
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/progress.h"
+#include "mesh/mesh.h"
+#include "texture/texture.h"
+#include "toolpath/toolpath.h"
+
+namespace hatch3d::render {
+
+using Vec3 = std::array<double, 3>;
+
+// ---------------------------------------------------------------------------------------------
+// Beads
+
+enum class BeadRole : std::uint8_t { part, prime_tower, skirt };
+
+// One extruded segment. `from` and `to` are the nozzle's path, at the top of the bead: the
+// cross-section (eq. 5: a stadium of width `width` and height `height` for width >= height, a
+// circle of diameter `width` resting on the layer below for narrower beads) spans
+// z - height .. z. mm, model coordinates; `tool` the extruder that printed it.
+struct Bead {
+  Vec3 from{}, to{};
+  double width = 0, height = 0;
+  int tool = 0;
+  BeadRole role = BeadRole::part;
+};
+
+// Eq. 5 inverted: the width of a bead of cross-section `area` mm^2 and height `height` mm
+// (area >= pi h^2 / 4: w = (area - pi h^2 / 4) / h + h; below: w = 2 sqrt(area / pi)).
+double bead_width(double area, double height);
+
+struct GcodeOptions {
+  // For G-code without hatch3d's ;SETTING lines (another slicer's): these, and no transform.
+  double filament_diameter = 1.75;  // mm, every tool
+  ProgressCallback progress;
+};
+
+// What a G-code file holds, as a G-code reader sees it.
+struct GcodeRead {
+  std::vector<Bead> beads;  // in file order
+  std::string source;       // the ";Source: MESH" line's mesh, empty if none
+  std::vector<std::pair<std::string, std::string>> settings;  // ";SETTING key = value" lines, in order
+  bool transformed = false;        // the machine transform was undone (hatch3d's settings were found)
+  std::array<double, 2> origin{};  // bed position of the model's (0, 0) that was subtracted
+  std::vector<std::array<double, 2>> nozzle_offset;  // per tool: added back (apply_nozzle_offsets)
+  std::vector<double> filament_diameter;  // per tool seen (index = tool), mm
+  int black_tool = -1, white_tool = -1;   // from the settings; -1 when not said
+  std::size_t layers = 0;                 // extrusion heights
+  std::vector<double> volume_mm3;         // per tool: extruded, the sum over its beads
+  std::vector<std::string> warnings;
+};
+
+// Reads G0/G1 (X Y Z E F), G2/G3 arcs (I J or R, as short chords), G20/G21, G28, G90/G91, G92,
+// M82/M83 and T<n> tool changes; ";TYPE:" comments name the role (PRIME-TOWER / ...TOWER, SKIRT).
+// A bead is a move with XY motion that pushes filament: cross-section = filament area x dE /
+// length, width by eq. 5 inverted with height = the Z step of its layer (the first layer: its
+// own Z); E is rounded in the file, so consecutive moves of one run shorter than 0.1 mm share
+// the width of their group (volume kept). Retractions, primes and travels are no beads. Throws InputError(where or path, reason)
+// for unreadable files, malformed or non-finite numbers and files without any extrusion.
+GcodeRead parse_gcode(const std::string& text, const std::string& where, const GcodeOptions& options = {});
+GcodeRead read_gcode(const std::string& path, const GcodeOptions& options = {});
+
+// The beads of one layer plan (width > 0 segments; z = the layer's z, height its height, tool
+// its extruder; prime tower and skirt paths get their roles). Appended to `beads`.
+void append_plan_beads(const toolpath::LayerPlan& plan, std::vector<Bead>& beads);
+
+// ---------------------------------------------------------------------------------------------
+// Camera
+
+struct View {
+  double azimuth_deg = 0;
+  double elevation_deg = 0;
+};
+
+// "front", "back", "left", "right", "top", "iso" or "AZ,EL" in degrees (EL in [-90, 90]).
+// Throws InputError("--view", reason).
+View parse_view(const std::string& text);
+
+struct Box {
+  Vec3 min{}, max{};
+};
+
+// Where the surface of the beads can be: their paths grown by half a width sideways and down by
+// their heights. Prime tower and skirt only with `with_support`. Empty beads: an empty box
+// (min > max).
+Box bead_box(const std::vector<Bead>& beads, bool with_support);
+Box mesh_box(const mesh::TexturedMesh& mesh);
+Box unite(const Box& a, const Box& b);
+Box grow(const Box& box, double margin_mm);
+
+constexpr double kDefaultPxPerMm = 300 / 25.4;  // 300 dpi
+constexpr double kMaxMegapixels = 100;
+
+struct Camera {
+  View view;
+  double px_per_mm = kDefaultPxPerMm;
+  Vec3 right{}, up{}, toward_eye{};  // unit vectors (see the convention above)
+  double left = 0, top = 0;          // picture coordinates (mm along right / up) of the top-left corner
+  int width = 0, height = 0;         // pixels; pixel (i, j) is column i, row j from the top
+};
+
+// The camera whose picture just covers `frame` (its 8 corners projected). Throws
+// InputError("--px-per-mm", ...) for a resolution that is not positive and finite,
+// InputError("--frame", ...) for an empty or non-finite box, and for a picture of more than
+// kMaxMegapixels.
+Camera make_camera(const View& view, double px_per_mm, const Box& frame);
+
+// ---------------------------------------------------------------------------------------------
+// Renders
+
+struct Rgb {
+  double r = 0, g = 0, b = 0;  // sRGB-encoded, 0..1
+};
+
+// "#rrggbb" (or "rrggbb"); throws InputError(option, reason).
+Rgb parse_rgb(const std::string& text, const std::string& option);
+
+struct Shading {
+  Rgb background{0.56, 0.62, 0.70};  // a blue grey, so that neither filament nor any tone hides in it
+  double ambient = 0.3;              // the rest is diffuse from a light at the eye, 20 degrees above
+  int supersampling = 3;             // samples per pixel along each axis (jittered): layers of
+                                     // about a pixel would otherwise alias into moire bands
+  ProgressCallback progress;
+};
+
+struct BeadStyle {
+  int black_tool = 0, white_tool = 1;
+  Rgb black{0.20, 0.20, 0.20};  // filament colours as shown; albedo lightness 0 and 1
+  Rgb white{0.94, 0.94, 0.92};
+  Rgb other{0.75, 0.45, 0.20};  // a tool that is neither: albedo lightness 0.5
+  bool show_support = false;    // prime tower and skirt
+};
+
+// Every buffer has width * height entries, row-major from the top row.
+struct Render {
+  int width = 0, height = 0;
+  std::vector<float> coverage;   // 0..1: share of the pixel's samples that see a surface
+  std::vector<float> lightness;  // mean albedo lightness of the covered samples (0 black filament,
+                                 // 1 white; the target's tone L), 0 where nothing is seen
+  std::vector<std::array<float, 3>> normal;  // mean unit normal seen (model frame), 0 where none
+  std::vector<float> depth;      // nearest surface, mm along toward_eye; -infinity where none
+  std::vector<std::uint8_t> rgb; // shaded picture, 8-bit sRGB, 3 bytes per pixel
+  bool covered(std::size_t i) const { return coverage[i] >= 0.5f; }
+};
+
+// Beads drawn as swept eq. 5 cross-sections with round joints, diffuse shading. Prime tower and
+// skirt beads only with style.show_support.
+Render render_beads(const std::vector<Bead>& beads, const Camera& camera, const BeadStyle& style,
+                    const Shading& shading = {});
+
+// The textured mesh in the grey of its tone (texture::tone_at, as the hatching reads it); normals
+// are face normals.
+Render render_mesh(const mesh::TexturedMesh& mesh, const texture::MeshTones& tones, const Camera& camera,
+                   const Shading& shading = {});
+
+// The sRGB grey whose tone (under `source`) is `tone`: how the target shows a lightness.
+double grey_of_tone(double tone, texture::ToneSource source);
+
+// ---------------------------------------------------------------------------------------------
+// Comparison
+
+// Surface classes by the target's normal: vertical within 10 degrees of horizontal, horizontal
+// where the normal rises more than max_slope above horizontal (where eq. 2 hands over to
+// horizontal hatching), diagonal between.
+enum class SurfaceClass : std::uint8_t { none, vertical, diagonal, horizontal };
+SurfaceClass surface_class(const std::array<float, 3>& normal, double max_slope_deg);
+
+// Naesaenen's contrast sensitivity H(f) = exp(-f / (c ln L + d)), f in cycles per degree, as a
+// low-pass filter of the picture seen from `viewing_distance_mm`.
+struct EyeModel {
+  double viewing_distance_mm = 300;
+  double luminance_cd_m2 = 11;
+  double c = 0.525, d = 3.91;
+};
+
+// The point spread of H: radially symmetric, a / (2 pi (a^2 + r^2)^(3/2)) with
+// 2 pi a = (mm per degree at the distance) / (c ln L + d), sampled on the pixel grid (pixels near
+// the centre integrated), truncated where the weight left outside is below 1 %, normalised to 1.
+struct BlurKernel {
+  double a_mm = 0;
+  int radius_px = 0;
+  std::vector<double> weights;  // (2 radius + 1)^2, row-major, sums to 1
+};
+// At most `max_radius_px` (a picture needs no more than its diagonal). Throws InputError for
+// absurd values (a distance beyond 10 m, a non-positive resolution).
+BlurKernel eye_kernel(const EyeModel& eye, double px_per_mm, int max_radius_px = 1024);
+
+// Normalised convolution: sum k w v / sum k w, so that what is not covered (weight 0) does not
+// darken or lighten the edges. Where sum k w is 0 the result is 0.
+std::vector<float> blur(const std::vector<float>& values, const std::vector<float>& weights, int width, int height,
+                        const BlurKernel& kernel);
+
+struct ToneStats {
+  std::size_t pixels = 0;
+  std::optional<double> mae;          // mean |print - target|, both blurred
+  std::optional<double> correlation;  // Pearson; empty when either side does not vary
+  std::optional<double> target_mean, print_mean;
+};
+
+struct Comparison {
+  int width = 0, height = 0;
+  std::vector<float> target_seen, print_seen;  // blurred lightness
+  std::vector<std::uint8_t> compared;          // 1 where both renders cover the pixel
+  std::vector<SurfaceClass> surface;           // per pixel, from the target's normals
+  std::size_t target_pixels = 0, print_pixels = 0;  // covered by each
+  ToneStats all, vertical, diagonal, horizontal;
+};
+
+// Both lightness buffers blurred (each with its own coverage as weight), then compared where both
+// cover. The renders must have the same size (the same camera). Throws std::invalid_argument.
+Comparison compare_renders(const Render& target, const Render& print, const BlurKernel& kernel, double max_slope_deg);
+
+// The metrics as a JSON object (text); `extra` entries (already JSON values) are added first.
+std::string comparison_json(const Comparison& comparison,
+                            const std::vector<std::pair<std::string, std::string>>& extra = {});
+
+// ---------------------------------------------------------------------------------------------
+// Pictures
+
+struct Image {
+  int width = 0, height = 0;
+  int channels = 3;  // 1 grey, 2 grey + alpha, 3 RGB, 4 RGBA; 8 bits each, sRGB
+  std::vector<std::uint8_t> pixels;
+};
+
+Image shaded_image(const Render& render);
+// The lightness buffer as grey, alpha = coverage.
+Image lightness_image(const Render& render);
+// target | print | tone error, side by side with gaps of the background colour. The error map is
+// print seen minus target seen: white where they agree, red where the print is lighter, blue where
+// darker, full colour at 0.5; grey where only one covers, background where neither.
+Image comparison_image(const Render& target, const Render& print, const Comparison& comparison, const Rgb& background);
+
+// Writes an 8-bit sRGB PNG (with an sRGB chunk) through a temporary renamed over `path`.
+// Throws InputError(path, reason).
+void write_png(const std::string& path, const Image& image);
+
+}  // namespace hatch3d::render
