@@ -37,8 +37,24 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 add_library(hatch3d_warnings INTERFACE)
 target_compile_options(hatch3d_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
+# libFuzzer targets (fuzz/, scripts/fuzz): clang only; everything is instrumented for coverage
+# and built with AddressSanitizer and UndefinedBehaviorSanitizer.
+option(HATCH3D_FUZZ "Build the libFuzzer targets (clang; instruments everything with ASan and UBSan)" OFF)
+if(HATCH3D_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HATCH3D_FUZZ needs clang (CXX=clang++)")
+  endif()
+  # UB reports stay recoverable so that ubsan.supp can silence third-party headers; scripts/fuzz
+  # makes every other one fatal (halt_on_error).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(src)
 add_subdirectory(apps)
+if(HATCH3D_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 option(HATCH3D_BUILD_BENCHMARKS "Build the benchmark targets" ON)
 if(HATCH3D_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -6,7 +6,8 @@
 // the hatching offsets, prime tower and skirt keep their roles. The picture of a print made from
 // the mesh in memory equals the one read back from its G-code; a box whose front is a
 // left-to-right gradient, hatched, looks like its texture after the eye's blur, and better than
-// the print without hatching; a G-code compares against its mesh through its ;Source: line and
+// the print without hatching (from 30 degrees above with rigid beads; exactly from the front
+// only through the sag of the protruding layers); a G-code compares against its mesh through its ;Source: line and
 // the ;SETTING transform; the same input gives the same bytes; bad input is one line, exit 2
 // and no file.
 //
@@ -271,10 +272,11 @@ TEST(CliPreview, HatchedGradientLooksLikeItsTextureAndBetterThanThePlainPrint) {
   json metrics[2];
   for (int hatched = 0; hatched < 2; ++hatched) {
     const std::string out = dir + (hatched ? "/hatched" : "/plain");
-    // From 30 degrees above: the beads are rigid, so vertical hatching shows by the protruding
-    // layers hiding the ones between them.
-    const test::CliRun r = test::run_cli("preview -q " + test::quoted(box) + " --compare --view 0,30 -o " + out + ".png" +
-                                         (hatched ? "" : " --no-hatching"));
+    // From 30 degrees above with rigid beads: vertical hatching shows by the protruding layers
+    // hiding the ones between them. (With sag, from above, the hanging layers hide yet more of
+    // the ones below: the contrast overshoots; see the next test.)
+    const test::CliRun r = test::run_cli("preview -q " + test::quoted(box) + " --compare --view 0,30 --no-sag -o " + out +
+                                         ".png" + (hatched ? "" : " --no-hatching"));
     ASSERT_EQ(r.code, 0) << r.err;
     ASSERT_TRUE(fs::exists(out + ".png"));
     metrics[hatched] = json::parse(test::slurp(out + ".json"));
@@ -291,13 +293,40 @@ TEST(CliPreview, HatchedGradientLooksLikeItsTextureAndBetterThanThePlainPrint) {
   EXPECT_EQ(metrics[0]["hatching"], false);
 }
 
+TEST(CliPreview, SeenFromTheFrontTheHatchedGradientShowsThroughTheSagOnly) {
+  // Exactly from the front (elevation 0) rigid beads show every layer's full height: 50 % stripes
+  // whatever the hatching. With sag (the default) each protruding layer hangs over the one below
+  // by its overhang / 1.6 and the front shows the gradient, as on the printer.
+  const std::string dir = fresh_dir();
+  const std::string box = gradient_box(dir);
+  const auto metrics = [&](const std::string& name, const std::string& args) {
+    const test::CliRun r = test::run_cli("preview -q " + test::quoted(box) + " --compare --view front -o " + dir + "/" +
+                                         name + ".png " + args);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return json::parse(test::slurp(dir + "/" + name + ".json"))["by_surface"]["vertical"];
+  };
+  const json hatched = metrics("hatched", ""), plain = metrics("plain", "--no-hatching");
+  const json rigid = metrics("rigid", "--no-sag"), rigid_plain = metrics("rigid_plain", "--no-sag --no-hatching");
+  ASSERT_GT(hatched["pixels"].get<double>(), 20000);
+  EXPECT_GT(hatched["correlation"].get<double>(), 0.8) << hatched.dump();
+  EXPECT_LT(hatched["mae"].get<double>(), plain["mae"].get<double>()) << "hatched " << hatched.dump() << " plain " << plain.dump();
+  EXPECT_LT(hatched["mae"].get<double>(), 0.1) << hatched.dump();
+  // The plain print's layers lie on each other: nothing hangs, 50 % white.
+  EXPECT_NEAR(plain["print_mean"].get<double>(), 0.5, 0.05);
+  EXPECT_EQ(plain["mae"], rigid_plain["mae"]) << "a print without overhangs looks the same rigid";
+  // Rigid: stripes, no image.
+  EXPECT_LT(std::abs(rigid["correlation"].is_null() ? 0.0 : rigid["correlation"].get<double>()), 0.3) << rigid.dump();
+  EXPECT_GT(rigid["mae"].get<double>(), 2 * hatched["mae"].get<double>()) << rigid.dump();
+}
+
 TEST(CliPreview, GcodeComparesWithTheMeshOfItsSourceLineThroughItsTransform) {
   // The Ultimaker 3 print: the white layers were shifted by the second nozzle's 18 mm on the bed.
+  // Seen from the front, as the paper shows vertical hatching (the protruding layers sag).
   const Sliced s = sliced(kConfigs[1]);
   const std::string dir = fresh_dir();
   // ;Source: names the mesh as the slice saw it: a path relative to where slice ran (it ran
   // with the test's working directory, and names the mesh absolutely here).
-  const test::CliRun r = test::run_cli("preview -q " + test::quoted(s.gcode) + " --compare --view 0,30 -o " + dir + "/c.png");
+  const test::CliRun r = test::run_cli("preview -q " + test::quoted(s.gcode) + " --compare --view front -o " + dir + "/c.png");
   ASSERT_EQ(r.code, 0) << r.err;
   const json m = json::parse(test::slurp(dir + "/c.json"));
   EXPECT_EQ(m["mesh"], test::project_data(kConfigs[1].mesh));
@@ -305,7 +334,7 @@ TEST(CliPreview, GcodeComparesWithTheMeshOfItsSourceLineThroughItsTransform) {
   EXPECT_LT(m["by_surface"]["vertical"]["mae"].get<double>(), 0.08) << m.dump(2);
   EXPECT_GT(m["pixels"].get<double>(), 0.95 * m["target_pixels"].get<double>()) << "print and target overlap";
   // --metrics elsewhere, --mesh given.
-  const test::CliRun r2 = test::run_cli("preview -q " + test::quoted(s.gcode) + " --compare --view 0,30 --mesh " +
+  const test::CliRun r2 = test::run_cli("preview -q " + test::quoted(s.gcode) + " --compare --view front --mesh " +
                                         test::quoted(test::project_data(kConfigs[1].mesh)) + " -o " + dir + "/d.png --metrics " +
                                         dir + "/d_metrics.json");
   ASSERT_EQ(r2.code, 0) << r2.err;
@@ -407,6 +436,7 @@ TEST(CliPreview, BadInputsGiveOneLineExitTwoAndNoFile) {
   expect_refused(plaque + " --set layer_height=-1", "--set layer_height=-1", dir);
   expect_refused(plaque + " --black-color red", "--black-color", dir);
   expect_refused(plaque + " --texture-only --compare", "--compare", dir);
+  expect_refused(plaque + " --sag-ratio 0", "--sag-ratio", dir);
   // An output in a folder that does not exist.
   const test::CliRun r = test::run_cli("preview " + plaque + " -o " + dir + "/no/such/out.png");
   EXPECT_EQ(r.code, 2);
@@ -417,6 +447,7 @@ TEST(CliPreview, HelpExplainsEveryOptionWithItsUnit) {
   const test::CliRun r = test::run_cli("preview --help");
   ASSERT_EQ(r.code, 0);
   for (const char* option : {"--view", "--px-per-mm", "--dpi", "--show-tower", "--profile", "--set", "--no-hatching",
+                             "--no-sag", "--sag-ratio",
                              "--texture-only", "--compare", "--mesh", "--viewing-distance", "--metrics", "--frame",
                              "--filament-diameter", "--colors", "--lightness", "--quiet"}) {
     EXPECT_NE(r.out.find(option), std::string::npos) << option;

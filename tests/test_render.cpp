@@ -6,7 +6,8 @@
 // feature types, refusals), a uniform grey target stays that grey, the bundled cube's faces show
 // their cells' tones, surface classes, the eye model's kernel (sum 1, Naesaenen's a, fine layer
 // stripes blurred to their mean, coarse tones kept), comparisons (a target against itself, a
-// print lighter by a known amount), determinism across thread counts, and PNG files.
+// print lighter by a known amount), determinism across thread counts, PNG files, and the sag of
+// beads that overhang the layer below (by the overhang over A, at most a layer; none supported).
 #include <png.h>
 #include <tbb/task_arena.h>
 
@@ -249,6 +250,87 @@ TEST(RenderBead, SameBeadsGiveTheSameBuffersWhateverTheThreads) {
   EXPECT_EQ(many.lightness, one.lightness);
   EXPECT_EQ(many.coverage, one.coverage);
   EXPECT_EQ(many.depth, one.depth);
+  // These beads overhang each other everywhere: the sag shows, the same way with one thread.
+  render::BeadStyle rigid;
+  rigid.sag = false;
+  EXPECT_NE(render::render_beads(beads, c, rigid).rgb, many.rgb);
+}
+
+// The lowest row of column i whose pixel is mostly the white filament (lightness of the covered
+// samples above a half), -1 if none.
+int lowest_white_row(const Render& r, int i) {
+  for (int j = r.height - 1; j >= 0; --j)
+    if (r.covered(at(r, i, j)) && r.lightness[at(r, i, j)] > 0.5f) return j;
+  return -1;
+}
+
+TEST(RenderBead, BeadsOverhangingTheLayerBelowSagOverItByTheOverhangOverA) {
+  // Two layers of 0.1 mm: a black bead on the bed, a white one above it moved towards the eye
+  // (-y) by `shift`. Seen from the front, the white bead's lower edge hangs min(shift / 1.6, h)
+  // lower with sag than rigid: 0.16 mm of overhang sags 0.1 mm (DESIGN.md eq. 1, A = 1.6).
+  const double w = 0.4, h = 0.1, ppm = 200;
+  struct Case {
+    double shift, sag;
+  };
+  for (const Case c : {Case{0, 0}, Case{0.08, 0.05}, Case{0.16, 0.1}, Case{0.3, 0.1}, Case{-0.16, 0}}) {
+    SCOPED_TRACE("shift " + std::to_string(c.shift));
+    const std::vector<Bead> beads = {bead({-3, 0, h}, {3, 0, h}, w, h, 0), bead({-3, -c.shift, 2 * h}, {3, -c.shift, 2 * h}, w, h, 1)};
+    const Box box{{-4, -1, -0.1}, {4, 1, 0.4}};
+    const Camera front = camera("front", ppm, box);
+    render::BeadStyle rigid;
+    rigid.sag = false;
+    const Render sagged = render::render_beads(beads, front, {});
+    const Render stiff = render::render_beads(beads, front, rigid);
+    for (const double x : {-1.0, 0.0, 2.0}) {
+      const int i = pixel_of(front, {x, 0, 0}).first;
+      const int js = lowest_white_row(sagged, i), jr = lowest_white_row(stiff, i);
+      ASSERT_GE(js, 0);
+      ASSERT_GE(jr, 0);
+      // Rigid: the white bead's colour ends at its layer's bottom, z = h.
+      EXPECT_NEAR(jr, pixel_of(front, {x, 0, h}).second, 1);
+      EXPECT_NEAR((js - jr) / ppm, c.sag, 1.0 / ppm) << "rows " << js << " and " << jr;
+    }
+    if (c.shift == 0) {
+      // A supported bead does not move at all.
+      EXPECT_EQ(sagged.rgb, stiff.rgb);
+      EXPECT_EQ(sagged.depth, stiff.depth);
+    } else if (c.sag > 0) {
+      // The hanging side is nearer than the black bead behind it: the depth buffer says so.
+      const auto [i, j] = pixel_of(front, {0, 0, h - c.sag / 2});
+      EXPECT_GT(sagged.depth[at(sagged, i, j)], stiff.depth[at(stiff, i, j)]);
+      EXPECT_EQ(sagged.lightness[at(sagged, i, j)], 1.0f);
+      // Its widest point is now a vertical strip of height s, lit like a wall facing the eye.
+      const auto [is, js] = pixel_of(front, {0, 0, 1.5 * h - c.sag / 2});
+      EXPECT_LT(sagged.normal[at(sagged, is, js)][1], -0.99f);
+      EXPECT_LT(sagged.normal[at(sagged, i, j)][1], -0.5f) << "the hanging part faces the eye";
+    }
+    // The side that does not overhang stays put: from the back the white bead ends where it did.
+    const Camera back = camera("back", ppm, box);
+    const Render from_back = render::render_beads(beads, back, {});
+    const Render from_back_rigid = render::render_beads(beads, back, rigid);
+    if (c.shift >= 0) {
+      for (const double x : {-1.0, 0.0, 2.0}) {
+        const int i = pixel_of(back, {x, 0, 0}).first;
+        EXPECT_EQ(lowest_white_row(from_back, i), lowest_white_row(from_back_rigid, i));
+      }
+      // The first layer has no layer below: the black bead does not hang (its colour ends at
+      // the bed, z = 0, seen from the back where no white curtain hides it).
+      const auto [ib, jb] = pixel_of(back, {0, 0, 0.005});
+      EXPECT_EQ(from_back.lightness[at(from_back, ib, jb)], 0.0f);
+    }
+    EXPECT_EQ(sagged.coverage[at(sagged, pixel_of(front, {0, 0, 0}).first, pixel_of(front, {0, 0, -0.01}).second)], 0.0f)
+        << "nothing hangs below the bed";
+  }
+  // The ratio is a plain option: A = 3.2 halves the sag.
+  const std::vector<Bead> beads = {bead({-3, 0, h}, {3, 0, h}, w, h, 0), bead({-3, -0.16, 2 * h}, {3, -0.16, 2 * h}, w, h, 1)};
+  const Camera front = camera("front", ppm, {{-4, -1, -0.1}, {4, 1, 0.4}});
+  render::BeadStyle soft, rigid;
+  soft.sag_ratio = 3.2;
+  rigid.sag = false;
+  const int i = pixel_of(front, {0, 0, 0}).first;
+  EXPECT_NEAR((lowest_white_row(render::render_beads(beads, front, soft), i) -
+               lowest_white_row(render::render_beads(beads, front, rigid), i)) / ppm,
+              0.05, 1.0 / ppm);
 }
 
 TEST(RenderBead, WidthFromAreaInvertsEq5) {
@@ -424,6 +506,19 @@ TEST(RenderGcode, MalformedNumbersNonFiniteValuesAndFilesWithoutExtrusionAreRefu
   refused(std::string("\x89PNG\r\n\x1a\n\0\0\0", 12), "");
   EXPECT_THROW(render::read_gcode(::testing::TempDir() + "no-such-file.gcode"), InputError);
   EXPECT_THROW(render::read_gcode(::testing::TempDir()), InputError);
+}
+
+TEST(RenderGcode, CommandNumbersBeyondAnyCodeAreIgnored) {
+  // Found by scripts/fuzz (fuzz_gcode_read): a G number beyond an int was cast to one (undefined
+  // behaviour). Such commands move nothing; the moves around them are read as usual.
+  const render::GcodeRead r =
+      render::parse_gcode("M83\nG1 Z0.2 F600\nG4444444444444444444444444444441 Z01\nG-3 X7\n"
+                          "G1 X10 Y0 E1\nG1 X10 Y10 E1\n",
+                          "big.gcode");
+  ASSERT_EQ(r.beads.size(), 2u);
+  EXPECT_EQ(r.beads[0].from[2], 0.2);
+  EXPECT_EQ(r.beads[1].to[0], 10.0);
+  EXPECT_EQ(r.beads[1].to[1], 10.0);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -56,6 +56,8 @@ struct PreviewOptions {
   std::string white_color = "#f0f0eb";
   int supersampling = 3;
   double margin = 1;
+  bool no_sag = false;
+  double sag_ratio = 1.6;
   bool timings = false;
 };
 
@@ -161,6 +163,10 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
   style.black = render::parse_rgb(o.black_color, "--black-color");
   style.white = render::parse_rgb(o.white_color, "--white-color");
   style.show_support = o.show_tower;
+  if (!(o.sag_ratio > 0 && o.sag_ratio <= 100))
+    throw InputError("--sag-ratio", "must lie in (0, 100]: mm of overhang per mm of sag (the paper's 1.6)");
+  style.sag = !o.no_sag;
+  style.sag_ratio = o.sag_ratio;
   bool colors_given = false;
   if (!o.colors.empty() && !gcode_input) {
     throw InputError("--colors", "only for a G-code input (for a mesh, black_extruder and white_extruder say)");
@@ -367,9 +373,11 @@ const char* kFooter = R"(Inputs:
 Views (--view): front looks along +y at the model's -y face (x right, z up); right, back, left
   turn the eye about z by 90, 180, 270 degrees; top looks down (x right, y up); iso is
   AZ,EL = 45,35.26; "AZ,EL" gives any azimuth and elevation in degrees (EL > 0 from above).
-  The beads are rigid (no sag): at elevation 0 every layer shows its full height, so vertical
-  hatching, which works through the overhang of the protruding layers, shows only in views
-  from above or below (iso, "0,30").
+  Beads sag (--no-sag: rigid): the side of a bead that overhangs the layer below hangs down
+  over it by min(overhang / A, layer height), A = --sag-ratio (DESIGN.md eq. 1's linear model:
+  1.6, 0.16 mm of overhang sags 0.1 mm), so vertical hatching shows also seen straight from the
+  front, as on the printer. Rigid beads show every layer's full height at elevation 0: vertical
+  hatching then shows only from above or below (iso, "0,30").
 
 Pictures: 8-bit sRGB PNG. Beads are their eq. 5 cross-sections (flat top and bottom, round
   sides) swept along the moves, with round joints; the black extruder's filament dark grey,
@@ -436,6 +444,12 @@ Command add_preview_command(CLI::App& app) {
   sub->add_option("--supersampling", o->supersampling,
                   "Jittered samples per pixel along each axis, 1..8 (layers about a pixel high alias into moire bands "
                   "without)")
+      ->capture_default_str();
+  sub->add_flag("--no-sag", o->no_sag,
+                "Rigid beads: do not hang the side of a bead that overhangs the layer below down over it");
+  sub->add_option("--sag-ratio", o->sag_ratio,
+                  "The sag model's A: an overhang of A x s mm sags s mm (linear, DESIGN.md eq. 1; the paper's 0.16 mm "
+                  "for 0.1 mm)")
       ->capture_default_str();
   sub->add_flag("--timings", o->timings, "Print the wall time of each stage on stderr");
   sub->footer(kFooter);

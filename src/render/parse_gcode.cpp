@@ -380,7 +380,8 @@ struct Parser {
       if (number == 83) absolute_e = false;
       return;
     }
-    // G
+    // G. Numbers beyond any G code (G4444…1: found by fuzzing) would not fit an int.
+    if (!(number >= 0 && number < 1000)) return;
     const int g = static_cast<int>(std::floor(number));
     if (number != g) return;  // G29.1 and the like: nothing that moves the head here
     switch (g) {

@@ -155,6 +155,11 @@ struct BeadStyle {
   Rgb white{0.94, 0.94, 0.92};
   Rgb other{0.75, 0.45, 0.20};  // a tool that is neither: albedo lightness 0.5
   bool show_support = false;    // prime tower and skirt
+  // Sag: a bead overhanging the layer below (one bead height lower) by o at its edge hangs that
+  // side of its cross-section down by min(o / sag_ratio, height) (DESIGN.md eq. 1's linear model
+  // f(z) = A z; A = 1.6: 0.16 mm of overhang sags 0.1 mm). Off: rigid eq. 5 beads.
+  bool sag = true;
+  double sag_ratio = 1.6;
 };
 
 // Every buffer has width * height entries, row-major from the top row.
@@ -169,8 +174,9 @@ struct Render {
   bool covered(std::size_t i) const { return coverage[i] >= 0.5f; }
 };
 
-// Beads drawn as swept eq. 5 cross-sections with round joints, diffuse shading. Prime tower and
-// skirt beads only with style.show_support.
+// Beads drawn as swept eq. 5 cross-sections with round joints, diffuse shading; with style.sag
+// the side of a bead that overhangs the layer below hangs down over it. Prime tower and skirt
+// beads only with style.show_support.
 Render render_beads(const std::vector<Bead>& beads, const Camera& camera, const BeadStyle& style,
                     const Shading& shading = {});
 
