@@ -51,3 +51,6 @@ add_dependencies(test_cli_preview hatch3d)
 # scripts/figures --quick end to end (needs ../shared/data; runs the script twice, about 30 s).
 hatch3d_test(test_figures SOURCES test_figures.cpp cli_run.h LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_figures hatch3d hatch3d_figure_offsets)
+# hatch3d study: perturbations, invariants, child processes (crash, timeout), shards and merge, a small real run.
+hatch3d_test(test_study SOURCES test_study.cpp cli_run.h LIBS hatch3d_study)
+add_dependencies(test_study hatch3d)
