@@ -197,6 +197,10 @@ int run_case(const CaseOptions& o) {
     // tall print needs the memory of a few windows, not of the whole hatched stack.
     constexpr std::size_t kWindow = 32;
     t0 = start(study::Stage::hatch);
+    // As `hatch3d slice` does before it hatches: a model larger than the machine is refused (a
+    // metre-scale file read as millimetres has ~10,000 layers of metre-long outlines: minutes of
+    // hatching for a print that cannot be made). The slice stage above still studies it.
+    check_model_fits(m, setup.printer, o.name);
     const texture::MeshTones tones = texture::prepare_tones(m, tone_options(setup.settings));
     const hatch::LightnessAt lightness = preview::mesh_segment_tone(m, tones);
     for (std::size_t a = 0; a < stack.layers.size(); a += kWindow) {
@@ -209,7 +213,6 @@ int run_case(const CaseOptions& o) {
     // The toolpath stage re-slices and re-hatches its windows (plan_layers, shared with `slice`):
     // its time includes theirs. Each layer's plan is checked, then written (gcode stage) or dropped.
     t0 = start(study::Stage::toolpath);
-    check_model_fits(m, setup.printer, o.name);
     const slice::Slicer slicer(m, setup.slicing);
     if (slicer.layer_count() == 0) throw InputError(o.name, "the mesh has no layers to print (is it flat?)");
     const std::string gcode_path = (fs::path(o.work) / "case.gcode").string();
