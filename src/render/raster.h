@@ -216,4 +216,21 @@ inline Render blank_render(const Camera& c) {
   return r;
 }
 
+// What the samples of pixel (i, j) resolved to, summed: `covered` of `spp` samples met a surface,
+// with these sums of lightness, unit normals and linear RGB (background samples included in
+// rgb), and the nearest depth among them. Stores the pixel's coverage, mean lightness, mean
+// normal, depth and sRGB bytes into `out` (one place, so beads and target resolve alike).
+inline void store_pixel(Render& out, int i, int j, int spp, int covered, double lightness_sum, const double nsum[3],
+                        float nearest, const double rgb[3]) {
+  const std::size_t p = static_cast<std::size_t>(j) * static_cast<std::size_t>(out.width) + static_cast<std::size_t>(i);
+  out.coverage[p] = static_cast<float>(covered) / static_cast<float>(spp);
+  if (covered > 0) {
+    out.lightness[p] = static_cast<float>(lightness_sum / covered);
+    const double len = std::sqrt(nsum[0] * nsum[0] + nsum[1] * nsum[1] + nsum[2] * nsum[2]);
+    if (len > 0) out.normal[p] = {float(nsum[0] / len), float(nsum[1] / len), float(nsum[2] / len)};
+    out.depth[p] = nearest;
+  }
+  for (int a = 0; a < 3; ++a) out.rgb[3 * p + static_cast<std::size_t>(a)] = to_byte(linear_to_srgb(rgb[a] / spp));
+}
+
 }  // namespace hatch3d::render::detail

@@ -646,15 +646,7 @@ Render render_beads(const std::vector<Bead>& beads, const Camera& camera, const 
           }
           for (int a = 0; a < 3; ++a) rgb[a] += colour[c][static_cast<std::size_t>(a)] * shade;
         }
-        const std::size_t p = static_cast<std::size_t>(j) * static_cast<std::size_t>(camera.width) + static_cast<std::size_t>(i);
-        out.coverage[p] = static_cast<float>(covered) / static_cast<float>(spp);
-        if (covered > 0) {
-          out.lightness[p] = static_cast<float>(light_sum / covered);
-          const double len = std::sqrt(nsum[0] * nsum[0] + nsum[1] * nsum[1] + nsum[2] * nsum[2]);
-          if (len > 0) out.normal[p] = {float(nsum[0] / len), float(nsum[1] / len), float(nsum[2] / len)};
-          out.depth[p] = nearest;
-        }
-        for (int a = 0; a < 3; ++a) out.rgb[3 * p + static_cast<std::size_t>(a)] = detail::to_byte(detail::linear_to_srgb(rgb[a] / spp));
+        detail::store_pixel(out, i, j, spp, covered, light_sum, nsum, nearest, rgb);
       }
     }
     const int finished = ++done;
