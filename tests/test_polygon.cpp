@@ -449,5 +449,77 @@ TEST(WindingAtLeast, ThreeSquaresMeetInOneCell) {
   EXPECT_TRUE(resolve_winding_at_least({square(0, 0, 1), square(5, 0, 1)}, 2).empty());
 }
 
+// ---------------------------------------------------------------------------------------------
+// The floating-point baseline of the robustness studies (Arithmetic::floating_point).
+
+// On generic input (no three points near a line) the baseline is the same algorithm giving the
+// same region: the study compares an honest implementation, not a broken one.
+TEST(FloatingPointBaseline, GenericInputGivesTheExactRegion) {
+  std::mt19937 random(7);
+  for (const int n : {2000, 20000}) {
+    const Ring ring = noisy_circle(0, 0, 10, n, 1.5, 1.5, random);
+    const auto exact = resolve_positive_winding({ring});
+    const auto floating = resolve_positive_winding({ring}, nullptr, Arithmetic::floating_point);
+    EXPECT_EQ(boundary_problem(floating), "") << n;
+    EXPECT_EQ(floating.size(), exact.size()) << n;
+    EXPECT_NEAR(total_area(floating), total_area(exact), 1e-9 * std::abs(total_area(exact))) << n;
+  }
+  // Small integers: every double evaluation is exact, so the two agree to the bit.
+  std::mt19937 grid(3);
+  std::uniform_int_distribution<int> coordinate(0, 6), count(3, 10);
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<Ring> input;
+    for (int r = 0; r < 3; ++r) {
+      std::vector<Vec2> points;
+      for (int k = count(grid); k > 0; --k) points.push_back({double(coordinate(grid)), double(coordinate(grid))});
+      input.push_back(make_ring(points));
+    }
+    const auto floating = resolve_positive_winding(input, nullptr, Arithmetic::floating_point);
+    ASSERT_EQ(boundary_problem(floating), "") << trial;
+    ASSERT_NEAR(total_area(floating), total_area(resolve_positive_winding(input)), 1e-12) << trial;
+  }
+}
+
+// The same grid rings with coordinates in tenths of a millimetre and rotated (as a model's
+// outline is after a rotation): collinear overlaps and vertices on edges become near-degenerate
+// to rounding. The exact resolution is right every time (checked against Clipper); the
+// floating-point baseline's tolerance decisions contradict each other on some of them, which it
+// reports as an exception or returns as a broken boundary. This is what the studies' exact
+// versus double table measures.
+TEST(FloatingPointBaseline, NearDegenerateRingsBreakOnlyTheBaseline) {
+  std::mt19937 random(11);
+  std::uniform_int_distribution<int> count(3, 12), rings(1, 4);
+  int exact_failures = 0, floating_failures = 0;
+  constexpr int kTrials = 600;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    std::uniform_int_distribution<int> coordinate(0, 2 + trial % 7);
+    const double angle = 0.3 + 0.001 * trial, c = std::cos(angle), s = std::sin(angle);
+    std::vector<Ring> input;
+    for (int r = rings(random); r > 0; --r) {
+      std::vector<Vec2> points;
+      for (int k = count(random); k > 0; --k) {
+        const double x = 0.1 * coordinate(random), y = 0.1 * coordinate(random);
+        points.push_back({c * x - s * y + 100, s * x + c * y + 50});
+      }
+      input.push_back(make_ring(points));
+    }
+    const auto exact = resolve_positive_winding(input);
+    const bool exact_ok = boundary_problem(exact).empty() &&
+                          std::abs(total_area(exact) - clipper_positive_area(input)) <= clipper_tolerance(input);
+    exact_failures += !exact_ok;
+    try {
+      const auto floating = resolve_positive_winding(input, nullptr, Arithmetic::floating_point);
+      floating_failures += !boundary_problem(floating).empty() ||
+                           std::abs(total_area(floating) - total_area(exact)) > clipper_tolerance(input);
+    } catch (const std::runtime_error&) {
+      ++floating_failures;
+    }
+  }
+  EXPECT_EQ(exact_failures, 0);
+  EXPECT_GT(floating_failures, kTrials / 20) << "the baseline no longer shows what exactness buys";
+  std::cout << "near-degenerate rings: exact " << exact_failures << ", floating point " << floating_failures << " of "
+            << kTrials << " failed\n";
+}
+
 }  // namespace
 }  // namespace hatch3d::polygon

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The variable offset of one outline (DESIGN.md, "Sample points along outline segments every
 // 0.1 mm, displaced along the outward normal of their segment", and the corner rules of eq. 3).
-// Collinearity of a corner is decided exactly (CGAL's orientation predicate); everything else
-// is a construction in double.
+// Collinearity of a corner is decided exactly (CGAL's orientation predicate; with the
+// floating-point baseline of studies, in double with a tolerance); everything else is a
+// construction in double.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
@@ -32,6 +33,13 @@ void note_offset(DisplaceStats& stats, double d) {
   stats.min_offset = stats.offsets_seen == 0 ? d : std::min(stats.min_offset, d);
   stats.max_offset = stats.offsets_seen == 0 ? d : std::max(stats.max_offset, d);
   ++stats.offsets_seen;
+}
+
+// The floating-point baseline: c within kFloatingEpsilonMm of the line through a and b.
+bool collinear_floating(const Vec2& a, const Vec2& b, const Vec2& c) {
+  const double ux = b[0] - a[0], uy = b[1] - a[1];
+  const double det = ux * (c[1] - a[1]) - uy * (c[0] - a[0]);
+  return std::abs(det) <= kFloatingEpsilonMm * std::hypot(ux, uy);
 }
 
 }  // namespace
@@ -83,7 +91,9 @@ DisplacedLoop displace_ring(const std::vector<Vec2>& input, const OffsetAt& offs
     note_offset(stats, d_in);
     note_offset(stats, d_out);
     const bool collinear = seg[p].length == 0 || seg[i].length == 0 ||
-                           CGAL::collinear(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]), K::Point_2(c[0], c[1]));
+                           (settings.arithmetic == Arithmetic::exact
+                                ? CGAL::collinear(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]), K::Point_2(c[0], c[1]))
+                                : collinear_floating(a, b, c));
     const CornerShift parts = collinear ? CornerShift{} : corner_shift(seg[p].normal, seg[i].normal, d_in, d_out);
     const double largest = std::max(std::abs(d_in), std::abs(d_out));
     const double miter = std::hypot(parts.miter[0], parts.miter[1]);

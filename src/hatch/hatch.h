@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/arithmetic.h"
 #include "slice/slice.h"
 
 namespace hatch3d::hatch {
@@ -38,6 +39,9 @@ struct HatchSettings {
   // the two offset segments joined through the corner itself, so that the winding rule cuts
   // the loop exactly wherever the offset swallows short segments (offset_regions sets this).
   bool inward_corners_through_vertex = false;
+  // How corners' collinearity and the resolution's decisions are made: exact, or the
+  // floating-point baseline of robustness studies (core/arithmetic.h).
+  Arithmetic arithmetic = Arithmetic::exact;
 };
 
 // Throws InputError(setting, reason) for absurd settings.

@@ -12,7 +12,8 @@
 namespace hatch3d::hatch {
 namespace {
 
-std::vector<Region> resolve(const std::vector<DisplacedLoop>& loops, std::size_t& ring_count, std::size_t& crossings) {
+std::vector<Region> resolve(const std::vector<DisplacedLoop>& loops, Arithmetic arithmetic, std::size_t& ring_count,
+                            std::size_t& crossings) {
   std::vector<polygon::Ring> rings;
   for (const DisplacedLoop& loop : loops) {
     if (loop.points.size() < 3) continue;
@@ -22,7 +23,7 @@ std::vector<Region> resolve(const std::vector<DisplacedLoop>& loops, std::size_t
     rings.push_back(std::move(ring));
   }
   polygon::ResolveStats stats;
-  const std::vector<polygon::Ring> resolved = polygon::resolve_positive_winding(rings, &stats);
+  const std::vector<polygon::Ring> resolved = polygon::resolve_positive_winding(rings, &stats, arithmetic);
   ring_count = resolved.size();
   crossings = stats.crossings;
   return nest_rings(resolved);
@@ -72,7 +73,7 @@ std::vector<HatchedLayer> hatch_layers(const slice::LayerStack& stack, const Lig
       };
       h.displaced.push_back(displace_loop(loop, offset, settings, h.stats));
     }
-    h.regions = resolve(h.displaced, h.resolved_rings, h.crossings);
+    h.regions = resolve(h.displaced, settings.arithmetic, h.resolved_rings, h.crossings);
   });
   return out;
 }
@@ -89,7 +90,7 @@ std::vector<Region> offset_regions(const std::vector<Region>& regions, double of
     for (const auto& hole : r.holes) loops.push_back(displace_ring(hole, constant, settings, stats));
   }
   std::size_t rings = 0, crossings = 0;
-  return resolve(loops, rings, crossings);
+  return resolve(loops, settings.arithmetic, rings, crossings);
 }
 
 }  // namespace hatch3d::hatch

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "core/arithmetic.h"
+
 namespace hatch3d::polygon {
 
 using Vec2 = std::array<double, 2>;
@@ -34,14 +36,18 @@ struct ResolveStats {
 // The boundary rings of the positive-winding region of `rings`. Zero-length edges are ignored.
 // Rings that meet nothing are kept or dropped whole (by exact winding numbers), in input order,
 // before the rings traced from those that meet. Thread-safe; each thread keeps its working
-// memory for the next call (inputs up to 2^18 points).
-std::vector<Ring> resolve_positive_winding(const std::vector<Ring>& rings, ResolveStats* stats = nullptr);
+// memory for the next call (inputs up to 2^18 points). With Arithmetic::floating_point every
+// decision is a double evaluation with a tolerance instead (the robustness studies' baseline:
+// outputs may then cross, and std::runtime_error is thrown where its decisions contradict
+// each other so that the boundary cannot be traced).
+std::vector<Ring> resolve_positive_winding(const std::vector<Ring>& rings, ResolveStats* stats = nullptr,
+                                           Arithmetic arithmetic = Arithmetic::exact);
 
 // The same for the region of winding number >= min_winding (>= 1). With rings that each bound
 // a region of winding 1 (resolved outputs), min_winding = n gives the intersection of n of them;
 // reversing one set's rings and resolving with 1 gives a difference.
 std::vector<Ring> resolve_winding_at_least(const std::vector<Ring>& rings, int min_winding,
-                                           ResolveStats* stats = nullptr);
+                                           ResolveStats* stats = nullptr, Arithmetic arithmetic = Arithmetic::exact);
 
 // What is wrong with `rings` as the boundary of a region (empty if nothing), decided exactly
 // (CGAL's predicates): every ring has 3 or more points and is simple (no two non-adjacent edges

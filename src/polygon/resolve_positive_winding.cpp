@@ -39,6 +39,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "core/arithmetic.h"
 #include "polygon/polygon.h"
 
 namespace hatch3d::polygon {
@@ -50,7 +51,7 @@ using Interval = CGAL::Interval_nt_advanced;
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 constexpr int kUnset = std::numeric_limits<int>::min();
 
-int orient(const Vec2& p, const Vec2& q, const Vec2& r) {
+int orient_exact(const Vec2& p, const Vec2& q, const Vec2& r) {
   return static_cast<int>(CGAL::orientation(K::Point_2(p[0], p[1]), K::Point_2(q[0], q[1]), K::Point_2(r[0], r[1])));
 }
 
@@ -70,7 +71,7 @@ int sign(const Exact& x) { return CGAL::sign(x); }
 
 // Sign of (b1 - a1) x (b2 - a2): a semi-static filter (the bound covers the rounding of the
 // differences, products and difference in double), exact rationals when it fails.
-int sign_cross(const Vec2& a1, const Vec2& b1, const Vec2& a2, const Vec2& b2) {
+int sign_cross_exact(const Vec2& a1, const Vec2& b1, const Vec2& a2, const Vec2& b2) {
   const double ux = b1[0] - a1[0], uy = b1[1] - a1[1], vx = b2[0] - a2[0], vy = b2[1] - a2[1];
   const double l = ux * vy, r = uy * vx, det = l - r;
   const double magnitude = std::abs(l) + std::abs(r);
@@ -82,6 +83,23 @@ int sign_cross(const Vec2& a1, const Vec2& b1, const Vec2& a2, const Vec2& b2) {
   const Exact eux = Exact(b1[0]) - Exact(a1[0]), euy = Exact(b1[1]) - Exact(a1[1]);
   const Exact evx = Exact(b2[0]) - Exact(a2[0]), evy = Exact(b2[1]) - Exact(a2[1]);
   return sign(eux * evy - euy * evx);
+}
+
+// The floating-point baseline (Arithmetic::floating_point): the same formulas evaluated in
+// double, r counting as on line pq when it lies within kFloatingEpsilonMm of it.
+int orient_floating(const Vec2& p, const Vec2& q, const Vec2& r) {
+  const double ux = q[0] - p[0], uy = q[1] - p[1], vx = r[0] - p[0], vy = r[1] - p[1];
+  const double det = ux * vy - uy * vx;
+  const double tolerance = kFloatingEpsilonMm * std::hypot(ux, uy);
+  return det > tolerance ? 1 : (det < -tolerance ? -1 : 0);
+}
+
+// Directions count as parallel when the second's tip lies within the tolerance of the first's line.
+int sign_cross_floating(const Vec2& a1, const Vec2& b1, const Vec2& a2, const Vec2& b2) {
+  const double ux = b1[0] - a1[0], uy = b1[1] - a1[1];
+  const double det = ux * (b2[1] - a2[1]) - uy * (b2[0] - a2[0]);
+  const double tolerance = kFloatingEpsilonMm * std::hypot(ux, uy);
+  return det > tolerance ? 1 : (det < -tolerance ? -1 : 0);
 }
 
 struct EdgeBox {
@@ -130,8 +148,9 @@ struct DisjointSets {
 // allocates nothing but its result (fresh pages cost more than the arithmetic here).
 class Resolver {
  public:
-  std::vector<Ring> run(const std::vector<Ring>& rings, int min_winding, ResolveStats& stats) {
+  std::vector<Ring> run(const std::vector<Ring>& rings, int min_winding, Arithmetic arithmetic, ResolveStats& stats) {
     min_winding_ = min_winding;
+    arithmetic_ = arithmetic;
     reset();
     load(rings);
     std::vector<Ring> out;
@@ -161,6 +180,14 @@ class Resolver {
 
  private:
   int min_winding_ = 1;
+  Arithmetic arithmetic_ = Arithmetic::exact;
+  bool floating() const { return arithmetic_ == Arithmetic::floating_point; }
+  int orient(const Vec2& p, const Vec2& q, const Vec2& r) const {
+    return floating() ? orient_floating(p, q, r) : orient_exact(p, q, r);
+  }
+  int sign_cross(const Vec2& a1, const Vec2& b1, const Vec2& a2, const Vec2& b2) const {
+    return floating() ? sign_cross_floating(a1, b1, a2, b2) : sign_cross_exact(a1, b1, a2, b2);
+  }
   // Input, without zero-length edges: ring r has points begin_[r] .. begin_[r + 1] - 1; edge i
   // runs from point i to point next_[i] and carries ids_[i].
   std::vector<Vec2> pts_;
@@ -416,6 +443,10 @@ class Resolver {
 
   // Interval enclosures of every event's parameter (one rounding-mode switch for all).
   void parameters() {
+    if (floating()) {  // one double per parameter, compared as it is
+      for (Event& ev : events_) ev.lo = ev.hi = floating_parameter(ev);
+      return;
+    }
     CGAL::Protect_FPU_rounding<true> upward;
     for (Event& ev : events_) {
       const Vec2 &a = pts_[ev.edge], &b = pts_[next_[ev.edge]];
@@ -434,6 +465,17 @@ class Resolver {
       ev.lo = t.inf();
       ev.hi = t.sup();
     }
+  }
+
+  double floating_parameter(const Event& ev) const {
+    const Vec2 &a = pts_[ev.edge], &b = pts_[next_[ev.edge]];
+    if (ev.other == kNone) {
+      const int axis = a[0] != b[0] ? 0 : 1;
+      return (pts_[ev.vertex][axis] - a[axis]) / (b[axis] - a[axis]);
+    }
+    const Vec2 &c = pts_[ev.other], &d = pts_[next_[ev.other]];
+    const double dx = d[0] - c[0], dy = d[1] - c[1];
+    return ((c[0] - a[0]) * dy - (c[1] - a[1]) * dx) / ((b[0] - a[0]) * dy - (b[1] - a[1]) * dx);
   }
 
   Exact exact_parameter(const Event& ev) const {
@@ -651,7 +693,10 @@ class Resolver {
     if (sorted_[v]) return;
     sorted_[v] = 1;
     auto first = out_.begin() + out_begin_[v], last = out_.begin() + out_begin_[v + 1];
-    std::sort(first, last, [this](std::uint32_t g, std::uint32_t h) { return angle_less(g, h); });
+    const auto less = [this](std::uint32_t g, std::uint32_t h) { return angle_less(g, h); };
+    // Floating-point signs need not be a strict weak order, which std::sort may read past.
+    if (floating()) std::stable_sort(first, last, less);
+    else std::sort(first, last, less);
     for (std::uint32_t k = out_begin_[v]; k < out_begin_[v + 1]; ++k) pos_[out_[k]] = k - out_begin_[v];
   }
 
@@ -689,6 +734,11 @@ class Resolver {
     const auto [e, f] = crossing_edges_[v - point_count()];
     const Vec2 &a = pts_[e], &b = pts_[next_[e]], &c = pts_[f], &d = pts_[next_[f]];
     Vec2 p;
+    if (floating()) {
+      const double dx = d[0] - c[0], dy = d[1] - c[1];
+      const double t = ((c[0] - a[0]) * dy - (c[1] - a[1]) * dx) / ((b[0] - a[0]) * dy - (b[1] - a[1]) * dx);
+      return {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])};
+    }
     if (crossing_fast(a, b, c, d, p)) return p;
     const Exact dx = Exact(d[0]) - Exact(c[0]), dy = Exact(d[1]) - Exact(c[1]);
     const Exact num = (Exact(c[0]) - Exact(a[0])) * dy - (Exact(c[1]) - Exact(a[1])) * dx;
@@ -874,18 +924,27 @@ class Resolver {
       walk.resize(from);
       if (ring.points.size() >= 3) out.push_back(std::move(ring));
     };
+    // Exact decisions make every walk close, turning at most once round a vertex per step;
+    // inconsistent (floating-point) ones can miss: stop with an error instead of hanging.
+    auto lost = []() { throw std::runtime_error("positive-winding resolution: the boundary walk does not close"); };
     for (std::uint32_t start = 0; start < nh; ++start) {
       if (traced[start] || !boundary(start)) continue;
       walk.clear();
       std::uint32_t h = start;
+      std::uint32_t steps = 0;
       do {
+        if (++steps > nh) lost();
         traced[h] = 1;
         const std::uint32_t v = source_[h];
         if (where[v] != kNone) emit(where[v]);  // back at a vertex: that loop is a ring of its own
         where[v] = static_cast<std::uint32_t>(walk.size());
         walk.emplace_back(v, pieces_[h / 2].id);
         std::uint32_t n = next(h);
-        while (!boundary(n)) n = next(n ^ 1u);
+        const std::uint32_t around = source_[n], degree = out_begin_[around + 1] - out_begin_[around];
+        for (std::uint32_t turns = 0; !boundary(n); ++turns) {
+          if (turns > degree) lost();
+          n = next(n ^ 1u);
+        }
         h = n;
       } while (h != start);
       emit(0);
@@ -905,21 +964,25 @@ double signed_area(const Ring& ring) {
   return 0.5 * twice;
 }
 
-std::vector<Ring> resolve_positive_winding(const std::vector<Ring>& rings, ResolveStats* stats) {
-  return resolve_winding_at_least(rings, 1, stats);
+std::vector<Ring> resolve_positive_winding(const std::vector<Ring>& rings, ResolveStats* stats, Arithmetic arithmetic) {
+  return resolve_winding_at_least(rings, 1, stats, arithmetic);
 }
 
-std::vector<Ring> resolve_winding_at_least(const std::vector<Ring>& rings, int min_winding, ResolveStats* stats) {
+std::vector<Ring> resolve_winding_at_least(const std::vector<Ring>& rings, int min_winding, ResolveStats* stats,
+                                           Arithmetic arithmetic) {
   if (min_winding < 1) throw std::invalid_argument("resolve_winding_at_least: min_winding must be >= 1");
   thread_local Resolver resolver;
   ResolveStats local;
-  std::vector<Ring> out = resolver.run(rings, min_winding, local);
+  std::vector<Ring> out = resolver.run(rings, min_winding, arithmetic, local);
   // Crossing points were rounded to doubles. In a needle thinner than that rounding the rounded
   // boundary can cross itself; the output is then resolved again (its own winding is 1 inside)
   // until nothing meets. Usually the first check finds nothing and keeps every ring whole.
-  for (int pass = 0, crossed = local.crossings > 0; crossed && pass < 8; ++pass) {
+  // (The floating-point baseline has no such check: it takes its first answer, as code that
+  // trusts its tolerance does.)
+  const bool check = arithmetic == Arithmetic::exact;
+  for (int pass = 0, crossed = check && local.crossings > 0; crossed && pass < 8; ++pass) {
     ResolveStats again;
-    out = resolver.run(out, 1, again);
+    out = resolver.run(out, 1, arithmetic, again);
     crossed = again.crossings > 0;
   }
   if (stats) *stats = local;
