@@ -15,7 +15,7 @@ function(hatch3d_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-hatch3d_test(test_mesh SOURCES test_mesh_load.cpp test_mesh_validate.cpp obj_text.h
+hatch3d_test(test_mesh SOURCES test_mesh_load.cpp test_mesh_validate.cpp test_mesh_off.cpp obj_text.h
   LIBS hatch3d_mesh nlohmann_json::nlohmann_json assimp::assimp)
 hatch3d_test(test_surface_mesh SOURCES test_surface_mesh.cpp LIBS hatch3d_mesh)
 pkg_check_modules(CLIPPER REQUIRED IMPORTED_TARGET polyclipping)  # an independent oracle, tests only

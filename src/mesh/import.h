@@ -36,9 +36,9 @@ struct FileConventions {
   UpAxis up = UpAxis::z;
 };
 
-// OBJ + MTL through tinyobjloader (double precision, exact corner indices).
+// OBJ through our own one-pass reader, MTL through tinyobjloader (double precision, exact corner indices).
 FileConventions import_obj(const std::string& path, TexturedMesh& out);
-// OFF through CGAL's reader (double coordinates, comments, vertex and face colours).
+// OFF through our own reader (ASCII [ST][C][N]OFF: double coordinates, comments, vertex and face colours).
 FileConventions import_off(const std::string& path, TexturedMesh& out);
 // Everything else through assimp (glTF 2.0, PLY, STL, 3MF, OFF, COLLADA, ...).
 FileConventions import_assimp(const std::string& path, TexturedMesh& out);
