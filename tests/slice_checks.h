@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include "mesh/mesh.h"
+#include "polygon/polygon.h"
 #include "slice/slice.h"
 
 namespace hatch3d::test {
@@ -331,6 +332,55 @@ class Provenance {
   const mesh::TexturedMesh& m_;
   std::vector<std::uint32_t> opposite_;
 };
+
+// What is wrong with the layer's loops as the boundary of a region (empty if nothing): rings
+// simple, none crossing or sharing a segment with another, properly nested (polygon.h's exact
+// boundary_problem on the loops' points).
+inline std::string boundary_problem(const slice::Layer& layer) {
+  std::vector<polygon::Ring> rings;
+  for (const auto& loop : layer.loops) {
+    polygon::Ring ring;
+    for (const auto& p : loop.points) {
+      ring.points.push_back(p.xy);
+      ring.ids.push_back(static_cast<std::uint32_t>(ring.ids.size()));
+    }
+    rings.push_back(std::move(ring));
+  }
+  return polygon::boundary_problem(rings);
+}
+
+// The section's area at `plane` computed without chaining: each triangle's cut (a vertex is
+// above when z >= plane, as the slicer decides) as a segment from where it crosses the
+// triangle's edge going above -> below to where it crosses the edge going below -> above, summed
+// by the shoelace formula about `origin`. Folds and opposite coincident segments cancel: the
+// integral of the winding number, which is the area for a closed mesh without self-intersections.
+inline double cut_area(const mesh::TexturedMesh& m, double plane, const slice::Vec2& origin = {0, 0}) {
+  double twice = 0;
+  for (const auto& t : m.triangles) {
+    slice::Vec2 entry{}, exit{};
+    int found = 0;
+    for (int c = 0; c < 3; ++c) {
+      const mesh::Vec3& a = m.positions[t[c]];
+      const mesh::Vec3& b = m.positions[t[(c + 1) % 3]];
+      const bool above_a = a[2] >= plane, above_b = b[2] >= plane;
+      if (above_a == above_b) continue;
+      const mesh::Vec3& lo = above_a ? b : a;
+      const mesh::Vec3& hi = above_a ? a : b;
+      slice::Vec2 p;
+      if (hi[2] == plane) {
+        p = {hi[0], hi[1]};
+      } else {
+        const double s = (plane - lo[2]) / (hi[2] - lo[2]);
+        p = {lo[0] + s * (hi[0] - lo[0]), lo[1] + s * (hi[1] - lo[1])};
+      }
+      (above_a ? entry : exit) = p;
+      ++found;
+    }
+    if (found != 2) continue;
+    twice += (entry[0] - origin[0]) * (exit[1] - origin[1]) - (exit[0] - origin[0]) * (entry[1] - origin[1]);
+  }
+  return twice / 2;
+}
 
 struct CheckOptions {
   bool polygons = true;    // outer/hole orientation and nesting

@@ -251,6 +251,91 @@ double polygon_area(const std::vector<std::array<double, 2>>& p) {
   return twice / 2;
 }
 
+// A closed heightfield over unit cells: the top z = h[j][i] at (x, y) = (i, j), each cell split
+// along its diagonal from (i, j) to (i + 1, j + 1); a flat bottom at z = 0 and vertical walls
+// round the border. Heights must be > 0.
+Soup heightfield(const std::vector<std::vector<double>>& h) {
+  const int ny = static_cast<int>(h.size()), nx = static_cast<int>(h[0].size());
+  Soup s;
+  std::vector<std::vector<int>> top(ny, std::vector<int>(nx)), bottom(ny, std::vector<int>(nx));
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      top[j][i] = s.add({double(i), double(j), h[j][i]});
+      bottom[j][i] = s.add({double(i), double(j), 0.0});
+    }
+  }
+  for (int j = 0; j + 1 < ny; ++j) {
+    for (int i = 0; i + 1 < nx; ++i) {
+      s.face({top[j][i], top[j][i + 1], top[j + 1][i + 1]});
+      s.face({top[j][i], top[j + 1][i + 1], top[j + 1][i]});
+      s.face({bottom[j][i], bottom[j + 1][i + 1], bottom[j][i + 1]});
+      s.face({bottom[j][i], bottom[j + 1][i], bottom[j + 1][i + 1]});
+    }
+  }
+  std::vector<std::pair<int, int>> border;  // (i, j), counter-clockwise seen from above
+  for (int i = 0; i + 1 < nx; ++i) border.emplace_back(i, 0);
+  for (int j = 0; j + 1 < ny; ++j) border.emplace_back(nx - 1, j);
+  for (int i = nx - 1; i > 0; --i) border.emplace_back(i, ny - 1);
+  for (int j = ny - 1; j > 0; --j) border.emplace_back(0, j);
+  for (std::size_t k = 0; k < border.size(); ++k) {
+    const auto [ia, ja] = border[k];
+    const auto [ib, jb] = border[(k + 1) % border.size()];
+    s.face({bottom[ja][ia], bottom[jb][ib], top[jb][ib]});
+    s.face({bottom[ja][ia], top[jb][ib], top[ja][ia]});
+  }
+  return s;
+}
+
+// The heightfield's section at `plane` from its geometry alone: in each top triangle, the area
+// where the linear height is >= plane (the solid just below the plane), by clipping.
+double heightfield_section_area(const std::vector<std::vector<double>>& h, double plane) {
+  double area = 0;
+  auto clipped = [plane](const std::array<std::array<double, 3>, 3>& t) {
+    std::vector<std::array<double, 2>> p;
+    for (int c = 0; c < 3; ++c) {
+      const auto& a = t[c];
+      const auto& b = t[(c + 1) % 3];
+      const double da = a[2] - plane, db = b[2] - plane;
+      if (da >= 0) p.push_back({a[0], a[1]});
+      if ((da >= 0) != (db >= 0)) {
+        const double s = da / (da - db);
+        p.push_back({a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])});
+      }
+    }
+    return p.size() < 3 ? 0.0 : polygon_area(p);
+  };
+  for (std::size_t j = 0; j + 1 < h.size(); ++j) {
+    for (std::size_t i = 0; i + 1 < h[0].size(); ++i) {
+      const double x = double(i), y = double(j);
+      const std::array<double, 3> p00{x, y, h[j][i]}, p10{x + 1, y, h[j][i + 1]}, p11{x + 1, y + 1, h[j + 1][i + 1]},
+          p01{x, y + 1, h[j + 1][i]};
+      area += clipped({p00, p10, p11}) + clipped({p00, p11, p01});
+    }
+  }
+  return area;
+}
+
+// Load options that keep the coordinates as written and check for self-intersections (a mesh
+// found free of them takes the slicer's fast path).
+mesh::LoadOptions as_written_checked() {
+  mesh::LoadOptions o = as_written();
+  o.check_self_intersections = true;
+  return o;
+}
+
+// Every layer: loops clean (expect_clean), the exact boundary of a region (polygon.h's
+// boundary_problem), none of zero area, and the layer's area the oracle's.
+void expect_sections(const LayerStack& s, const mesh::TexturedMesh& m, const std::function<double(double)>& area,
+                     double tolerance) {
+  expect_clean(s, m);
+  for (const auto& layer : s.layers) {
+    SCOPED_TRACE("layer " + std::to_string(layer.index) + " z = " + std::to_string(layer.z));
+    EXPECT_EQ(test::boundary_problem(layer), "");
+    for (const auto& loop : layer.loops) EXPECT_GT(std::abs(signed_area(loop)), tolerance) << "a zero-area loop";
+    EXPECT_NEAR(layer_area(layer), area(layer.z), tolerance);
+  }
+}
+
 [[maybe_unused]] double convex_section_area(const mesh::TexturedMesh& m, double plane,
                                             const std::function<bool(const Vec3&)>& keep = [](const Vec3&) { return true; }) {
   return polygon_area(convex_section(m, plane, keep));
@@ -746,6 +831,67 @@ TEST(SliceDegenerate, LargeHoleIsSkippedAndReported) {
   expect_clean(w, m);
 }
 
+// A plateau (1.9 mm) with a ridge (1.0 mm, exactly on a plane) running out of it into low ground
+// (0.3 mm): the edges of the ridge lie in the plane with both their faces below it. The walk
+// runs out along the ridge to its free end and straight back: a fold of zero width, which must
+// not remain in the layer (the section there is the plateau's part alone).
+TEST(SliceDegenerate, RidgeInThePlaneFoldingOutOfASection) {
+  const double L = 0.3, T = 1.9, R = 1.0;
+  const std::vector<std::vector<double>> h = {{L, L, L, L, L, L, L},
+                                              {L, T, T, L, L, L, L},
+                                              {L, T, T, R, R, R, L},
+                                              {L, T, T, L, L, L, L},
+                                              {L, L, L, L, L, L, L}};
+  const auto m = load_text("ridge.off", heightfield(h).off(), as_written_checked());
+  ASSERT_TRUE(m.report.closed);
+  ASSERT_EQ(m.report.self_intersecting, std::optional<bool>(false));
+  const LayerStack s = slice::slice_mesh(m, planes(0.25, 0.25, 1.0));
+  const std::size_t ridge = layer_at(s, 1.0);
+  ASSERT_NE(ridge, kNone);
+  EXPECT_FALSE(s.layers[ridge].loops.empty());
+  expect_sections(s, m, [&h](double z) { return heightfield_section_area(h, z); }, 1e-12);
+  for (const auto& layer : s.layers) EXPECT_NEAR(layer_area(layer), test::cut_area(m, layer.z), 1e-12) << layer.z;
+  // The fold is gone, and with it the ridge's far end: every point left is a mesh crossing.
+  EXPECT_TRUE(s.layers[ridge].resolved);
+  for (const auto& loop : s.layers[ridge].loops) {
+    for (const auto& p : loop.points) {
+      EXPECT_NE(p.halfedge, kNone) << test::xy_text(p.xy);
+      EXPECT_LT(p.xy[0], 4.0) << test::xy_text(p.xy);
+    }
+  }
+}
+
+// A frame of plateau bars (1.9 mm) round a low courtyard, its north side between the corner
+// posts a ridge exactly on a plane: the frame's outer loop and its courtyard's hole loop both
+// run along the ridge, in opposite directions. Their shared segments cancel: the section is one
+// C-shaped outline, no hole.
+TEST(SliceDegenerate, RidgeInThePlaneSharedByTwoLoops) {
+  const double L = 0.3, T = 1.9, R = 1.0;
+  const std::vector<std::vector<double>> h = {{L, L, L, L, L, L, L},
+                                              {L, T, T, T, T, T, L},
+                                              {L, T, L, L, L, T, L},
+                                              {L, T, L, L, L, T, L},
+                                              {L, T, L, L, L, T, L},
+                                              {L, T, R, R, R, T, L},
+                                              {L, L, L, L, L, L, L}};
+  const auto m = load_text("frame.off", heightfield(h).off(), as_written_checked());
+  ASSERT_TRUE(m.report.closed);
+  ASSERT_EQ(m.report.self_intersecting, std::optional<bool>(false));
+  const LayerStack s = slice::slice_mesh(m, planes(0.25, 0.25, 1.0));
+  const std::size_t ridge = layer_at(s, 1.0);
+  ASSERT_NE(ridge, kNone);
+  expect_sections(s, m, [&h](double z) { return heightfield_section_area(h, z); }, 1e-12);
+  for (const auto& layer : s.layers) EXPECT_NEAR(layer_area(layer), test::cut_area(m, layer.z), 1e-12) << layer.z;
+  const auto& layer = s.layers[ridge];
+  EXPECT_TRUE(layer.resolved);
+  EXPECT_EQ(layer.loops.size(), 1u);
+  ASSERT_EQ(layer.polygons.size(), 1u);
+  EXPECT_TRUE(layer.polygons[0].holes.empty());
+  // Every point of the united outline is a crossing of the mesh (no outlines cross here).
+  for (const auto& loop : layer.loops)
+    for (const auto& p : loop.points) EXPECT_NE(p.halfedge, kNone) << test::xy_text(p.xy);
+}
+
 TEST(SliceDegenerate, CubesSharingOnlyAnEdge) {
   // Two 2 mm cubes touching along the vertical edge x = y = 1 (four faces on it in the file):
   // every section is two squares of 4 mm^2, two polygons, each loop simple.
@@ -1071,6 +1217,64 @@ TEST(SliceRealModels, TestsceneOfIntersectingParts) {
   ASSERT_EQ(m.report.closed_objects, 12u);
   const RealResult r = slice_whole(m, {});
   std::printf("  testscene: %zu triangles, sliced in %.3f s\n", m.triangle_count(), r.seconds);
+}
+
+// The femur of ../shared/data with every vertex within 1/100 of a layer of a plane moved onto it
+// (as `hatch3d study --perturb snap-to-planes` does: src/study/perturb.cpp), written out and
+// loaded again as written: edges on ridges lie in planes, the outline folds back along them or
+// two loops share them in opposite directions. Every layer must be the exact boundary of its
+// section, of the area the unchained cuts give.
+TEST(SliceRealModels, FemurSnappedOntoPlanes) {
+  const std::string path = test::shared_data("geometry/femur.off");
+  HATCH3D_REQUIRE_SHARED(path);
+  mesh::TexturedMesh original = mesh::load_mesh(path);
+  const SliceOptions options;
+  double top = -INFINITY;
+  for (const auto& p : original.positions) top = std::max(top, p[2]);
+  std::vector<double> z;
+  for (const auto& l : slice::layer_planes(top, options)) z.push_back(l.z);
+  std::sort(z.begin(), z.end());
+  const double tol = 0.01 * options.layer_height;
+  std::size_t moved = 0;
+  Soup soup;
+  for (auto p : original.positions) {
+    auto it = std::lower_bound(z.begin(), z.end(), p[2]);
+    double best = INFINITY, at = 0;
+    for (auto j : {it, it == z.begin() ? it : it - 1})
+      if (j != z.end() && std::abs(*j - p[2]) < best) best = std::abs(*j - p[2]), at = *j;
+    if (best <= tol && p[2] != at) {
+      p[2] = at;
+      ++moved;
+    }
+    soup.add(p);
+  }
+  for (const auto& t : original.triangles) soup.face({int(t[0]), int(t[1]), int(t[2])});
+  ASSERT_GT(moved, 0u);
+  mesh::LoadOptions raw = as_written_checked();
+  raw.unit = mesh::Unit::mm;
+  raw.up = mesh::UpAxis::z;
+  const auto m = load_text("femur_snapped.obj", soup.obj(), raw);
+  ASSERT_TRUE(m.report.closed);
+  const LayerStack s = slice::slice_mesh(m, options);
+  ASSERT_GT(s.layers.size(), 1u);
+  std::size_t on_planes = 0;
+  for (const auto& layer : s.layers) {
+    for (const auto& loop : layer.loops)
+      for (const auto& p : loop.points) on_planes += p.vertex != kNone ? 1 : 0;
+  }
+  EXPECT_GT(on_planes, 0u);
+  // The mesh intersects itself nowhere: no outlines cross, so every point left after the
+  // resolution of folds and shared pieces is a crossing of the mesh, with its provenance.
+  ASSERT_EQ(m.report.self_intersecting, std::optional<bool>(false));
+  std::size_t resolved = 0;
+  for (const auto& layer : s.layers) {
+    resolved += layer.resolved ? 1 : 0;
+    for (const auto& loop : layer.loops)
+      for (const auto& p : loop.points) EXPECT_NE(p.halfedge, kNone) << "layer " << layer.index << " " << test::xy_text(p.xy);
+  }
+  EXPECT_GT(resolved, 0u);
+  const double scale = std::max(1e-3, std::abs(m.report.bbox_mm[1][0] - m.report.bbox_mm[0][0]));
+  expect_sections(s, m, [&m](double plane) { return test::cut_area(m, plane); }, 1e-12 * scale * scale);
 }
 
 // Every model of ../shared/data that loads, scaled to 20 mm high: loops clean and properly

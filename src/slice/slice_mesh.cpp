@@ -264,8 +264,9 @@ bool loops_meet(const Layer& layer) {
       if (d == 1 || d == n - 1) {
         // Neighbours share a point; they meet elsewhere only when the outline folds back.
         const K::Segment_2 s = segment(a), t = segment(b);
+        // Exact: collinear pieces run opposite ways when their ends compare the other way round.
         if (CGAL::collinear(s.source(), s.target(), t.source()) && CGAL::collinear(s.source(), s.target(), t.target()) &&
-            (s.target() - s.source()) * (t.target() - t.source()) < 0) {
+            CGAL::compare_xy(s.source(), s.target()) != CGAL::compare_xy(t.source(), t.target())) {
           meet = true;
         }
         return;
@@ -329,7 +330,19 @@ void resolve_crossing_loops(Layer& layer) {
       } else if (p == b) {
         point = from.points[(s + 1) % from.points.size()];
       } else {
-        point.xy = p;  // where two outlines cross: inside a face, on no mesh edge
+        // Not an end of the segment it starts: perhaps an end of the one it closes (where a
+        // fold or a shared piece was cut away, at a vertex on the plane); else where two
+        // outlines cross, inside a face, on no mesh edge.
+        const auto [pl, ps] = origin[ring.ids[(i + n - 1) % n]];
+        const Loop& before = layer.loops[pl];
+        const std::size_t m = before.points.size();
+        if (before.points[ps].xy == p) {
+          point = before.points[ps];
+        } else if (before.points[(ps + 1) % m].xy == p) {
+          point = before.points[(ps + 1) % m];
+        } else {
+          point.xy = p;
+        }
       }
       auto along = [&a, &b](const Vec2& x) {
         const double dx = b[0] - a[0], dy = b[1] - a[1];
@@ -498,10 +511,19 @@ std::vector<Layer> Slicer::slice(std::size_t begin, std::size_t end) const {
         layer.loops.push_back(std::move(loop));
       }
       close_gaps(open, d.options.max_gap_mm, layer);
-      // Outlines can only cross where the mesh intersects itself, or across a joined gap.
-      bool gap = false;
-      for (const Loop& loop : layer.loops) gap = gap || loop.closed_gap;
-      const bool may_cross = !d.known_simple || gap;
+      // Outlines can only meet where the mesh intersects itself, across a joined gap, or at a
+      // mesh vertex on the plane: a crossing strictly inside an edge lies on that edge's two
+      // faces' segments alone, consecutive in one chain. At a vertex on the plane chains may
+      // touch, and along an edge lying in the plane with both its faces below (a ridge) the
+      // outline runs both ways: straight back in one loop (a fold of zero width) or in two
+      // loops in opposite directions. These are resolved like crossings (where folds and
+      // opposite pieces cancel), so a layer with a vertex on its plane is always checked.
+      bool gap = false, vertex_on_plane = false;
+      for (const Loop& loop : layer.loops) {
+        gap = gap || loop.closed_gap;
+        for (const OutlinePoint& p : loop.points) vertex_on_plane = vertex_on_plane || p.vertex != kNone;
+      }
+      const bool may_cross = !d.known_simple || gap || vertex_on_plane;
       if (may_cross && !layer.loops.empty() && loops_meet(layer)) {
         resolve_crossing_loops(layer);
         layer.resolved = true;
