@@ -3,6 +3,7 @@
 // non-manifold edges, self-intersections, and the inputs that must be refused.
 #include <cmath>
 #include <fstream>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -357,5 +358,225 @@ TEST(MeshValidate, EverySharedFileLoadsOrIsRefused) {
   EXPECT_GT(refused, 10u);
 }
 
+
+// A needle (zero-area triangle) whose long edge is a border, between two triangles of an open
+// fan at its middle corner m: removing it leaves m with two border fans, which validation and
+// the Surface_mesh builder cannot link into border cycles (it aborted with a logic_error, found
+// by fuzzing). The repair splits m as any non-manifold vertex: two triangles touching at a point.
+TEST(MeshValidate, NeedleOnABorderBetweenTwoFansSplitsItsMiddleCorner) {
+  const std::string obj =
+      "v 0 0 0\nv 0 0 5\nv 0 0 10\nv 1 0 2\nv 1 0 8\n"
+      "f 2 1 3\n"   // the needle (m, a, b), long edge a -> b on the border
+      "f 1 2 4\n"   // across m -> a
+      "f 2 3 5\n";  // across b -> m
+  const auto m = load_text("needle_fans.obj", obj);
+  EXPECT_EQ(m.triangle_count(), 2u);
+  EXPECT_EQ(m.vertex_count(), 6u);  // m has a copy for its second fan
+  EXPECT_EQ(m.report.degenerate_faces, 0u);
+  EXPECT_EQ(m.report.objects, 2u);
+  EXPECT_EQ(m.report.borders, 2u);
+  EXPECT_EQ(m.report.border_edges, 6u);
+  EXPECT_FALSE(m.report.closed);
+  EXPECT_FALSE(m.report.volume_mm3.has_value());
+  bool told = false;
+  for (const auto& r : m.report.repairs) told = told || r.find("split 1 vertices") != std::string::npos;
+  EXPECT_TRUE(told) << testing::PrintToString(m.report.repairs);
+  EXPECT_EQ(m.opposite_corner.size(), 6u);
+
+  mesh::LoadOptions keep;
+  keep.repair = false;
+  const auto raw = load_text("needle_fans_kept.obj", obj, keep);
+  EXPECT_EQ(raw.triangle_count(), 3u);
+  EXPECT_EQ(raw.report.degenerate_faces, 1u);
+  EXPECT_EQ(raw.report.objects, 1u);
+  EXPECT_EQ(raw.report.borders, 1u);
+  EXPECT_EQ(raw.report.border_edges, 5u);
+}
+
+// Splitting a needle's neighbour (b, a, d) at m adds the edge m-d; when m-d is already an edge
+// the split would give it three faces (opposite_corners aborted with a logic_error): the needle
+// is then left in place and counted, as with --no-repair.
+TEST(MeshValidate, NeedleWhoseSplitWouldRepeatAnEdgeIsKept) {
+  const std::string obj =
+      "v 0 0 0\nv 0 0 5\nv 0 0 10\nv 1 0 5\n"
+      "f 2 1 3\n"   // the needle (m, a, b)
+      "f 3 1 4\n"   // its neighbour (b, a, d) across a -> b
+      "f 1 2 4\n";  // (a, m, d): already has the edge m-d
+  const auto m = load_text("needle_edge.obj", obj);
+  EXPECT_EQ(m.triangle_count(), 3u);
+  EXPECT_EQ(m.report.degenerate_faces, 1u);
+  EXPECT_EQ(m.report.objects, 1u);
+  EXPECT_EQ(m.report.borders, 1u);
+  EXPECT_EQ(m.report.border_edges, 3u);
+  EXPECT_FALSE(m.report.closed);
+}
+
+// The fuzz finding itself (scripts/fuzz, fuzz_mesh_load): a damaged OpenSCAD ASCII STL that
+// assimp reads as 10 facets, one a needle along a border through an open fan.
+TEST(MeshValidate, FuzzStlWithTwoBorderFansLoads) {
+  static const char text[] =
+    "solid OpenSCAD_Model\n"
+    "  facet normal -0 0 1\n"
+    "    outer loop\n"
+    " \xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff     vertex 0 10 10\n"
+    "      vertex 10 0 10\n"
+    "      vertex 10 10 1\x08" "0\n"
+    "    endloop\n"
+    "  endfacet\n"
+    "  facet normal 0 0 1\n"
+    "    outer loop\n"
+    "      vertex 0 10 10\n"
+    "      vertex 0 0 10\n"
+    "      vertex 10 0 10\n"
+    "    endloop\n"
+    "  endfacet\n"
+    "  facet normal 0 0 -1\n"
+    "    outer loop\n"
+    "      vertex 10 0 0\n"
+    "      vertex 0 10 0\n"
+    "      vertex 10 10 0\n"
+    "    endloop\n"
+    "  endfacet\n"
+    "  facet normal 0 0 -1\n"
+    "    outer loop\n"
+    "      vertex 10 0 0\n"
+    "      vertex 0 0 0\n"
+    "      vertex 0 10 0\n"
+    "    endloop\n"
+    "  endfacet\n"
+    "  facet normal 0 -1 0\n"
+    "    outer loop\n"
+    "      vertex 0 0 5\n"
+    "      vertex 10 0 0\n"
+    "      vertex 10 0 10\n"
+    "    endloop\n"
+    "  endfacet\n"
+    "  facet normal 0 -1 0\n"
+    "    outer loop\n"
+    "      vertex 0 0 5\n"
+    "      vertex 10 0 10\n"
+    "      vertex 0 0 10\n"
+    "    endloop\n"
+    "  endfacet\n"
+    "  facet normal 0 -1 0\n"
+    "    outer loop\n"
+    "   \x1f  vertex 0 0 0\n"
+    "      vertex 0 0 5\n"
+    "      vertex 0 0 10\n"
+    "    endloop\n"
+    "  endfacet\n"
+    "  facet normal 0 -1 0\n"
+    "    outer loop\n"
+    "      vertex 0 0 5\n"
+    "      vertex 0 0 0\n"
+    "  vertex 10 10 10\n"
+    "    endloop\n"
+    "  endfacet\n"
+    "  fac    vertex 10 0 0\n"
+    "    endloop\n"
+    "  endfacet\n"
+    "  facet normal 1 -0 0\n"
+    "    outer loop\n"
+    "      vertex 10 0 10\n"
+    "      vertex 10 10 0\n"
+    "      vertex 10 10 10\n"
+    "    endloop\n"
+    "  endfacet\n"
+    "  facet normal 1 0 0\n"
+    "    outer loop\n"
+    "      vertex 10 0 10\n"
+    "      vertex 05 0 0\n"
+    "      vertex 10 10 0\n"
+    "    endloop\n"
+    "  endfacet\n"
+    "  fa\x16\x00\x00\x00" "cet normal 0 1 0\n"
+    "    outer loo+p\n"
+    "      vertex 0 10 10\n"
+    "      vertex 10 10 0\n"
+    "      vertex 0 10 0\n"
+    "    endloop\n"
+    "  endfacet\n"
+    "  facet normal -0 1 0\n"
+    "    outer loop\n"
+    "      vertex 0 10 10\n"
+    "      vertex 10 10 10\n"
+    "      vertex 10 10 0\n"
+    "    endloop\n"
+    "  endfacet\n"
+    "  facet normal -1 0 0\n"
+    "    outer loop\n"
+    "      vertex 0 0 10\n"
+    "      vertex 0 10 0\n"
+    "      vertex 0 0 0\n"
+    "    endloop\n"
+    "  endfacet\n"
+    "  facet normal -1 0 0\n"
+    "    outer loop\n"
+    "      vertex 0 0 10\n"
+    "      vertex 0 10 10\n"
+    "      vertex 0 10 0\n"
+    "    endloop\n"
+    "  endfacet\n"
+    "endsolid OpenSCAD_Model\n"
+;
+  const std::string path = write_temp("two_border_fans.stl", std::string(text, sizeof(text) - 1));
+  ASSERT_EQ(std::string(text, sizeof(text) - 1).size(), 1840u);
+  mesh::TexturedMesh m;
+  ASSERT_NO_THROW(m = load_mesh(path));
+  EXPECT_EQ(m.report.degenerate_faces, 0u);
+  EXPECT_EQ(m.triangle_count(), 9u);
+  EXPECT_FALSE(m.report.closed);
+  EXPECT_EQ(m.report.closed, m.report.border_edges == 0);
+  EXPECT_FALSE(m.report.volume_mm3.has_value());
+  EXPECT_EQ(m.report.objects, 4u);
+  EXPECT_EQ(m.report.borders, 4u);
+  EXPECT_EQ(m.report.border_edges, 17u);
+  EXPECT_EQ(m.opposite_corner.size(), 3 * m.triangle_count());
+  // Every vertex has at most one border fan: each border halfedge ends where exactly one starts.
+  std::vector<int> border_out(m.vertex_count(), 0), border_in(m.vertex_count(), 0);
+  for (std::size_t k = 0; k < m.opposite_corner.size(); ++k) {
+    if (m.opposite_corner[k] != mesh::kBorder) continue;
+    ++border_out[m.triangles[k / 3][(k % 3 + 1) % 3]];
+    ++border_in[m.triangles[k / 3][k % 3]];
+  }
+  for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+    EXPECT_LE(border_out[v], 1) << v;
+    EXPECT_EQ(border_out[v], border_in[v]) << v;
+  }
+}
+
+// Small random soups with many exactly collinear corners (points on three axis lines): every
+// one loads or is refused with an InputError, never an internal error. Before the needle
+// repair kept one border fan per vertex, these soups hit the opposite_corners logic_error.
+TEST(MeshValidate, RandomSoupsWithNeedlesLoadOrAreRefused) {
+  std::mt19937 rng(42);
+  auto pick = [&rng](int n) { return static_cast<int>(rng() % static_cast<unsigned>(n)); };
+  std::size_t loaded = 0;
+  for (int round = 0; round < 1500; ++round) {
+    std::string obj;
+    const int vertices = 4 + pick(6);
+    for (int i = 0; i < vertices; ++i) {
+      const int line = pick(3), s = pick(4), r1 = pick(2), r2 = pick(2);
+      const int x = line == 1 ? 0 : s, y = line == 1 ? s : r1, z = line == 2 ? s : s * r2;
+      obj += "v " + std::to_string(x) + " " + std::to_string(y) + " " + std::to_string(z) + "\n";
+    }
+    const int faces = 2 + pick(8);
+    for (int f = 0; f < faces; ++f) {
+      const int a = 1 + pick(vertices), b = 1 + pick(vertices), c = 1 + pick(vertices);
+      obj += "f " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c) + "\n";
+    }
+    mesh::LoadOptions o;
+    o.check_self_intersections = round % 4 == 0;
+    try {
+      const auto m = load_mesh(write_temp("soup.obj", obj), o);
+      ++loaded;
+      ASSERT_EQ(m.report.closed, m.report.border_edges == 0) << obj;
+    } catch (const InputError&) {
+    } catch (const std::exception& e) {
+      FAIL() << e.what() << "\n" << obj;
+    }
+  }
+  EXPECT_GT(loaded, 1000u);
+}
 }  // namespace
 }  // namespace hatch3d

@@ -163,7 +163,8 @@ std::vector<std::uint8_t> nesting_flips(const TexturedMesh& mesh, const std::vec
 
 // Border cycles and connected components from the corner adjacency (no Surface_mesh copy:
 // at a million triangles it was the load's largest allocation). After orient_soup every
-// vertex has at most one border fan, so each border halfedge has exactly one successor.
+// vertex has at most one border fan, and remove_collinear_triangles keeps it so (it splits the
+// vertices its removals pinch), so each border halfedge has exactly one successor.
 struct Topology {
   std::size_t border_halfedges = 0, border_cycles = 0, components = 0;
   std::vector<std::size_t> component;         // per triangle
