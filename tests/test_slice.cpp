@@ -1354,5 +1354,38 @@ TEST(VerticalProbe, FacesAtTheRayStartAndSharedEdgesAreAlwaysMet) {
   EXPECT_EQ(probe.first_hit(1, 1, top - 1e-9, true).triangle != slice::kNone, true);
 }
 
+// The floating-point baseline of the robustness studies (SliceOptions::arithmetic): each
+// triangle cut on its own with a tolerance, segments joined by their ends' proximity, every
+// layer resolved in floating point. On meshes with no vertex near a plane it gives the face
+// walk's sections (area and loop count), including overlapping shells that must be united, so
+// a study compares a working implementation; its loops are simple and properly nested.
+TEST(SliceFloatingPointBaseline, GenericMeshesGiveTheFaceWalksSections) {
+  Soup spheres = uv_sphere({0, 0, 5}, 5, 32, 16);
+  spheres.append(uv_sphere({4, 0, 5}, 5, 32, 16));
+  Soup tilted = uv_sphere({20.3, -7.1, 6.1}, 6, 48, 24);
+  for (const Soup* soup : {&spheres, &tilted}) {
+    const auto m = load_text("generic.obj", soup->obj(), as_written());
+    SliceOptions exact_options;
+    SliceOptions floating_options;
+    floating_options.arithmetic = Arithmetic::floating_point;
+    const LayerStack exact = slice::slice_mesh(m, exact_options);
+    const LayerStack floating = slice::slice_mesh(m, floating_options);
+    ASSERT_EQ(floating.layers.size(), exact.layers.size());
+    ASSERT_GT(exact.layers.size(), 90u);
+    for (std::size_t k = 0; k < exact.layers.size(); ++k) {
+      SCOPED_TRACE(exact.layers[k].z);
+      const double area = layer_area(exact.layers[k]);
+      EXPECT_NEAR(layer_area(floating.layers[k]), area, 1e-9 * area);
+      EXPECT_EQ(floating.layers[k].loops.size(), exact.layers[k].loops.size());
+      EXPECT_EQ(floating.layers[k].polygons.size(), exact.layers[k].polygons.size());
+      EXPECT_EQ(test::boundary_problem(floating.layers[k]), "");
+      for (const auto& loop : floating.layers[k].loops) {
+        ASSERT_EQ(loop.segments.size(), loop.points.size());
+        for (const auto& segment : loop.segments) EXPECT_LT(segment.triangle, m.triangles.size());
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace hatch3d

@@ -50,7 +50,7 @@ double ulp(double x) { return std::nextafter(std::abs(x), std::numeric_limits<do
 
 std::array<std::uint32_t, 3> reversed(const std::array<std::uint32_t, 3>& t) { return {t[0], t[2], t[1]}; }
 
-// The first eight columns of every line (those that do not vary from run to run).
+// The first nine columns of every line (those that do not vary from run to run).
 std::string deterministic_columns(const std::string& csv) {
   std::istringstream in(csv);
   std::string line, out;
@@ -59,7 +59,7 @@ std::string deterministic_columns(const std::string& csv) {
     bool quoted_field = false;
     for (std::size_t i = 0; i < line.size(); ++i) {
       if (line[i] == '"') quoted_field = !quoted_field;
-      if (line[i] == ',' && !quoted_field && ++commas == 8) {
+      if (line[i] == ',' && !quoted_field && ++commas == 9) {
         cut = i;
         break;
       }
@@ -396,6 +396,47 @@ TEST(StudyChildren, AMemoryLimitGivesOutOfMemory) {
   EXPECT_EQ(study::classify({}, "start hatch\n", o, "").result, study::Result::crash);
 }
 
+TEST(StudyCases, BothArithmeticsArePairedAndSurviveTheCsv) {
+  const auto cases = study::make_cases({"b.obj", "a.off"}, {study::Perturbation::jitter, study::Perturbation::none}, 2, 9,
+                                       {Arithmetic::floating_point, Arithmetic::exact});
+  ASSERT_EQ(cases.size(), 2u * 2u * 2u * 2u);
+  std::vector<study::CaseResult> results;
+  for (std::size_t k = 0; k < cases.size(); k += 2) {
+    // Sorted with the exact twin first; both twins get the same perturbation seed.
+    EXPECT_EQ(cases[k].arithmetic, Arithmetic::exact);
+    EXPECT_EQ(cases[k + 1].arithmetic, Arithmetic::floating_point);
+    EXPECT_EQ(cases[k].seed, cases[k + 1].seed);
+    EXPECT_EQ(cases[k].mesh, cases[k + 1].mesh);
+    for (const std::size_t i : {k, k + 1}) {
+      study::CaseResult r;
+      r.c = cases[i];
+      r.result = cases[i].arithmetic == Arithmetic::floating_point && k % 4 == 0 ? study::Result::invariant_broken
+                                                                                  : study::Result::ok;
+      r.stage = study::Stage::slice;
+      r.stage_s.fill(-1);
+      results.push_back(r);
+    }
+  }
+  const std::string csv = study::to_csv(results);
+  const auto back = study::read_csv(csv, "s.csv");
+  ASSERT_EQ(back.size(), results.size());
+  for (std::size_t i = 0; i < back.size(); ++i) {
+    EXPECT_EQ(back[i].c.arithmetic, results[i].c.arithmetic);
+    EXPECT_EQ(back[i].result, results[i].result);
+  }
+  EXPECT_EQ(study::to_csv(back), csv);
+  // The summary puts them side by side: half the double cases broke, none of the exact ones.
+  const std::string md = study::summary_markdown(results, "t");
+  EXPECT_NE(md.find("## Exact versus double"), std::string::npos) << md;
+  EXPECT_NE(md.find("| **all** | 8 | 8 | 0.0 | 500.0 | 0.0 | 500.0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| slice | 0 | 4 |"), std::string::npos) << md;
+  // A merge refuses a case twice but takes the twins.
+  EXPECT_EQ(study::merge_results({back}, {"s.csv"}).size(), results.size());
+  EXPECT_THROW(study::merge_results({back, {back[1]}}, {"s.csv", "t.csv"}), InputError);
+  // With one arithmetic there is no comparison.
+  EXPECT_EQ(study::summary_markdown({results[0]}, "t").find("Exact versus double"), std::string::npos);
+}
+
 TEST(StudyCli, CrashingChildrenAreRowsOfTheStudyNotItsEnd) {
   const std::string corpus = small_corpus("cli_crash"), out = fresh_dir("cli_crash_out") + "/s.csv";
   const auto r = run_cli("study --corpus " + quoted(corpus) + " --stages load -j 2 --quiet --inject-for-test crash -o " + quoted(out));
@@ -447,7 +488,8 @@ TEST(StudyCli, ShardsMergedEqualTheUnshardedRun) {
 TEST(StudyCli, BadInputIsOneLineAndNoOutput) {
   const std::string out = fresh_dir("bad") + "/s.csv";
   for (const std::string args : {"--corpus /nonexistent/corpus", "--corpus . --perturb wobble", "--corpus . --shard 3/2",
-                                 "--corpus . --stages load,hatch", "--corpus . --timeout 0"}) {
+                                 "--corpus . --stages load,hatch", "--corpus . --timeout 0",
+                                 "--corpus . --arithmetic fuzzy", "--corpus . --arithmetic ,"}) {
     const auto r = run_cli("study " + args + " -o " + quoted(out));
     EXPECT_EQ(r.code, 2) << args;
     EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
@@ -456,7 +498,7 @@ TEST(StudyCli, BadInputIsOneLineAndNoOutput) {
   }
   const auto help = run_cli("study --help");
   EXPECT_EQ(help.code, 0);
-  for (const char* option : {"--corpus", "--perturb", "--trials", "--seed", "--stages", "--shard", "--jobs", "--timeout",
+  for (const char* option : {"--corpus", "--perturb", "--trials", "--seed", "--stages", "--arithmetic", "--shard", "--jobs", "--timeout",
                              "--memory", "--output", "--merge", "--quiet"})
     EXPECT_NE(help.out.find(option), std::string::npos) << option;
 }

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -27,6 +28,7 @@
 #include "apps/hatch3d/print_pipeline.h"
 #include "apps/hatch3d/progress_bar.h"
 #include "apps/hatch3d/stage_settings.h"
+#include "core/arithmetic.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "gcode/gcode.h"
@@ -85,6 +87,7 @@ struct CaseOptions {
   int trial = 0;
   std::uint64_t seed = 0;
   std::string stages = "load,slice,hatch,toolpath,gcode";
+  std::string arithmetic = "exact";
   std::string result;  // protocol file
   std::string work;    // a folder of its own for temporaries
   SettingsOptions settings;
@@ -170,7 +173,10 @@ int run_case(const CaseOptions& o) {
                                       static_cast<std::size_t>(std::max(1, o.threads)));
     const study::Stage last = parse_stages(o.stages);
     const study::Perturbation perturbation = study::parse_perturbation(o.perturbation);
-    const PrintSetup setup = print_setup(o.settings, false);
+    PrintSetup setup = print_setup(o.settings, false);
+    // The slicer and the hatching (displacement corners, every resolution of their outlines, walls'
+    // insets) follow the chosen arithmetic; the toolpath stage's own predicates stay exact.
+    setup.slicing.arithmetic = setup.hatching.arithmetic = parse_arithmetic(o.arithmetic);
     auto t0 = start(study::Stage::load);
     if (o.crash_for_test) ::raise(SIGSEGV);
     if (o.hang_for_test)
@@ -280,6 +286,7 @@ struct StudyOptions {
   int trials = 1;
   std::uint64_t seed = 1;
   std::string stages = "load,slice,hatch,toolpath,gcode";
+  std::string arithmetic = "exact";
   std::string shard;  // "I/N"
   unsigned jobs = 0;  // 0: the cores
   double timeout_s = 120;
@@ -354,6 +361,12 @@ int run_study(const StudyOptions& o) {
   if (perturbations.empty()) throw InputError("--perturb", "names no perturbation");
   if (o.trials < 1 || o.trials > 1000000) throw InputError("--trials", "must lie in [1, 1000000]");
   const study::Stage last = parse_stages(o.stages);
+  std::vector<Arithmetic> arithmetics;
+  for (const auto& name : split_list(o.arithmetic)) {
+    const Arithmetic a = parse_arithmetic(name);
+    if (std::find(arithmetics.begin(), arithmetics.end(), a) == arithmetics.end()) arithmetics.push_back(a);
+  }
+  if (arithmetics.empty()) throw InputError("--arithmetic", "names no arithmetic (exact, double or exact,double)");
   std::size_t shard_index = 1, shard_count = 1;
   if (!o.shard.empty()) {
     unsigned long i = 0, n = 0;
@@ -370,7 +383,8 @@ int run_study(const StudyOptions& o) {
 
   const std::vector<std::string> meshes = study::corpus_meshes(o.corpus);
   if (meshes.empty()) throw InputError(o.corpus, "holds no mesh file (of any extension hatch3d info reads)");
-  const auto cases = study::shard(study::make_cases(meshes, perturbations, o.trials, o.seed), shard_index, shard_count);
+  const auto cases =
+      study::shard(study::make_cases(meshes, perturbations, o.trials, o.seed, arithmetics), shard_index, shard_count);
   const fs::path corpus = fs::absolute(o.corpus);
   const std::string exe = self_executable();
 
@@ -403,6 +417,8 @@ int run_study(const StudyOptions& o) {
                 std::to_string(c.trial),
                 "--seed",
                 std::to_string(c.seed),
+                "--arithmetic",
+                to_string(c.arithmetic),
                 "--stages",
                 stage_list(last),
                 "--result",
@@ -473,6 +489,11 @@ Command add_study_command(CLI::App& app) {
                   "and the trial (default: 1)");
   sub->add_option("--stages", o->stages,
                   "Stages to run, in order from load: load,slice,hatch,toolpath,gcode (default: all five)");
+  sub->add_option("--arithmetic", o->arithmetic,
+                  "exact, double or exact,double: which arithmetic decides the slicing and hatching geometry. double "
+                  "is the floating-point baseline (each triangle sliced on its own with a 1e-9 mm tolerance, "
+                  "segments joined by their ends' proximity, orientations and intersections in double with that "
+                  "tolerance); with both, every case runs twice and the summary compares them (default: exact)");
   sub->add_option("--shard", o->shard,
                   "Run only shard I of N (I/N, 1-based): case k of the sorted case list goes to shard k mod N + 1");
   sub->add_option("--jobs,-j", o->jobs, "Child processes at once (default: the number of cores)");
@@ -482,7 +503,7 @@ Command add_study_command(CLI::App& app) {
   sub->add_option("--memory", o->memory_mb,
                   "Address-space limit per child in MB (result: out-of-memory when exceeded); 0: none (default: 4096)");
   sub->add_option("-o,--output", o->output,
-                  "Output CSV (one row per case: mesh, perturbation, trial, seed, result, stage, invariant, message, "
+                  "Output CSV (one row per case: mesh, perturbation, trial, arithmetic, seed, result, stage, invariant, message, "
                   "seconds per stage, peak RSS in MB); STEM.md and STEM.png are written beside it")
       ->required();
   sub->add_option("--merge", o->merge,
@@ -506,6 +527,7 @@ Command add_study_case_command(CLI::App& app) {
   sub->add_option("--trial", o->trial, "Trial");
   sub->add_option("--seed", o->seed, "The case's seed");
   sub->add_option("--stages", o->stages, "Stages, in order from load");
+  sub->add_option("--arithmetic", o->arithmetic, "exact or double");
   sub->add_option("--result", o->result, "Protocol file (appended to)")->required();
   sub->add_option("--work", o->work, "Folder for temporaries")->required();
   sub->add_option("--threads", o->threads, "Worker threads (default 1)");

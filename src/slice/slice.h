@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "core/arithmetic.h"
 #include "core/progress.h"
 #include "mesh/mesh.h"
 
@@ -31,6 +32,10 @@ struct SliceOptions {
   double layer_height = 0.1;        // mm, every later layer
   double plane_position = 0.5;      // where each layer's plane lies: 0 its bottom, 1 its top
   double max_gap_mm = 0.5;          // open outlines whose ends lie closer are joined
+  // exact: the face walk above; floating_point: the studies' baseline, each triangle cut on its
+  // own with a tolerance, segments joined by their ends' proximity, every layer's outlines then
+  // resolved by the floating-point resolution (core/arithmetic.h).
+  Arithmetic arithmetic = Arithmetic::exact;
   ProgressCallback progress;
 };
 

@@ -19,6 +19,7 @@
 
 #include "core/error.h"
 #include "polygon/polygon.h"
+#include "slice/floating_chains.h"
 #include "slice/slice.h"
 
 namespace hatch3d::slice {
@@ -34,18 +35,10 @@ struct Context {
   std::uint32_t target(std::uint32_t k) const { return mesh.triangles[k / 3][(k % 3 + 1) % 3]; }
 };
 
-// Computed where a segment needs it rather than stored: a per-triangle array was 24 MB at a
-// million triangles, and each triangle is met once or twice per layer it crosses.
-Vec3 unit_normal(const mesh::TexturedMesh& m, std::uint32_t t) {
-  const auto& a = m.positions[m.triangles[t][0]];
-  const auto& b = m.positions[m.triangles[t][1]];
-  const auto& e = m.positions[m.triangles[t][2]];
-  const Vec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{e[0] - a[0], e[1] - a[1], e[2] - a[2]};
-  Vec3 n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-  const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-  if (length > 0) n = {n[0] / length, n[1] / length, n[2] / length};
-  return n;
-}
+using detail::Chain;
+// Computed where a segment needs it rather than stored (detail::unit_normal): a per-triangle
+// array was 24 MB at a million triangles, and each triangle is met once or twice per layer.
+using detail::unit_normal;
 
 // Where the plane at height z crosses the edge of halfedge k (one end above, one below).
 OutlinePoint crossing(const Context& c, std::uint32_t k, double z) {
@@ -87,12 +80,6 @@ std::uint32_t find_halfedge(const Context& c, std::uint32_t f, double z, bool en
   }
   return kNone;
 }
-
-struct Chain {
-  std::vector<OutlinePoint> points;
-  std::vector<OutlineSegment> segments;
-  bool closed = false;
-};
 
 // Walks from face f entered through h until the walk returns to f (closed) or leaves the
 // surface through a border edge (open: then the chain ends with its exit point).
@@ -301,7 +288,7 @@ void drop_interior_loops(Layer& layer) {
 // Loops that cross or overlap (intersecting shells, a scan in pieces, a self-intersecting mesh)
 // are replaced by the boundary of their positive-winding region. Edges keep the provenance of
 // the segment they lie on; points where outlines cross get halfedge kNone.
-void resolve_crossing_loops(Layer& layer) {
+void resolve_crossing_loops(Layer& layer, Arithmetic arithmetic) {
   std::vector<polygon::Ring> rings;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> origin;  // ring edge id -> (loop, segment)
   for (std::uint32_t l = 0; l < layer.loops.size(); ++l) {
@@ -314,7 +301,7 @@ void resolve_crossing_loops(Layer& layer) {
     rings.push_back(std::move(ring));
   }
   std::vector<Loop> loops;
-  for (const polygon::Ring& ring : polygon::resolve_positive_winding(rings)) {
+  for (const polygon::Ring& ring : polygon::resolve_positive_winding(rings, nullptr, arithmetic)) {
     Loop loop;
     const std::size_t n = ring.points.size();
     for (std::size_t i = 0; i < n; ++i) {
@@ -486,8 +473,10 @@ std::vector<Layer> Slicer::slice(std::size_t begin, std::size_t end) const {
       const auto layer_id = static_cast<std::uint32_t>(k);
       std::vector<Chain> open;
       std::vector<Chain> chains;
+      const bool floating = d.options.arithmetic == Arithmetic::floating_point;
+      if (floating) detail::floating_chains(m, d.bucket.data() + d.offset[k], d.offset[k + 1] - d.offset[k], z, chains, open);
       // Open chains first: they start where the outline enters the surface through a border.
-      for (int pass = 0; pass < 2; ++pass) {
+      for (int pass = 0; pass < 2 && !floating; ++pass) {
         for (std::size_t i = d.offset[k]; i < d.offset[k + 1]; ++i) {
           const std::uint32_t f = d.bucket[i];
           if (stamp[f] == layer_id) continue;
@@ -524,8 +513,12 @@ std::vector<Layer> Slicer::slice(std::size_t begin, std::size_t end) const {
         for (const OutlinePoint& p : loop.points) vertex_on_plane = vertex_on_plane || p.vertex != kNone;
       }
       const bool may_cross = !d.known_simple || gap || vertex_on_plane;
-      if (may_cross && !layer.loops.empty() && loops_meet(layer)) {
-        resolve_crossing_loops(layer);
+      if (floating && !layer.loops.empty()) {
+        // The baseline trusts nothing it joined: every layer through its (floating) resolution.
+        resolve_crossing_loops(layer, Arithmetic::floating_point);
+        layer.resolved = true;
+      } else if (may_cross && !layer.loops.empty() && loops_meet(layer)) {
+        resolve_crossing_loops(layer, Arithmetic::exact);
         layer.resolved = true;
       } else if (layer.loops.size() > 1) {
         drop_interior_loops(layer);

@@ -30,15 +30,16 @@ std::uint64_t case_seed(std::uint64_t study_seed, const std::string& mesh, Pertu
 }
 
 bool case_less(const Case& a, const Case& b) {
-  return std::tie(a.mesh, a.perturbation, a.trial) < std::tie(b.mesh, b.perturbation, b.trial);
+  return std::tie(a.mesh, a.perturbation, a.trial, a.arithmetic) < std::tie(b.mesh, b.perturbation, b.trial, b.arithmetic);
 }
 
 std::vector<Case> make_cases(const std::vector<std::string>& meshes, const std::vector<Perturbation>& perturbations,
-                             int trials, std::uint64_t seed) {
+                             int trials, std::uint64_t seed, const std::vector<Arithmetic>& arithmetics) {
   std::vector<Case> cases;
   for (const auto& m : meshes)
     for (const Perturbation p : perturbations)
-      for (int t = 0; t < trials; ++t) cases.push_back({m, p, t, case_seed(seed, m, p, t)});
+      for (int t = 0; t < trials; ++t)
+        for (const Arithmetic a : arithmetics) cases.push_back({m, p, t, case_seed(seed, m, p, t), a});
   std::sort(cases.begin(), cases.end(), case_less);
   cases.erase(std::unique(cases.begin(), cases.end(),
                           [](const Case& a, const Case& b) { return !case_less(a, b) && !case_less(b, a); }),

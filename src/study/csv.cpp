@@ -49,12 +49,12 @@ std::vector<std::string> record(const std::string& text, std::size_t& pos) {
   return fields;
 }
 
-constexpr std::size_t kColumns = 8 + kStageCount + 1;
+constexpr std::size_t kColumns = 9 + kStageCount + 1;
 
 }  // namespace
 
 std::string csv_header() {
-  std::string h = "mesh,perturbation,trial,seed,result,stage,invariant,message";
+  std::string h = "mesh,perturbation,trial,arithmetic,seed,result,stage,invariant,message";
   for (std::size_t s = 0; s < kStageCount; ++s) h += "," + std::string(to_string(static_cast<Stage>(s))) + "_s";
   return h + ",peak_rss_mb";
 }
@@ -63,7 +63,7 @@ std::string to_csv(const std::vector<CaseResult>& results) {
   std::string out = csv_header() + "\n";
   for (const auto& r : results) {
     out += quoted(r.c.mesh) + "," + to_string(r.c.perturbation) + "," + std::to_string(r.c.trial) + "," +
-           std::to_string(r.c.seed) + "," + to_string(r.result) + "," + (r.stage ? to_string(*r.stage) : "") + "," +
+           to_string(r.c.arithmetic) + "," + std::to_string(r.c.seed) + "," + to_string(r.result) + "," + (r.stage ? to_string(*r.stage) : "") + "," +
            quoted(r.invariant) + "," + quoted(r.message);
     for (const double s : r.stage_s) out += "," + seconds(s);
     char mb[32];
@@ -92,13 +92,14 @@ std::vector<CaseResult> read_csv(const std::string& text, const std::string& pat
       r.c.mesh = f[0];
       r.c.perturbation = parse_perturbation(f[1], where);
       r.c.trial = std::stoi(f[2]);
-      r.c.seed = std::stoull(f[3]);
-      r.result = parse_result(f[4], where);
-      if (!f[5].empty()) r.stage = parse_stage(f[5], where);
-      r.invariant = f[6];
-      r.message = f[7];
-      for (std::size_t s = 0; s < kStageCount; ++s) r.stage_s[s] = f[8 + s].empty() ? -1 : std::stod(f[8 + s]);
-      r.peak_rss_mb = std::stod(f[8 + kStageCount]);
+      r.c.arithmetic = parse_arithmetic(f[3], where);
+      r.c.seed = std::stoull(f[4]);
+      r.result = parse_result(f[5], where);
+      if (!f[6].empty()) r.stage = parse_stage(f[6], where);
+      r.invariant = f[7];
+      r.message = f[8];
+      for (std::size_t s = 0; s < kStageCount; ++s) r.stage_s[s] = f[9 + s].empty() ? -1 : std::stod(f[9 + s]);
+      r.peak_rss_mb = std::stod(f[9 + kStageCount]);
     } catch (const InputError& e) {
       throw InputError(path, e.path() + ": " + e.reason());
     } catch (const std::exception&) {
@@ -119,7 +120,7 @@ std::vector<CaseResult> merge_results(std::vector<std::vector<CaseResult>> parts
       const Case& c = all[i].first.c;
       const std::string p = paths.at(all[i].second);
       throw InputError(p, "case " + c.mesh + " " + to_string(c.perturbation) + " trial " + std::to_string(c.trial) +
-                              " is also in " + paths.at(all[i - 1].second) + " (duplicate cases are refused)");
+                              " " + to_string(c.arithmetic) + " is also in " + paths.at(all[i - 1].second) + " (duplicate cases are refused)");
     }
   }
   std::vector<CaseResult> out;

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "core/arithmetic.h"
 #include "hatch/hatch.h"
 #include "mesh/mesh.h"
 #include "slice/slice.h"
@@ -42,19 +43,21 @@ Perturbation parse_perturbation(const std::string& name, const std::string& opti
 Stage parse_stage(const std::string& name, const std::string& option = "--stages");
 Result parse_result(const std::string& name, const std::string& option = "result");
 
-// One case: a mesh (its path relative to the corpus, '/'-separated), a perturbation, a trial.
+// One case: a mesh (its path relative to the corpus, '/'-separated), a perturbation, a trial,
+// and the arithmetic that decides the slicing and hatching geometry (core/arithmetic.h).
 struct Case {
   std::string mesh;
   Perturbation perturbation = Perturbation::none;
   int trial = 0;
-  std::uint64_t seed = 0;  // case_seed(study seed, mesh, perturbation, trial)
+  std::uint64_t seed = 0;  // case_seed(study seed, mesh, perturbation, trial): the same for both arithmetics
+  Arithmetic arithmetic = Arithmetic::exact;
 };
 
 // The case's own seed: a hash of the study seed, the mesh's relative path, the perturbation and
 // the trial (so a case's perturbation does not depend on which other cases run, nor on shards).
 std::uint64_t case_seed(std::uint64_t study_seed, const std::string& mesh, Perturbation p, int trial);
 
-// Orders cases by mesh, perturbation (in enum order), trial.
+// Orders cases by mesh, perturbation (in enum order), trial, arithmetic (exact first).
 bool case_less(const Case& a, const Case& b);
 
 // Every mesh file under `dir`, recursively, with an extension `hatch3d info` reads (OBJ, OFF
@@ -64,9 +67,11 @@ std::vector<std::string> corpus_meshes(const std::string& dir);
 // Whether the loader reads files with this extension (with or without the dot, any case).
 bool is_mesh_extension(const std::string& extension);
 
-// The sorted cases of meshes x perturbations x trials 0..trials-1.
+// The sorted cases of meshes x perturbations x trials 0..trials-1 x arithmetics (a case and its
+// twin in the other arithmetic get the same perturbation: paired comparisons).
 std::vector<Case> make_cases(const std::vector<std::string>& meshes, const std::vector<Perturbation>& perturbations,
-                             int trials, std::uint64_t seed);
+                             int trials, std::uint64_t seed,
+                             const std::vector<Arithmetic>& arithmetics = {Arithmetic::exact});
 
 // Shard `index` (1-based) of `count`: the cases k with k mod count == index - 1.
 std::vector<Case> shard(const std::vector<Case>& sorted_cases, std::size_t index, std::size_t count);
@@ -216,7 +221,7 @@ CaseResult classify(const Case& c, const std::string& protocol, const ChildOutco
 std::string one_line(const std::string& text);
 
 // The CSV: a header line and one row per case, sorted by case_less. Columns: mesh, perturbation,
-// trial, seed, result, stage, invariant, message, then the ones that vary from run to run:
+// trial, arithmetic, seed, result, stage, invariant, message, then the ones that vary from run to run:
 // load_s .. gcode_s, peak_rss_mb.
 std::string csv_header();
 std::string to_csv(const std::vector<CaseResult>& results);
@@ -226,8 +231,8 @@ std::vector<CaseResult> read_csv(const std::string& text, const std::string& pat
 std::vector<CaseResult> merge_results(std::vector<std::vector<CaseResult>> parts, const std::vector<std::string>& paths);
 
 // The Markdown summary: counts per result by perturbation and by stage, failures (non-ok) per
-// thousand cases, and a list of the non-diagnostic failures. Depends only on the deterministic
-// columns.
+// thousand cases, and a list of the non-diagnostic failures; with cases in both arithmetics, a
+// table of exact versus double side by side. Depends only on the deterministic columns.
 std::string summary_markdown(const std::vector<CaseResult>& results, const std::string& title);
 
 // A raster bar chart of non-ok results by perturbation (stacked by result, with a legend), as an
