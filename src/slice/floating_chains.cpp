@@ -2,6 +2,7 @@
 // The floating-point baseline slicer: triangle by triangle with a tolerance, then segments
 // joined by the proximity of their ends (as slicers that snap or hash endpoints do). Nothing
 // here is exact on purpose; studies measure what that costs against the face walk.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <unordered_map>
@@ -99,7 +100,8 @@ bool cut_face(const mesh::TexturedMesh& m, std::uint32_t f, double z, Cut& cut) 
 
 struct CellHash {
   std::size_t operator()(const std::pair<std::int64_t, std::int64_t>& c) const {
-    return std::hash<std::int64_t>()(c.first * 0x9E3779B97F4A7C15LL ^ c.second);
+    return std::hash<std::uint64_t>()(static_cast<std::uint64_t>(c.first) * 0x9E3779B97F4A7C15ULL ^
+                                      static_cast<std::uint64_t>(c.second));
   }
 };
 
@@ -127,8 +129,11 @@ void floating_chains(const mesh::TexturedMesh& m, const std::uint32_t* faces, st
   // start within it (the 3 x 3 cells around the end), lowest index on ties.
   const double tolerance = kFloatingEpsilonMm;
   auto cell = [tolerance](const Vec2& p) {
-    return std::make_pair(static_cast<std::int64_t>(std::floor(p[0] / tolerance)),
-                          static_cast<std::int64_t>(std::floor(p[1] / tolerance)));
+    // Clamped so that coordinates beyond ~9,000 km still give an integer (one crowded cell).
+    auto index = [tolerance](double x) {
+      return static_cast<std::int64_t>(std::clamp(std::floor(x / tolerance), -9e18, 9e18));
+    };
+    return std::make_pair(index(p[0]), index(p[1]));
   };
   std::unordered_map<std::pair<std::int64_t, std::int64_t>, std::vector<std::uint32_t>, CellHash> starts;
   for (std::uint32_t i = 0; i < cuts.size(); ++i) starts[cell(cuts[i].from.xy)].push_back(i);
