@@ -521,6 +521,27 @@ TEST(RenderGcode, CommandNumbersBeyondAnyCodeAreIgnored) {
   EXPECT_EQ(r.beads[1].to[1], 10.0);
 }
 
+TEST(RenderGcode, ArcsOfAbsurdRadiusAreReadWithoutOverflow) {
+  // Found by scripts/fuzz (fuzz_gcode_read): an arc whose centre lies 7.7e110 mm away (G-code
+  // numbers have no exponent: 111 digits) has a chord step of 0, and its infinite chord count was
+  // cast to int (undefined behaviour). It is now drawn with the most chords an arc gets; the
+  // lines before and after it read as usual.
+  const std::string far = "77" + std::string(109, '0');
+  const render::GcodeRead r = render::parse_gcode(
+      "M83\nG1 Z0.2 F600\nG1 X1 Y1 E0.1\nG3 X0 Y10 J" + far + " E2\nG1 X0 Y0 E0.1\n", "far.gcode");
+  ASSERT_GE(r.beads.size(), 3u);
+  EXPECT_EQ(r.beads.back().to[0], 0.0);
+  EXPECT_EQ(r.beads.back().to[1], 0.0);
+  // A centre so far that its distance overflows a double is refused with the line.
+  const std::string huge = "15" + std::string(307, '0');
+  try {
+    render::parse_gcode("M83\nG1 Z0.2 F600\nG3 X0 Y10 I" + huge + " J" + huge + " E2\n", "inf.gcode");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.reason().find("beyond any number"), std::string::npos) << e.reason();
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Camera
 

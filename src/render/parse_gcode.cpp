@@ -273,8 +273,10 @@ struct Parser {
       sweep += 2 * kPi;
     }
     // Chords within 5 um of the arc, at most 5 degrees each.
+    if (!std::isfinite(radius) || !std::isfinite(sweep)) fail("the arc's centre or radius is beyond any number");
     const double step = std::min(5 * kPi / 180, radius > 0.005 ? 2 * std::acos(1 - 0.005 / radius) : kPi);
-    const int n = std::clamp(static_cast<int>(std::ceil(std::abs(sweep) / step)), 1, 100000);
+    // Clamped as a double: a radius of 1e100 mm makes the step 0 and the count infinite.
+    const int n = static_cast<int>(std::clamp(std::ceil(std::abs(sweep) / step), 1.0, 100000.0));
     const double z0 = z;
     for (int k = 1; k <= n; ++k) {
       const double t = static_cast<double>(k) / n;
