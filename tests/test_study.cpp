@@ -437,6 +437,39 @@ TEST(StudyCases, BothArithmeticsArePairedAndSurviveTheCsv) {
   EXPECT_EQ(study::summary_markdown({results[0]}, "t").find("Exact versus double"), std::string::npos);
 }
 
+// The chart counts each non-ok case once by perturbation and once by stage: with the same
+// cases in both panels the crash-coloured areas match, and an all-ok study has none.
+TEST(StudyChart, EachFailureIsDrawnOnceByPerturbationAndOnceByStage) {
+  std::vector<study::CaseResult> results;
+  for (const auto& c : study::make_cases({"a.obj", "b.obj"}, {study::Perturbation::none, study::Perturbation::rotate}, 1, 3,
+                                         {Arithmetic::exact, Arithmetic::floating_point})) {
+    study::CaseResult r;
+    r.c = c;
+    r.stage = study::Stage::hatch;
+    r.result = c.arithmetic == Arithmetic::floating_point && c.perturbation == study::Perturbation::rotate
+                   ? study::Result::crash
+                   : study::Result::ok;
+    results.push_back(r);
+  }
+  auto crash_pixels = [](const study::Picture& p, int y_from, int y_to) {
+    std::size_t n = 0;
+    for (int y = y_from; y < y_to; ++y)
+      for (int x = 0; x < p.width - 200; ++x) {  // left of the legend
+        const std::size_t i = (std::size_t(y) * std::size_t(p.width) + std::size_t(x)) * 3;
+        n += p.rgb[i] == 213 && p.rgb[i + 1] == 94 && p.rgb[i + 2] == 0;
+      }
+    return n;
+  };
+  const study::Picture chart = study::bar_chart(results);
+  ASSERT_EQ(chart.rgb.size(), std::size_t(chart.width) * std::size_t(chart.height) * 3);
+  const std::size_t upper = crash_pixels(chart, 0, chart.height / 2), lower = crash_pixels(chart, chart.height / 2, chart.height);
+  EXPECT_GT(upper, 1000u);
+  EXPECT_EQ(upper, lower);
+  for (auto& r : results) r.result = study::Result::ok;
+  const study::Picture clean = study::bar_chart(results);
+  EXPECT_EQ(crash_pixels(clean, 0, clean.height), 0u);
+}
+
 TEST(StudyCli, CrashingChildrenAreRowsOfTheStudyNotItsEnd) {
   const std::string corpus = small_corpus("cli_crash"), out = fresh_dir("cli_crash_out") + "/s.csv";
   const auto r = run_cli("study --corpus " + quoted(corpus) + " --stages load -j 2 --quiet --inject-for-test crash -o " + quoted(out));

@@ -235,8 +235,9 @@ std::vector<CaseResult> merge_results(std::vector<std::vector<CaseResult>> parts
 // table of exact versus double side by side. Depends only on the deterministic columns.
 std::string summary_markdown(const std::vector<CaseResult>& results, const std::string& title);
 
-// A raster bar chart of non-ok results by perturbation (stacked by result, with a legend), as an
-// 8-bit RGB image: width, height, pixels.
+// A raster bar chart of non-ok results by perturbation and, below it, by the stage where they
+// were decided (stacked by result, with a legend; an exact and a double bar side by side when
+// the study ran both arithmetics), as an 8-bit RGB image: width, height, pixels.
 struct Picture {
   int width = 0, height = 0;
   std::vector<std::uint8_t> rgb;
