@@ -5,6 +5,8 @@
 // and the outline continues in the face across the leaving edge. All of this is decided by
 // comparing doubles, exactly: no epsilon. Crossing points are computed once per undirected
 // edge (from its lower-numbered vertex), so both faces of an edge agree bit for bit.
+// (SliceOptions::arithmetic = floating_point swaps the walk for the studies' floating-point
+// baseline, floating_chains.h, and resolves every layer in floating point.)
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
