@@ -581,4 +581,15 @@ TEST(StudyCli, ASmallRunOverRealFilesHasNoCrashAndNoTimeout) {
     EXPECT_EQ(*c.stage, study::Stage::gcode);
     EXPECT_GE(c.stage_s[4], 0.0);
   }
+  // An open cube prints nothing of the part: a diagnostic at the G-code stage whose message
+  // names the case, not the temporary file it was written to (the CSV is the same every run).
+  const std::string open = fresh_dir("real_open");
+  fs::copy_file(test::shared_data(files[3]), fs::path(open) / "open_cube.off");
+  r = run_cli("study --corpus " + quoted(open) + " --quiet -o " + quoted(out + "/open.csv"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  results = read_results(out + "/open.csv");
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_EQ(results[0].result, study::Result::diagnostic) << results[0].message;
+  EXPECT_EQ(results[0].message.find("hatch3d-study-"), std::string::npos) << results[0].message;
+  EXPECT_NE(results[0].message.find("open_cube.off (G-code)"), std::string::npos) << results[0].message;
 }

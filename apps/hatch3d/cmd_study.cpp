@@ -149,8 +149,11 @@ int run_case(const CaseOptions& o) {
   Protocol protocol(o.result);
   study::Stage stage = study::Stage::load;
   const std::string obj = (fs::path(o.work) / "perturbed.obj").string();
+  const std::string gcode_path = (fs::path(o.work) / "case.gcode").string();
+  // Messages name the case's files by the mesh's name: the CSV must not depend on temporary paths.
   auto clean = [&](const std::string& text) {
-    return study::one_line(replace_all(replace_all(text, obj, o.name + " (perturbed)"), o.mesh, o.name));
+    const std::string t = replace_all(replace_all(text, obj, o.name + " (perturbed)"), gcode_path, o.name + " (G-code)");
+    return study::one_line(replace_all(t, o.mesh, o.name));
   };
   auto start = [&](study::Stage s) {
     stage = s;
@@ -221,7 +224,6 @@ int run_case(const CaseOptions& o) {
     t0 = start(study::Stage::toolpath);
     const slice::Slicer slicer(m, setup.slicing);
     if (slicer.layer_count() == 0) throw InputError(o.name, "the mesh has no layers to print (is it flat?)");
-    const std::string gcode_path = (fs::path(o.work) / "case.gcode").string();
     gcode::JobInfo job;
     job.source = o.name;
     std::optional<gcode::GcodeWriter> writer;
