@@ -26,6 +26,8 @@ Vec3 unit_normal(const mesh::TexturedMesh& mesh, std::uint32_t t);
 // with an edge in the plane contributes that edge when its third vertex is above. The segments,
 // oriented by the face's vertex order, are then joined end to start when their ends lie within
 // a join tolerance. Chains that return to their start are closed; the rest are open.
+// `faces` are the layer's faces by the exact rule (lowest z < plane <= highest z), so a face
+// lying within the tolerance above the plane, whose bottom edge would count as in it, is not cut.
 void floating_chains(const mesh::TexturedMesh& mesh, const std::uint32_t* faces, std::size_t face_count, double z,
                      std::vector<Chain>& closed, std::vector<Chain>& open);
 
