@@ -69,8 +69,8 @@ struct Soup {
     }
     return s;
   }
-  // OFF text: read by CGAL's OFF reader, which rounds decimals correctly (an OBJ is read by
-  // tinyobjloader, whose parser does not: "0.75" becomes 0.75000000000000011).
+  // OFF text: read by hatch3d's OFF reader, which rounds decimals correctly (as its OBJ reader
+  // does; tinyobjloader's parser did not: "0.75" became 0.75000000000000011).
   std::string off() const {
     std::string s = "OFF\n" + std::to_string(v.size()) + " " + std::to_string(f.size()) + " 0\n";
     char line[128];
