@@ -35,13 +35,6 @@ void note_offset(DisplaceStats& stats, double d) {
   ++stats.offsets_seen;
 }
 
-// The floating-point baseline: c within kFloatingEpsilonMm of the line through a and b.
-bool collinear_floating(const Vec2& a, const Vec2& b, const Vec2& c) {
-  const double ux = b[0] - a[0], uy = b[1] - a[1];
-  const double det = ux * (c[1] - a[1]) - uy * (c[0] - a[0]);
-  return std::abs(det) <= kFloatingEpsilonMm * std::hypot(ux, uy);
-}
-
 }  // namespace
 
 DisplacedLoop displace_ring(const std::vector<Vec2>& input, const OffsetAt& offset_of_input, const HatchSettings& settings,
@@ -93,7 +86,7 @@ DisplacedLoop displace_ring(const std::vector<Vec2>& input, const OffsetAt& offs
     const bool collinear = seg[p].length == 0 || seg[i].length == 0 ||
                            (settings.arithmetic == Arithmetic::exact
                                 ? CGAL::collinear(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]), K::Point_2(c[0], c[1]))
-                                : collinear_floating(a, b, c));
+                                : floating_orientation(a, b, c) == 0);
     const CornerShift parts = collinear ? CornerShift{} : corner_shift(seg[p].normal, seg[i].normal, d_in, d_out);
     const double largest = std::max(std::abs(d_in), std::abs(d_out));
     const double miter = std::hypot(parts.miter[0], parts.miter[1]);

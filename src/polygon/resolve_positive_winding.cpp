@@ -85,15 +85,8 @@ int sign_cross_exact(const Vec2& a1, const Vec2& b1, const Vec2& a2, const Vec2&
   return sign(eux * evy - euy * evx);
 }
 
-// The floating-point baseline (Arithmetic::floating_point): the same formulas evaluated in
-// double, r counting as on line pq when it lies within kFloatingEpsilonMm of it.
-int orient_floating(const Vec2& p, const Vec2& q, const Vec2& r) {
-  const double ux = q[0] - p[0], uy = q[1] - p[1], vx = r[0] - p[0], vy = r[1] - p[1];
-  const double det = ux * vy - uy * vx;
-  const double tolerance = kFloatingEpsilonMm * std::hypot(ux, uy);
-  return det > tolerance ? 1 : (det < -tolerance ? -1 : 0);
-}
-
+// The floating-point baseline (Arithmetic::floating_point): orientations by
+// floating_orientation (core/arithmetic.h), and the same tolerance for directions.
 // Directions count as parallel when the second's tip lies within the tolerance of the first's line.
 int sign_cross_floating(const Vec2& a1, const Vec2& b1, const Vec2& a2, const Vec2& b2) {
   const double ux = b1[0] - a1[0], uy = b1[1] - a1[1];
@@ -183,7 +176,7 @@ class Resolver {
   Arithmetic arithmetic_ = Arithmetic::exact;
   bool floating() const { return arithmetic_ == Arithmetic::floating_point; }
   int orient(const Vec2& p, const Vec2& q, const Vec2& r) const {
-    return floating() ? orient_floating(p, q, r) : orient_exact(p, q, r);
+    return floating() ? floating_orientation(p, q, r) : orient_exact(p, q, r);
   }
   int sign_cross(const Vec2& a1, const Vec2& b1, const Vec2& a2, const Vec2& b2) const {
     return floating() ? sign_cross_floating(a1, b1, a2, b2) : sign_cross_exact(a1, b1, a2, b2);
@@ -735,8 +728,7 @@ class Resolver {
     const Vec2 &a = pts_[e], &b = pts_[next_[e]], &c = pts_[f], &d = pts_[next_[f]];
     Vec2 p;
     if (floating()) {
-      const double dx = d[0] - c[0], dy = d[1] - c[1];
-      const double t = ((c[0] - a[0]) * dy - (c[1] - a[1]) * dx) / ((b[0] - a[0]) * dy - (b[1] - a[1]) * dx);
+      const double t = floating_parameter({e, v, f});
       return {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])};
     }
     if (crossing_fast(a, b, c, d, p)) return p;
