@@ -67,6 +67,7 @@
 #include "settings/settings.h"
 #include "slice/slice.h"
 #include "texture/texture.h"
+#include "tone/tone.h"
 #include "toolpath/toolpath.h"
 
 namespace {
@@ -83,6 +84,7 @@ struct Setup {
   std::string path;
   mesh::LoadOptions load;
   texture::ToneOptions tone;
+  hatch3d::tone::ToneSettings toning;
   slice::SliceOptions slicing;
   hatch::HatchSettings hatching;  // as the pipeline hatches (plain outlines with --no-hatching)
   gcode::Machine printer;
@@ -94,6 +96,7 @@ struct Setup {
 struct Prepared {
   mesh::TexturedMesh mesh;
   texture::MeshTones tones;
+  std::unique_ptr<hatch3d::tone::ToneMap> tone_map;
   hatch::LightnessAt lightness;
   slice::LayerStack stack;
   std::vector<std::vector<hatch::DisplacedLoop>> displaced;  // per layer
@@ -393,7 +396,10 @@ void prepare() {
   g = std::make_unique<Prepared>();
   g->mesh = mesh::load_mesh(g_setup.path, g_setup.load);
   g->tones = texture::prepare_tones(g->mesh, g_setup.tone);
-  g->lightness = hatch3d::preview::mesh_segment_tone(g->mesh, g->tones);
+  // The white share as the pipeline asks it of the tones (apps/hatch3d/print_pipeline.cpp).
+  g->tone_map = std::make_unique<hatch3d::tone::ToneMap>(g_setup.toning);
+  g->lightness = [tone_of = hatch3d::preview::mesh_segment_tone(g->mesh, g->tones),
+                  map = g->tone_map.get()](const slice::OutlineSegment& s, double t) { return map->white_share(tone_of(s, t)); };
   g->stack = slice::slice_mesh(g->mesh, g_setup.slicing);
   std::size_t samples = 0;
   g->displaced = displace_all(g->stack, g->lightness, g_setup.hatching, samples);
@@ -448,6 +454,7 @@ int main(int argc, char** argv) {
     g_setup.load.check_self_intersections = false;  // as `hatch3d slice` loads
     g_setup.load.scale = std::stod(scale);
     g_setup.tone = hatch3d::cli::tone_options(settings);
+    g_setup.toning = hatch3d::cli::tone_settings(settings, g_setup.tone.source);
     g_setup.slicing = hatch3d::cli::slice_options(settings);
     g_setup.hatching = hatch3d::cli::hatch_settings(settings);
     g_setup.printer = hatch3d::cli::machine(settings);

@@ -2,6 +2,7 @@
 add_subdirectory(core)
 add_subdirectory(mesh)
 add_subdirectory(texture)
+add_subdirectory(tone)
 add_subdirectory(polygon)
 add_subdirectory(slice)
 add_subdirectory(hatch)

@@ -349,7 +349,7 @@ TEST(StageSettings, DefaultsAreThePapersValues) {
   const hatch::HatchSettings h = cli::hatch_settings(s);
   EXPECT_EQ(h.sampling_mm, 0.1);
   EXPECT_EQ(h.static_offset_mm, 0.1);  // C
-  EXPECT_EQ(h.amplitude_mm, 0.08);     // a
+  EXPECT_EQ(h.sag_ratio, 1.6);         // A: a = A h / 2 = 0.08 mm at 0.1 mm
   EXPECT_EQ(h.diagonal_weight, 0.95);  // k
   EXPECT_EQ(h.max_slope_deg, 80);      // theta_max
   EXPECT_EQ(h.bevel_ratio, 1.1);       // b
@@ -440,7 +440,7 @@ TEST(StageSettings, SettingsThatDoNotFitTogetherAreRefused) {
     EXPECT_EQ(e.path(), path);
     EXPECT_TRUE(contains(e.reason(), part)) << e.reason();
   };
-  refused({"white_extruder=0"}, "--set white_extruder=0", "each colour needs its own extruder");
+  refused({"extruder1.colour=#333333"}, "--set extruder1.colour=#333333", "are equally light");
   refused({"line_width=1"}, "--set line_width=1", "line_width 1 mm does not suit extruder0.nozzle_diameter 0.4 mm");
   refused({"extruder1.nozzle_diameter=0.1"}, "--set extruder1.nozzle_diameter=0.1", "does not suit extruder1");
   refused({"min_speed=200"}, "--set min_speed=200", "min_speed 200 mm/s must be below max_speed 150 mm/s");
@@ -510,7 +510,8 @@ TEST(SettingsCli, OneKeyShowsItsValueRangeAndOrigin) {
 TEST(SettingsCli, ErrorsAreOneLineWithExitCode2) {
   for (const std::string args : {"settings --profile ultimaker4", "settings --set layer_heigth=0.2", "settings layer_heigth",
                                  "settings --set layer_height=nan", "settings --profile /nonexistent/x.json",
-                                 "settings --set white_extruder=0"}) {
+                                 "settings --set extruder1.colour=#333333", "settings --set white_extruder=0",
+                                 "settings --set extruder0.colour=black"}) {
     SCOPED_TRACE(args);
     const auto r = test::run_cli(args);
     EXPECT_EQ(r.code, 2);
@@ -521,7 +522,64 @@ TEST(SettingsCli, ErrorsAreOneLineWithExitCode2) {
   EXPECT_TRUE(contains(test::run_cli("settings --profile ultimaker4").err, "error: ultimaker4: "));
   EXPECT_TRUE(contains(test::run_cli("settings layer_heigth").err, "did you mean layer_height?"));
   // The listing makes the checks a print makes: settings that cannot print are named.
-  EXPECT_TRUE(contains(test::run_cli("settings --set white_extruder=0").err, "error: --set white_extruder=0: "));
+  EXPECT_TRUE(contains(test::run_cli("settings --set extruder1.colour=#333333").err,
+                       "error: --set extruder1.colour=#333333: "));
+  // Settings of earlier versions say what replaced them.
+  EXPECT_TRUE(contains(test::run_cli("settings --set white_extruder=0").err, "replaced by extruder0.colour and extruder1.colour"));
+  EXPECT_TRUE(contains(test::run_cli("settings --set amplitude=0.1").err, "replaced by sag_ratio"));
+  EXPECT_TRUE(contains(test::run_cli("settings --set extruder0.colour=black").err, "is not an sRGB colour #rrggbb"));
+}
+
+// --- filament colours and the tone model --------------------------------------------------
+
+TEST(FilamentColours, AreCanonicalAndMalformedOnesAreRefusedWhereTheyWereSet) {
+  Settings s;
+  s.set("extruder1.colour", "#F0F0EB", "test");
+  EXPECT_EQ(s.text("extruder1.colour"), "#f0f0eb");
+  EXPECT_TRUE(s.origins().empty());  // the default, written in capitals
+  s.set("extruder0.colour", "1a2b3c", "test");  // the '#' may be left out
+  EXPECT_EQ(s.text("extruder0.colour"), "#1a2b3c");
+  EXPECT_DOUBLE_EQ(s.colour("extruder0.colour").g, 0x2b / 255.0);
+  for (const std::string bad : {"#12345", "#1234567", "#ggggff", "white", "", "#ff ff ff"}) {
+    SCOPED_TRACE(bad);
+    const InputError e = error_of([&] { s.set("extruder0.colour", bad, "--set extruder0.colour=" + bad); });
+    EXPECT_EQ(e.path(), "--set extruder0.colour=" + bad);
+    EXPECT_TRUE(contains(e.reason(), "not an sRGB colour")) << e.reason();
+  }
+  // In a profile: a string, not a number or a list of lines.
+  const std::string path = testing::TempDir() + "colour_profile.json";
+  std::ofstream(path) << R"({"name": "x", "settings": {"extruder0.colour": ["#000000"]}})";
+  const InputError p = error_of([&] { Settings t; t.load_profile(path); });
+  EXPECT_EQ(p.path(), path);
+  EXPECT_TRUE(contains(p.reason(), "extruder0.colour: expected a string")) << p.reason();
+}
+
+TEST(FilamentColours, TheDarkerOnePrintsTheBlackLayers) {
+  const Settings defaults;
+  const cli::Filaments d = cli::filaments(defaults);
+  EXPECT_EQ(d.dark_extruder, 0);
+  EXPECT_EQ(d.light_extruder, 1);
+  const toolpath::ToolpathSettings t0 = cli::toolpath_settings(defaults, cli::machine(defaults));
+  EXPECT_EQ(t0.black_extruder, 0);
+  EXPECT_EQ(t0.white_extruder, 1);
+  // White loaded in extruder 0: the tools swap roles, and the tone model gets the colours.
+  const Settings swapped = cli::read_settings(options("", {"extruder0.colour=#ffffff", "extruder1.colour=#102030"}));
+  const cli::Filaments f = cli::filaments(swapped);
+  EXPECT_EQ(f.dark_extruder, 1);
+  EXPECT_EQ(f.light_extruder, 0);
+  const toolpath::ToolpathSettings t1 = cli::toolpath_settings(swapped, cli::machine(swapped));
+  EXPECT_EQ(t1.black_extruder, 1);
+  EXPECT_EQ(t1.white_extruder, 0);
+  const tone::ToneSettings tone = cli::tone_settings(swapped, texture::ToneSource::lightness);
+  EXPECT_EQ(tone.light, (colour::Srgb{1, 1, 1}));
+  EXPECT_EQ(colour::to_hex(tone.dark), "#102030");
+  EXPECT_EQ(tone.model, tone::ToneModel::luminance);  // the default
+  EXPECT_EQ(tone.range, tone::ToneRange::filaments);
+  const tone::ToneSettings paper =
+      cli::tone_settings(cli::read_settings(options("", {"tone_model=paper", "tone_range=clip"})), texture::ToneSource::red);
+  EXPECT_EQ(paper.model, tone::ToneModel::paper);
+  EXPECT_EQ(paper.range, tone::ToneRange::clip);
+  EXPECT_EQ(paper.source, texture::ToneSource::red);
 }
 
 }  // namespace

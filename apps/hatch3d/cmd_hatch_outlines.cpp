@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // hatch3d hatch-outlines MESH -o DIR: slices the mesh, displaces every layer's outlines by the
-// texture's lightness (eq. 1-3), resolves them by positive winding, and writes pictures of the
-// hatched layers in their colours and hatched.json, their statistics and areas.
+// white share the tone model asks of the texture's tone (eq. 1-3), resolves them by positive
+// winding, and writes pictures of the hatched layers in their colours and hatched.json, their
+// statistics and areas. Settings come from --profile and --set as for `slice`; the hatching and
+// slicing options below override them where given.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -14,7 +16,9 @@
 #include "apps/hatch3d/commands.h"
 #include "apps/hatch3d/mesh_options.h"
 #include "apps/hatch3d/progress_bar.h"
+#include "apps/hatch3d/print_pipeline.h"
 #include "apps/hatch3d/slice_options.h"
+#include "apps/hatch3d/stage_settings.h"
 #include "core/error.h"
 #include "hatch/hatch.h"
 #include "preview/hatched.h"
@@ -27,8 +31,9 @@ namespace {
 struct HatchOutlinesOptions {
   std::string dir;
   SliceCliOptions slicing;
-  // Hatching.
-  hatch::HatchSettings hatch;
+  SettingsOptions settings;
+  // Hatching, each only when given.
+  std::optional<double> sampling, static_offset, sag_ratio, diagonal_weight, max_slope, bevel_ratio;
   bool no_vertical = false;
   bool no_diagonal = false;
   bool white_first = false;
@@ -36,18 +41,25 @@ struct HatchOutlinesOptions {
   bool timings = false;
 };
 
-// hatch::validate names the settings' fields; the user typed the options.
-hatch::HatchSettings hatch_settings(const HatchOutlinesOptions& o) {
-  hatch::HatchSettings s = o.hatch;
-  s.vertical = !o.no_vertical;
-  s.diagonal = !o.no_diagonal;
-  s.even_layers_black = !o.white_first;
+// The settings' hatching with the options given on top. hatch::validate names the settings'
+// fields; the user typed the options.
+hatch::HatchSettings hatch_settings(const HatchOutlinesOptions& o, const settings::Settings& settings) {
+  hatch::HatchSettings s = cli::hatch_settings(settings);
+  if (o.sampling) s.sampling_mm = *o.sampling;
+  if (o.static_offset) s.static_offset_mm = *o.static_offset;
+  if (o.sag_ratio) s.sag_ratio = *o.sag_ratio;
+  if (o.diagonal_weight) s.diagonal_weight = *o.diagonal_weight;
+  if (o.max_slope) s.max_slope_deg = *o.max_slope;
+  if (o.bevel_ratio) s.bevel_ratio = *o.bevel_ratio;
+  if (o.no_vertical) s.vertical = false;
+  if (o.no_diagonal) s.diagonal = false;
+  if (o.white_first) s.even_layers_black = false;
   try {
     hatch::validate(s);
   } catch (const InputError& e) {
     static const std::pair<const char*, const char*> names[] = {
         {"sampling_mm", "--sampling"},         {"static_offset_mm", "--static-offset"},
-        {"amplitude_mm", "--amplitude"},       {"diagonal_weight", "--diagonal-weight"},
+        {"sag_ratio", "--sag-ratio"},          {"diagonal_weight", "--diagonal-weight"},
         {"max_slope_deg", "--max-slope"},      {"bevel_ratio", "--bevel-ratio"}};
     for (const auto& [field, option] : names) {
       if (e.path() == field) throw InputError(option, e.reason());
@@ -60,9 +72,11 @@ hatch::HatchSettings hatch_settings(const HatchOutlinesOptions& o) {
 int run_hatch_outlines(const MeshOptions& mesh_options, const HatchOutlinesOptions& o) {
   // Every setting is checked before the (possibly long) load, and before DIR is touched.
   const mesh::LoadOptions load = mesh_options.load_options();
-  const texture::ToneOptions tone = mesh_options.tone_options();
-  slice::SliceOptions settings = o.slicing.slice_options();
-  const hatch::HatchSettings hatching = hatch_settings(o);
+  const settings::Settings values = read_settings(o.settings);
+  const texture::ToneOptions tone = resolved_tone_options(values, mesh_options);
+  const tone::ToneMap tone_map(tone_settings(values, tone.source));
+  slice::SliceOptions settings = o.slicing.slice_options(slice_options(values));
+  const hatch::HatchSettings hatching = hatch_settings(o, values);
   const RequestedLayers requested = parse_layers(o.slicing.layers);
   if (o.dir.empty()) throw InputError("-o", "an output folder is required");
 
@@ -86,7 +100,7 @@ int run_hatch_outlines(const MeshOptions& mesh_options, const HatchOutlinesOptio
     slice::LayerStack shown;
     shown.layers.assign(stack.layers.begin() + static_cast<std::ptrdiff_t>(range.begin),
                         stack.layers.begin() + static_cast<std::ptrdiff_t>(range.end));
-    const hatch::LightnessAt lightness = preview::mesh_segment_tone(m, tones);
+    const hatch::LightnessAt lightness = white_share_on_outlines(m, tones, tone_map);
     if (load.progress) load.progress("hatching", 0.0);
     const auto t0 = std::chrono::steady_clock::now();
     hatched = hatch::hatch_layers(shown, lightness, hatching);
@@ -123,17 +137,17 @@ Command add_hatch_outlines_command(CLI::App& app) {
   add_mesh_options(*sub, *mesh);
   sub->add_option("-o,--output", o->dir, "Output folder (created if missing)")->required();
   add_slice_options(*sub, o->slicing, "hatch and draw");
-  sub->add_option("--sampling", o->hatch.sampling_mm, "Distance between samples along the outlines, mm")
-      ->capture_default_str();
-  sub->add_option("--static-offset", o->hatch.static_offset_mm, "Static offset C, mm (outward)")->capture_default_str();
-  sub->add_option("--amplitude", o->hatch.amplitude_mm, "Largest vertical-hatching offset a = A h / 2, mm")
-      ->capture_default_str();
-  sub->add_option("--diagonal-weight", o->hatch.diagonal_weight, "Weight k of diagonal hatching (eq. 2)")
-      ->capture_default_str();
-  sub->add_option("--max-slope", o->hatch.max_slope_deg, "theta_max: the slope |nz / n_xy| is clamped at tan(theta_max), degrees")
-      ->capture_default_str();
-  sub->add_option("--bevel-ratio", o->hatch.bevel_ratio, "Outward corners whose miter exceeds this many offsets are bevelled (> 1)")
-      ->capture_default_str();
+  add_settings_options(*sub, o->settings);
+  sub->add_option("--sampling", o->sampling, "Distance between samples along the outlines, mm (setting sampling, 0.1)");
+  sub->add_option("--static-offset", o->static_offset, "Static offset C, mm, outward (setting static_offset, 0.1)");
+  sub->add_option("--sag-ratio", o->sag_ratio,
+                  "The material's sag model A: an overhang of A x s mm sags s mm; eq. 1's largest offset is a = A h / 2 "
+                  "(setting sag_ratio, 1.6)");
+  sub->add_option("--diagonal-weight", o->diagonal_weight, "Weight k of diagonal hatching, eq. 2 (setting diagonal_weight, 0.95)");
+  sub->add_option("--max-slope", o->max_slope,
+                  "theta_max: the slope |nz / n_xy| is clamped at tan(theta_max), degrees (setting max_slope, 80)");
+  sub->add_option("--bevel-ratio", o->bevel_ratio,
+                  "Outward corners whose miter exceeds this many offsets are bevelled, > 1 (setting bevel_ratio, 1.1)");
   sub->add_flag("--no-vertical", o->no_vertical, "No vertical hatching (eq. 1)");
   sub->add_flag("--no-diagonal", o->no_diagonal, "No diagonal hatching (eq. 2)");
   sub->add_flag("--white-first", o->white_first, "Even layers white, odd layers black (default: even layers black)");

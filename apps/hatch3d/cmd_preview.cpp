@@ -244,10 +244,12 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
 
     mesh::TexturedMesh m;
     texture::MeshTones tones;
+    texture::ToneOptions tone_source;
     if (want_mesh || !gcode_input) {
       MeshOptions mo = mesh_options;
       mo.path = mesh_path;
-      LoadedMesh loaded = load_with_tones(mo, load, resolved_tone_options(settings, mesh_options), bar.callback());
+      tone_source = resolved_tone_options(settings, mesh_options);
+      LoadedMesh loaded = load_with_tones(mo, load, tone_source, bar.callback());
       m = std::move(loaded.mesh);
       tones = std::move(loaded.tones);
       clock.lap("load mesh");
@@ -260,7 +262,8 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
       const slice::Slicer slicer(m, s);
       if (slicer.layer_count() == 0) throw InputError(mesh_options.path, "the mesh has no layers to print (is it flat?)");
       slice::SliceReport report;
-      plan_layers(m, tones, slicer, *setup, [&](toolpath::LayerPlan&& plan) { render::append_plan_beads(plan, beads); },
+      const tone::ToneMap tone_map(tone_settings(settings, tone_source.source));
+      plan_layers(m, tones, tone_map, slicer, *setup, [&](toolpath::LayerPlan&& plan) { render::append_plan_beads(plan, beads); },
                   {}, report, bar.callback());
       for (const auto& w : report.diagnostics) warnings.emplace_back(mesh_path, w);
       clock.lap("slice, hatch and toolpaths");

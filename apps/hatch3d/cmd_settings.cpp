@@ -61,6 +61,7 @@ std::string kind(const SettingInfo& info) {
     case Type::text:
       if (info.or_auto) return "auto or a number, " + settings::range_text(info);
       if (info.pairs) return "z:overhang,... pairs (" + info.unit + "), z increasing; empty: none";
+      if (info.colour) return "an sRGB colour #rrggbb";
       return "text";
   }
   return "text";

@@ -62,6 +62,8 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
   const bool hatched = setup.hatched;
   const mesh::LoadOptions load = mesh_options.load_options();
   const texture::ToneOptions tone = resolved_tone_options(settings, mesh_options);
+  const tone::ToneMap tone_map(tone_settings(settings, tone.source));
+  const Filaments filament = filaments(settings);
 
   StageClock clock;
   mesh::TexturedMesh m;
@@ -99,7 +101,7 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
     if (!o.report.empty() && hatched) plain_writer.emplace("", setup.printer, gcode::JobInfo{}, n);
     PlanSink plain_sink;
     if (plain_writer) plain_sink = [&](toolpath::LayerPlan&& plan) { plain_writer->add(std::move(plan)); };
-    totals = plan_layers(m, tones, slicer, setup, [&](toolpath::LayerPlan&& plan) { writer.add(std::move(plan)); },
+    totals = plan_layers(m, tones, tone_map, slicer, setup, [&](toolpath::LayerPlan&& plan) { writer.add(std::move(plan)); },
                          plain_sink, slice_report, s.progress);
     clock.lap(plain_writer ? "slice, hatch, toolpaths and estimate without hatching" : "slice, hatch and toolpaths");
     summary = writer.finish();
@@ -122,12 +124,30 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
     nlohmann::json extruders = nlohmann::json::array();
     for (std::size_t e = 0; e < summary.filament_mm.size(); ++e) {
       const int index = static_cast<int>(e);
+      const std::string key = "extruder" + std::to_string(e) + ".colour";
+      const colour::Srgb c = settings.colour(key);
+      const double y = colour::relative_luminance(c);
       extruders.push_back({{"extruder", e},
                            {"colour", index == planning.black_extruder ? "black" : index == planning.white_extruder ? "white" : "unused"},
+                           {"filament_colour", settings.text(key)},
+                           {"luminance", y},
+                           {"lightness", colour::lightness_of_luminance(y)},
                            {"filament_mm", summary.filament_mm[e]},
                            {"filament_mm3", summary.filament_mm3[e]}});
     }
     r["extruders"] = extruders;
+    // What the tone model makes of the texture: the filaments' range and a few tones' shares.
+    nlohmann::json shares = nlohmann::json::array();
+    for (const double t : {0.0, 0.25, 0.5, 0.75, 1.0})
+      shares.push_back({{"tone", t}, {"target_lightness", tone_map.target_lightness(t)}, {"white_share", tone_map.white_share(t)}});
+    r["tone"] = {{"model", tone::to_string(tone_map.settings().model)},
+                 {"range", tone::to_string(tone_map.settings().range)},
+                 {"source", texture::to_string(tone.source)},
+                 {"dark_extruder", filament.dark_extruder},
+                 {"light_extruder", filament.light_extruder},
+                 {"dark_lightness", tone_map.dark_lightness()},
+                 {"light_lightness", tone_map.light_lightness()},
+                 {"white_share_of_tone", shares}};
     r.update(summary_json(summary));
     r["hatched_skin_segments"] = hatched_skin_segments;
     r["clamped_segments"] = clamped;

@@ -210,8 +210,10 @@ int run_case(const CaseOptions& o) {
     // metre-scale file read as millimetres has ~10,000 layers of metre-long outlines: minutes of
     // hatching for a print that cannot be made). The slice stage above still studies it.
     check_model_fits(m, setup.printer, o.name);
-    const texture::MeshTones tones = texture::prepare_tones(m, tone_options(setup.settings));
-    const hatch::LightnessAt lightness = preview::mesh_segment_tone(m, tones);
+    const texture::ToneOptions tone = tone_options(setup.settings);
+    const texture::MeshTones tones = texture::prepare_tones(m, tone);
+    const tone::ToneMap tone_map(tone_settings(setup.settings, tone.source));
+    const hatch::LightnessAt lightness = white_share_on_outlines(m, tones, tone_map);
     for (std::size_t a = 0; a < stack.layers.size(); a += kWindow) {
       const std::size_t b = std::min(stack.layers.size(), a + kWindow);
       if (broken(study::check_hatch(hatch::hatch_layers(stack, lightness, setup.hatching, a, b), setup.hatching))) return 3;
@@ -232,7 +234,7 @@ int run_case(const CaseOptions& o) {
     slice::SliceReport report;
     struct Stop {};
     try {
-      plan_layers(m, tones, slicer, setup,
+      plan_layers(m, tones, tone_map, slicer, setup,
                   [&](toolpath::LayerPlan&& plan) {
                     plan_broken = study::check_toolpaths({plan});
                     if (plan_broken) throw Stop{};

@@ -57,15 +57,22 @@ void check_model_fits(const mesh::TexturedMesh& m, const gcode::Machine& printer
   }
 }
 
-PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& tones, const slice::Slicer& slicer,
-                       const PrintSetup& setup, const PlanSink& sink, const PlanSink& plain_sink,
-                       slice::SliceReport& slice_report, const ProgressCallback& progress) {
-  const hatch::LightnessAt lightness = preview::mesh_segment_tone(m, tones);
+hatch::LightnessAt white_share_on_outlines(const mesh::TexturedMesh& m, const texture::MeshTones& tones,
+                                           const tone::ToneMap& tone_map) {
+  return [tone_of = preview::mesh_segment_tone(m, tones), &tone_map](const slice::OutlineSegment& s, double t) {
+    return tone_map.white_share(tone_of(s, t));
+  };
+}
+
+PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& tones, const tone::ToneMap& tone_map,
+                       const slice::Slicer& slicer, const PrintSetup& setup, const PlanSink& sink,
+                       const PlanSink& plain_sink, slice::SliceReport& slice_report, const ProgressCallback& progress) {
+  const hatch::LightnessAt lightness = white_share_on_outlines(m, tones, tone_map);
   const slice::VerticalProbe probe(m);
   const toolpath::SkinLightness skin = [&](double x, double y, double z, bool upward) -> std::optional<double> {
     const slice::SurfaceHit hit = probe.first_hit(x, y, z, upward);
     if (hit.triangle == slice::kNone) return std::nullopt;
-    return texture::tone_at(tones, m, hit.triangle, hit.barycentric);
+    return tone_map.white_share(texture::tone_at(tones, m, hit.triangle, hit.barycentric));
   };
   const toolpath::ToolpathSettings& planning = setup.planning;
   toolpath::ToolpathSettings plain_planning = planning;

@@ -15,6 +15,7 @@
 #include "settings/settings.h"
 #include "slice/slice.h"
 #include "texture/texture.h"
+#include "tone/tone.h"
 #include "toolpath/toolpath.h"
 
 namespace hatch3d::cli {
@@ -47,13 +48,18 @@ struct PlanTotals {
 
 using PlanSink = std::function<void(toolpath::LayerPlan&&)>;
 
+// The white share wanted at a point of an outline segment, and at a skin point seen straight
+// above or below: the texture's tone through the tone model.
+hatch::LightnessAt white_share_on_outlines(const mesh::TexturedMesh& mesh, const texture::MeshTones& tones,
+                                           const tone::ToneMap& tone_map);
+
 // Slices, hatches and plans every layer of `slicer` and gives each plan to `sink`, in order; with
 // `plain_sink`, also the same print without hatching (for the report's estimate). Layers are
 // independent once sliced, except that a layer's skins look at its neighbours: a window of 32
 // layers at a time (each stage parallel over the window), with its neighbours as context, keeps
 // the memory of a few windows however tall the print. Slice diagnostics go to `report`.
-PlanTotals plan_layers(const mesh::TexturedMesh& mesh, const texture::MeshTones& tones, const slice::Slicer& slicer,
-                       const PrintSetup& setup, const PlanSink& sink, const PlanSink& plain_sink,
+PlanTotals plan_layers(const mesh::TexturedMesh& mesh, const texture::MeshTones& tones, const tone::ToneMap& tone_map,
+                       const slice::Slicer& slicer, const PrintSetup& setup, const PlanSink& sink, const PlanSink& plain_sink,
                        slice::SliceReport& report, const ProgressCallback& progress);
 
 }  // namespace hatch3d::cli

@@ -21,18 +21,36 @@ std::optional<std::size_t> parse_index(const std::string& text) {
 }  // namespace
 
 slice::SliceOptions SliceCliOptions::slice_options() const {
+  slice::SliceOptions base;
+  base.layer_height = 0.1;
+  base.first_layer_height = 0.1;
+  base.plane_position = 0.5;
+  base.max_gap_mm = 0.5;
+  return slice_options(base);
+}
+
+slice::SliceOptions SliceCliOptions::slice_options(const slice::SliceOptions& base) const {
   const SliceCliOptions& o = *this;
-  slice::SliceOptions s;
-  check_height("--layer-height", o.layer_height);
-  s.layer_height = o.layer_height;
-  s.first_layer_height = o.first_layer_height.value_or(o.layer_height);
-  check_height("--first-layer-height", s.first_layer_height);
-  if (!(o.plane_position >= 0.0 && o.plane_position <= 1.0)) {
-    throw InputError("--plane-position", "must lie in [0, 1] (0: the layer's bottom, 1: its top)");
+  slice::SliceOptions s = base;
+  if (o.layer_height) {
+    check_height("--layer-height", *o.layer_height);
+    s.layer_height = *o.layer_height;
+    s.first_layer_height = *o.layer_height;
   }
-  s.plane_position = o.plane_position;
-  if (!(o.max_gap_mm >= 0.0) || !std::isfinite(o.max_gap_mm)) throw InputError("--max-gap", "must be a finite number >= 0");
-  s.max_gap_mm = o.max_gap_mm;
+  if (o.first_layer_height) {
+    check_height("--first-layer-height", *o.first_layer_height);
+    s.first_layer_height = *o.first_layer_height;
+  }
+  if (o.plane_position) {
+    if (!(*o.plane_position >= 0.0 && *o.plane_position <= 1.0)) {
+      throw InputError("--plane-position", "must lie in [0, 1] (0: the layer's bottom, 1: its top)");
+    }
+    s.plane_position = *o.plane_position;
+  }
+  if (o.max_gap_mm) {
+    if (!(*o.max_gap_mm >= 0.0) || !std::isfinite(*o.max_gap_mm)) throw InputError("--max-gap", "must be a finite number >= 0");
+    s.max_gap_mm = *o.max_gap_mm;
+  }
   return s;
 }
 
@@ -71,13 +89,10 @@ preview::LayerRange layer_range(const RequestedLayers& r, std::size_t count) {
 }
 
 void add_slice_options(CLI::App& sub, SliceCliOptions& o, const std::string& what) {
-  sub.add_option("--layer-height", o.layer_height, "Layer height in mm")->capture_default_str();
-  sub.add_option_function<double>(
-      "--first-layer-height", [&o](const double& h) { o.first_layer_height = h; },
-      "Height of the first layer in mm (default: the layer height)");
-  sub.add_option("--plane-position", o.plane_position, "Where each layer is sliced: 0 its bottom, 1 its top")
-      ->capture_default_str();
-  sub.add_option("--max-gap", o.max_gap_mm, "Open outlines whose ends lie closer (mm) are closed")->capture_default_str();
+  sub.add_option("--layer-height", o.layer_height, "Layer height in mm (default 0.1)");
+  sub.add_option("--first-layer-height", o.first_layer_height, "Height of the first layer in mm (default: the layer height)");
+  sub.add_option("--plane-position", o.plane_position, "Where each layer is sliced: 0 its bottom, 1 its top (default 0.5)");
+  sub.add_option("--max-gap", o.max_gap_mm, "Open outlines whose ends lie closer (mm) are closed (default 0.5)");
   sub.add_option("--layers", o.layers, "Layers to " + what + ": A:B (inclusive, from 0), A:, :B or A (default: all)");
 }
 

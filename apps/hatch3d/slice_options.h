@@ -13,13 +13,18 @@
 namespace hatch3d::cli {
 
 struct SliceCliOptions {
-  double layer_height = 0.1;
+  // Each only when given on the command line.
+  std::optional<double> layer_height;        // default 0.1 mm
   std::optional<double> first_layer_height;  // default: the layer height
-  double plane_position = 0.5;
-  double max_gap_mm = 0.5;
+  std::optional<double> plane_position;      // default 0.5
+  std::optional<double> max_gap_mm;          // default 0.5 mm
   std::string layers;  // "A:B", inclusive; empty: all
 
-  slice::SliceOptions slice_options() const;  // throws InputError naming the option
+  // The options given, over the defaults above. Throws InputError naming the option.
+  slice::SliceOptions slice_options() const;
+  // The options given, over `base` (e.g. a profile's); --layer-height alone also sets the first
+  // layer's height. Throws InputError naming the option.
+  slice::SliceOptions slice_options(const slice::SliceOptions& base) const;
 };
 
 // `what` completes "Layers to ...", e.g. "draw" or "hatch and draw".

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <initializer_list>
+#include <optional>
 #include <sstream>
 #include <system_error>
 
@@ -139,7 +140,7 @@ hatch::HatchSettings hatch_settings(const Settings& s) {
   hatch::HatchSettings h;
   h.sampling_mm = s.number("sampling");
   h.static_offset_mm = s.number("static_offset");
-  h.amplitude_mm = s.number("amplitude");
+  h.sag_ratio = s.number("sag_ratio");
   h.sag_table = s.pairs("sag_table");
   h.diagonal_weight = s.number("diagonal_weight");
   h.max_slope_deg = s.number("max_slope");
@@ -150,7 +151,7 @@ hatch::HatchSettings hatch_settings(const Settings& s) {
   if (!s.flag("hatching")) {
     // Without hatching the outlines stay where the slicer put them: no offset of any kind.
     h.static_offset_mm = 0;
-    h.amplitude_mm = 0;
+    h.sag_ratio = 0;
     h.sag_table.clear();
     h.vertical = false;
     h.diagonal = false;
@@ -169,6 +170,33 @@ texture::ToneOptions tone_options(const Settings& s) {
              : source == "alpha"   ? ToneSource::alpha
                                    : ToneSource::lightness;
   t.default_grey = s.number("default_grey");
+  return t;
+}
+
+Filaments filaments(const Settings& s) {
+  const colour::Srgb c0 = s.colour("extruder0.colour"), c1 = s.colour("extruder1.colour");
+  const std::optional<int> lighter = tone::lighter_of(c0, c1);
+  if (!lighter) {
+    throw InputError(blame(s, {"extruder1.colour", "extruder0.colour"}),
+                     "extruder0.colour " + s.text("extruder0.colour") + " and extruder1.colour " +
+                         s.text("extruder1.colour") + " are equally light: hatching needs a darker and a lighter filament");
+  }
+  Filaments f;
+  f.light_extruder = *lighter;
+  f.dark_extruder = 1 - *lighter;
+  f.dark = f.dark_extruder == 0 ? c0 : c1;
+  f.light = f.light_extruder == 0 ? c0 : c1;
+  return f;
+}
+
+tone::ToneSettings tone_settings(const Settings& s, texture::ToneSource source) {
+  tone::ToneSettings t;
+  t.model = tone::parse_tone_model(s.text("tone_model"), s.origin("tone_model"));
+  t.range = tone::parse_tone_range(s.text("tone_range"), s.origin("tone_range"));
+  const Filaments f = filaments(s);
+  t.dark = f.dark;
+  t.light = f.light;
+  t.source = source;
   return t;
 }
 
@@ -253,14 +281,9 @@ toolpath::ToolpathSettings toolpath_settings(const Settings& s, const gcode::Mac
   t.ooze_shield_angle_deg = s.number("ooze_shield_angle");
   t.skirt_loops = s.integer("skirt_loops");
   t.skirt_distance = s.number("skirt_distance");
-  t.black_extruder = s.integer("black_extruder");
-  t.white_extruder = s.integer("white_extruder");
-
-  if (t.black_extruder == t.white_extruder) {
-    throw InputError(blame(s, {"black_extruder", "white_extruder"}),
-                     "black_extruder and white_extruder are both " + std::to_string(t.black_extruder) +
-                         ": each colour needs its own extruder");
-  }
+  const Filaments f = filaments(s);
+  t.black_extruder = f.dark_extruder;
+  t.white_extruder = f.light_extruder;
   // A line much narrower than the nozzle is not extruded; much wider, it is not pressed.
   for (int i = 0; i < 2; ++i) {
     const std::string nozzle_key = extruder_key(i, "nozzle_diameter");

@@ -13,6 +13,7 @@
 #include "settings/settings.h"
 #include "slice/slice.h"
 #include "texture/texture.h"
+#include "tone/tone.h"
 #include "toolpath/toolpath.h"
 
 namespace hatch3d::cli {
@@ -37,6 +38,16 @@ std::vector<std::string> shipped_profiles();
 slice::SliceOptions slice_options(const settings::Settings& s);
 hatch::HatchSettings hatch_settings(const settings::Settings& s);
 texture::ToneOptions tone_options(const settings::Settings& s);
+
+// Which extruder holds the darker filament (it prints the black layers) and which the lighter,
+// from extruder0.colour and extruder1.colour. Throws InputError when they are equally light.
+struct Filaments {
+  int dark_extruder = 0, light_extruder = 1;
+  colour::Srgb dark = tone::kDefaultDark, light = tone::kDefaultLight;
+};
+Filaments filaments(const settings::Settings& s);
+// The tone model (tone_model, tone_range, the filaments' colours) for tones of `source`.
+tone::ToneSettings tone_settings(const settings::Settings& s, texture::ToneSource source);
 gcode::Machine machine(const settings::Settings& s);
 // The prime tower's position is a bed position in the settings; here it is moved into the
 // layers' frame (minus the machine's origin).

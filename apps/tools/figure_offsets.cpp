@@ -132,10 +132,10 @@ int main(int argc, char** argv) {
   hatch::HatchSettings settings;
   settings.sampling_mm = 0.5;
   settings.static_offset_mm = 0.8;  // C (the paper's print: 0.1 mm; exaggerated to show)
-  settings.amplitude_mm = 0.45;     // a (the paper's print: 0.08 mm)
+  const double h = 0.1;
+  settings.sag_ratio = 9;           // a = A h / 2 = 0.45 mm (the paper's print: A = 1.6, a = 0.08 mm)
   settings.bevel_ratio = 1.1;       // b, as in the paper's figure 7c
   hatch::validate(settings);
-  const double h = 0.1;
   const hatch::Colour colour = hatch::Colour::white;
   const std::size_t n = kPolygon.size();
   std::vector<double> offset(n);
@@ -348,7 +348,7 @@ int main(int argc, char** argv) {
             << displaced.points.size() << ", \"crossings\": " << resolve_stats.crossings
             << ", \"resolved_rings\": " << resolved.size() << ", \"resolved_area_mm2\": " << num(area)
             << ", \"sampling_mm\": " << num(settings.sampling_mm) << ", \"static_offset_mm\": "
-            << num(settings.static_offset_mm) << ", \"amplitude_mm\": " << num(settings.amplitude_mm)
+            << num(settings.static_offset_mm) << ", \"amplitude_mm\": " << num(0.5 * settings.sag_ratio * h)
             << ", \"bevel_ratio\": " << num(settings.bevel_ratio) << ", \"min_offset_mm\": " << num(stats.min_offset)
             << ", \"max_offset_mm\": " << num(stats.max_offset) << "}\n";
   return 0;

@@ -27,7 +27,10 @@ enum class Colour { black, white };
 struct HatchSettings {
   double sampling_mm = 0.1;      // distance between samples along outlines
   double static_offset_mm = 0.1;  // C
-  double amplitude_mm = 0.08;     // a = A h / 2: the largest vertical offset (linear sag model)
+  // The material's sag model f (overhang that makes a bead sag by z): linear, f(z) = A z with
+  // A = sag_ratio (1.6: 0.16 mm of overhang sags 0.1 mm), so eq. 1's largest offset is
+  // a = A h / 2 for a layer of height h (the paper's 0.08 mm at 0.1 mm); or a measured table.
+  double sag_ratio = 1.6;
   std::vector<std::array<double, 2>> sag_table;  // optional f: (sag z mm, overhang mm), increasing
   double diagonal_weight = 0.95;  // k
   double max_slope_deg = 80.0;    // theta_max: |nz / n_xy| is clamped at tan(theta_max)
@@ -50,14 +53,17 @@ void validate(const HatchSettings& settings);
 Colour layer_colour(std::size_t layer_index, const HatchSettings& settings);
 inline double colour_sign(Colour c) { return c == Colour::white ? 1.0 : -1.0; }
 
+// Here, as in DESIGN.md's equations, L is the white share wanted at the point (tone::ToneMap's
+// white_share of the texture's tone): what shows of the light filament.
 // Eq. 1: C + 1/2 sgn(2L - 1) f(h |2L - 1|) s; with the linear model f(z) = A z this is
 // C + a (2L - 1) s, a = A h / 2.
-double vertical_offset(double lightness, double layer_height, Colour colour, const HatchSettings& settings);
-// Eq. 2: C + 1/2 (2L - 1) h nz / |n_xy| s, with |nz / n_xy| clamped at tan(theta_max).
-double diagonal_offset(double lightness, double layer_height, const Vec3& normal, Colour colour,
+double vertical_offset(double white_share, double layer_height, Colour colour, const HatchSettings& settings);
+// Eq. 2: C + 1/2 (2L - 1) h |nz| / |n_xy| s, with |nz / n_xy| clamped at tan(theta_max). The
+// magnitude of nz, on surfaces facing down as up: see offsets.cpp.
+double diagonal_offset(double white_share, double layer_height, const Vec3& normal, Colour colour,
                        const HatchSettings& settings);
 // The combination used for the paper's prints: C + (dv - C) w_v + (dd - C) k.
-double hatch_offset(double lightness, double layer_height, const Vec3& normal, Colour colour,
+double hatch_offset(double white_share, double layer_height, const Vec3& normal, Colour colour,
                     const HatchSettings& settings);
 
 // Eq. 3: the displacement of corner B between segments BA and BC offset by d_ab and d_bc:
@@ -121,7 +127,7 @@ struct HatchedLayer {
   std::size_t crossings = 0;       // pairs of displaced edges that met and were resolved
 };
 
-// Lightness in [0, 1] of slice segment `segment` of loop `loop` at parameter t.
+// The white share L in [0, 1] wanted at parameter t of a slice segment.
 using LightnessAt = std::function<double(const slice::OutlineSegment& segment, double t)>;
 
 // Hatches every layer (in parallel). Constant offsets (insets for walls and skins) use

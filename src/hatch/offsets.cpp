@@ -13,7 +13,8 @@ constexpr double kPi = 3.14159265358979323846;
 
 // The sag model f: the overhang (mm) that makes a bead sag by z (mm).
 double overhang_for_sag(double z, double layer_height, const HatchSettings& s) {
-  if (s.sag_table.empty()) return (2.0 * s.amplitude_mm / layer_height) * z;  // f(z) = A z, a = A h / 2
+  (void)layer_height;
+  if (s.sag_table.empty()) return s.sag_ratio * z;  // f(z) = A z: a = A h / 2 follows from each layer's h
   const auto& t = s.sag_table;
   if (z <= t.front()[0]) return t.front()[0] > 0 ? t.front()[1] * z / t.front()[0] : t.front()[1];
   for (std::size_t i = 1; i < t.size(); ++i) {
@@ -33,7 +34,8 @@ void validate(const HatchSettings& s) {
   };
   require(std::isfinite(s.sampling_mm) && s.sampling_mm >= 0.001 && s.sampling_mm <= 10, "sampling_mm", "must lie in [0.001, 10] mm");
   require(std::isfinite(s.static_offset_mm) && std::abs(s.static_offset_mm) <= 5, "static_offset_mm", "must lie in [-5, 5] mm");
-  require(std::isfinite(s.amplitude_mm) && s.amplitude_mm >= 0 && s.amplitude_mm <= 5, "amplitude_mm", "must lie in [0, 5] mm");
+  require(std::isfinite(s.sag_ratio) && s.sag_ratio >= 0 && s.sag_ratio <= 20, "sag_ratio",
+          "must lie in [0, 20] (mm of overhang per mm of sag)");
   require(std::isfinite(s.diagonal_weight) && s.diagonal_weight >= 0 && s.diagonal_weight <= 2, "diagonal_weight",
           "must lie in [0, 2]");
   require(s.max_slope_deg > 0 && s.max_slope_deg < 90, "max_slope_deg", "must lie in (0, 90) degrees");
@@ -56,11 +58,19 @@ double vertical_offset(double L, double h, Colour colour, const HatchSettings& s
   return s.static_offset_mm + 0.5 * sign * overhang_for_sag(h * std::abs(x), h, s) * colour_sign(colour);
 }
 
+// Why |nz|. Layer i and i + 1 of a sloped surface have outlines a horizontal distance
+// h |nz| / |n_xy| apart. Facing up, layer i shows its top band beyond the outline of layer i + 1
+// above it; facing down, it shows its bottom band beyond the outline of layer i - 1 below it
+// (seen from below). Moving a white layer out by dW and the black layers beside it in by dB widens
+// the white bands by dW + dB on either side: the band a layer shows grows with its own offset,
+// whichever way the surface faces. So the white share of the bands, (band_white) / (band_white +
+// band_black) = 1/2 + (dW + dB) / (2 h |nz| / |n_xy|), is L for dW = dB = 1/2 (2L - 1) h |nz| / |n_xy|
+// on both hemispheres; the signed nz of the paper's text would invert the tone facing down.
 double diagonal_offset(double L, double h, const Vec3& n, Colour colour, const HatchSettings& s) {
   const double limit = std::tan(s.max_slope_deg * kPi / 180.0);
   const double horizontal = std::hypot(n[0], n[1]);
-  double slope = horizontal > 0 ? n[2] / horizontal : (n[2] > 0 ? limit : (n[2] < 0 ? -limit : 0.0));
-  slope = std::clamp(slope, -limit, limit);
+  const double rise = std::abs(n[2]);
+  const double slope = horizontal > 0 ? std::min(rise / horizontal, limit) : (rise > 0 ? limit : 0.0);
   return s.static_offset_mm + 0.5 * (2 * L - 1) * h * slope * colour_sign(colour);
 }
 

@@ -140,6 +140,11 @@ std::string canonical(const SettingInfo& info, const std::string& value) {
         if (*v < info.min || *v > info.max) throw out_of_range(trimmed(value));
         return format_number(*v);
       }
+      if (info.colour) {
+        const auto c = colour::parse_hex(trimmed(value));
+        if (!c) throw std::invalid_argument("'" + value + "' is not an sRGB colour #rrggbb (hexadecimal, e.g. #f0f0eb)");
+        return colour::to_hex(*c);
+      }
       if (info.pairs) {
         std::string out;
         for (const auto& [a, b] : parse_pairs(value)) out += (out.empty() ? "" : ",") + format_number(a) + ":" + format_number(b);
@@ -198,7 +203,7 @@ std::string profile_value_text(const SettingInfo& info, const nlohmann::json& j)
     case Type::text:
       if (j.is_string()) return j.get<std::string>();
       // Long G-code reads better in a profile as an array of lines.
-      if (j.is_array() && !info.or_auto && !info.pairs) {
+      if (j.is_array() && !info.or_auto && !info.pairs && !info.colour) {
         std::string lines;
         for (std::size_t i = 0; i < j.size(); ++i) {
           if (!j[i].is_string()) throw std::invalid_argument("line " + std::to_string(i + 1) + " of the array is not a string");
@@ -206,7 +211,8 @@ std::string profile_value_text(const SettingInfo& info, const nlohmann::json& j)
         }
         return lines;
       }
-      throw wrong(info.or_auto ? "auto or a number" : (info.pairs ? "a string" : "a string or an array of lines"));
+      throw wrong(info.or_auto ? "auto or a number"
+                               : (info.pairs || info.colour ? "a string" : "a string or an array of lines"));
   }
   throw wrong("a value");
 }
@@ -252,6 +258,16 @@ const SettingInfo* find_setting(const std::string& key) {
 std::string unknown_setting_message(const std::string& key) {
   std::string message = "unknown setting '" + key + "'";
   const std::string wanted = lower(key);
+  // Settings of earlier versions, and what took their place.
+  static const std::pair<const char*, const char*> retired[] = {
+      {"amplitude", "sag_ratio: the sag model is the material's, a = sag_ratio x layer height / 2 (the paper's "
+                    "0.08 mm at 0.1 mm layers is sag_ratio 1.6)"},
+      {"black_extruder", "extruder0.colour and extruder1.colour: the darker filament prints the black layers"},
+      {"white_extruder", "extruder0.colour and extruder1.colour: the lighter filament prints the white layers"},
+  };
+  for (const auto& [old_key, replacement] : retired) {
+    if (wanted == old_key) return message + " (replaced by " + replacement + ")";
+  }
   // A per-extruder setting given without its extruder: name both.
   std::vector<std::string> per_extruder;
   for (const auto& info : all_settings()) {
@@ -384,6 +400,12 @@ std::vector<std::array<double, 2>> Settings::pairs(const std::string& key) const
   const SettingInfo& info = info_of(key, {Type::text});
   if (!info.pairs) throw std::logic_error("setting '" + key + "' is not a list of pairs");
   return parse_pairs(values_.at(key));
+}
+
+colour::Srgb Settings::colour(const std::string& key) const {
+  const SettingInfo& info = info_of(key, {Type::text});
+  if (!info.colour) throw std::logic_error("setting '" + key + "' is not a colour");
+  return *colour::parse_hex(values_.at(key));  // canonical text: always parses
 }
 
 const std::string& Settings::value_text(const std::string& key) const {

@@ -16,6 +16,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/colour.h"
+
 namespace hatch3d::settings {
 
 enum class Type { number, integer, boolean, text, choice };
@@ -31,13 +33,15 @@ struct SettingInfo {
   std::string section;    // the heading it is listed under, e.g. "mesh & slicing"
   bool or_auto = false;   // text: "auto" or a number in [min, max] (read with number_or_auto)
   bool pairs = false;     // text: "a:b,c:d,..." pairs of numbers >= 0, a increasing (read with pairs)
+  bool colour = false;    // text: an sRGB colour "#rrggbb", kept in lower case (read with colour)
 };
 
 // Every setting, in the order `hatch3d settings` lists them.
 const std::vector<SettingInfo>& all_settings();
 // nullptr if there is no such key.
 const SettingInfo* find_setting(const std::string& key);
-// "unknown setting 'KEY'" with the nearest known key suggested when one is close.
+// "unknown setting 'KEY'" with the nearest known key suggested when one is close, or what
+// replaced a setting of earlier versions.
 std::string unknown_setting_message(const std::string& key);
 // The shortest text that reads back as exactly `value` ("0.1", "2", "100000", "0.00001").
 std::string format_number(double value);
@@ -63,6 +67,7 @@ class Settings {
   const std::string& text(const std::string& key) const;  // text or choice
   std::optional<double> number_or_auto(const std::string& key) const;  // nullopt: "auto"
   std::vector<std::array<double, 2>> pairs(const std::string& key) const;  // empty text: none
+  colour::Srgb colour(const std::string& key) const;
   const std::string& value_text(const std::string& key) const;  // any type, in its canonical text
 
   // Every key with its value, in all_settings() order (for the report and G-code comments).

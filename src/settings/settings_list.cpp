@@ -38,6 +38,11 @@ class Registry {
     add(std::move(key), Type::text, std::move(unit), "auto", min, max, std::move(meaning));
     list_.back().or_auto = true;
   }
+  // Text holding an sRGB colour "#rrggbb".
+  void colour(std::string key, std::string def, std::string meaning) {
+    add(std::move(key), Type::text, "", std::move(def), 0, 0, std::move(meaning));
+    list_.back().colour = true;
+  }
   // Text holding "a:b,c:d,..." pairs.
   void pairs(std::string key, std::string unit, std::string meaning) {
     add(std::move(key), Type::text, std::move(unit), "", 0, 0, std::move(meaning));
@@ -65,7 +70,7 @@ class Registry {
   std::vector<SettingInfo> list_;
 };
 
-void add_extruder(Registry& r, int index, const std::string& material) {
+void add_extruder(Registry& r, int index, const std::string& material, const std::string& colour) {
   const std::string p = "extruder" + std::to_string(index) + ".";
   r.section("extruder " + std::to_string(index));
   r.number(p + "nozzle_diameter", "mm", "0.4", 0.05, 3, "diameter of this nozzle's opening");
@@ -81,6 +86,9 @@ void add_extruder(Registry& r, int index, const std::string& material) {
   r.number(p + "tool_change_retraction", "mm", "16", 0, 100, "filament pulled back before this extruder is parked at a tool change");
   r.number(p + "prime_after_change", "mm", "0", 0, 100, "extra filament pushed when this extruder takes over after a tool change");
   r.text(p + "material", material, "the material loaded (for the G-code header)");
+  r.colour(p + "colour", colour,
+           "sRGB colour of this filament as seen (#rrggbb): the darker of the two prints the black layers, the "
+           "lighter the white ones, and the tone model mixes their luminance");
   r.text(p + "name", "", "the nozzle or print core's name, e.g. \"AA 0.4\" (for the G-code header)");
 }
 
@@ -95,20 +103,28 @@ std::vector<SettingInfo> make_list() {
            "what of the texture's colour becomes the grey tone");
   r.number("default_grey", "", "0.5", 0, 1, "tone of faces with neither texture, vertex colour nor material colour");
 
+  r.section("tone");
+  r.choice("tone_model", {"luminance", "paper"},
+           "luminance: the white share that shows the target when the eye mixes the filaments' light (Murray-Davies); "
+           "paper: the tone itself is the white share, as in the paper");
+  r.choice("tone_range", {"filaments", "clip"},
+           "how the texture's L* 0..100 maps into what the filaments show: filaments scales it linearly between their "
+           "L*, clip keeps it and clips");
+
   r.section("hatching");
   r.boolean("hatching", "true", "vary the outline offsets by tone (false: outlines at the slice outline, no offsets)");
   r.number("sampling", "mm", "0.1", 0.001, 10, "distance between samples along the outlines");
   r.number("static_offset", "mm", "0.1", -2, 2, "constant outward offset of every outline (C)");
-  r.number("amplitude", "mm", "0.08", 0, 2, "largest tone-driven offset of vertical hatching, a = A h / 2 (linear sag model)");
-  r.pairs("sag_table", "mm", "measured sag model \"z:overhang,...\" with z increasing (empty: linear, from amplitude)");
+  r.number("sag_ratio", "", "1.6", 0, 20,
+           "the material's sag model A: an overhang of A x s mm sags s mm; vertical hatching's largest offset is "
+           "a = A h / 2 for a layer h thick (1.6: 0.08 mm at 0.1 mm)");
+  r.pairs("sag_table", "mm", "measured sag model \"z:overhang,...\" with z increasing (empty: linear, from sag_ratio)");
   r.number("diagonal_weight", "", "0.95", 0, 2, "weight of diagonal hatching (eq. 2) added to vertical hatching (k)");
   r.number("max_slope", "deg", "80", 1, 89, "surfaces flatter than this from vertical get this slope's offset (theta_max)");
   r.number("bevel_ratio", "", "1.1", 1.01, 10, "outward corners moving more than this times their neighbours' offsets are bevelled (b)");
   r.boolean("vertical_hatching", "true", "use eq. 1: offsets from the sag of overhanging beads (sides of layers)");
   r.boolean("diagonal_hatching", "true", "use eq. 2: offsets scaled by the slope (sloped surfaces)");
   r.choice("first_layer_colour", {"black", "white"}, "colour of the first layer; layers alternate from it");
-  r.integer("black_extruder", "", "0", 0, 1, "extruder that holds the black material");
-  r.integer("white_extruder", "", "1", 0, 1, "extruder that holds the white material");
 
   r.section("walls & skin");
   r.number("line_width", "mm", "0.35", 0.05, 5, "width of walls, skin and infill lines");
@@ -180,8 +196,8 @@ std::vector<SettingInfo> make_list() {
   r.text("start_gcode", "", "G-code run before the print, with {placeholders} (empty: the flavour's default)");
   r.text("end_gcode", "", "G-code run after the print, with {placeholders} (empty: the flavour's default)");
 
-  add_extruder(r, 0, "black PLA");
-  add_extruder(r, 1, "white PLA");
+  add_extruder(r, 0, "black PLA", "#333333");
+  add_extruder(r, 1, "white PLA", "#f0f0eb");
   return r.take();
 }
 

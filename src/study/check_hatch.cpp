@@ -39,7 +39,7 @@ bool finite(const std::vector<hatch::Vec2>& ring) {
 double offset_bound(const hatch::HatchSettings& s, double h) {
   double bound = std::abs(s.static_offset_mm);
   if (s.vertical) {
-    double vertical = s.amplitude_mm;
+    double vertical = 0.5 * s.sag_ratio * h;  // a = A h / 2
     if (!s.sag_table.empty()) {
       vertical = 0;
       for (const auto& row : s.sag_table) vertical = std::max(vertical, 0.5 * std::abs(row[1]));

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Stage 5, toolpaths: what each layer prints, in order. Walls along the hatched outlines,
 // top and bottom skin (the outermost skin layer with horizontal hatching: line width from the
-// lightness seen on the surface, speed for constant flow, DESIGN.md eq. 4-5), sparse infill,
+// white share wanted on the surface, speed for constant flow, DESIGN.md eq. 4-5), sparse infill,
 // a prime tower and a skirt; one extruder per layer by colour; travel decisions.
 //
 // Input: the hatched layers (hatch::hatch_layers; or constant-offset regions for a print
-// without hatching), a lightness probe for skins and ToolpathSettings. Output: LayerPlans of
+// without hatching), a white-share probe for skins and ToolpathSettings. Output: LayerPlans of
 // plain values in millimetres and mm/s, not yet rounded; the G-code stage rounds once.
 #pragma once
 #include <array>
@@ -98,7 +98,7 @@ struct ToolpathSettings {
   bool ooze_shield = false;
   double ooze_shield_distance = 2;     // mm outside the convex hull of each layer's outlines
   double ooze_shield_angle_deg = 60;   // steepest lean of the shield wall from vertical
-  // Which tool prints which colour.
+  // Which tool prints which colour: black the darker filament, white the lighter.
   int black_extruder = 0, white_extruder = 1;
   ProgressCallback progress;
 };
@@ -110,8 +110,9 @@ void validate(const ToolpathSettings& settings);
 // pi (w/2)^2 for w < h. mm^2.
 double bead_area(double width, double height);
 
-// The lightness seen from outside at (x, y) on the surface nearest above (upward) or below
-// z, by a vertical ray; nullopt where the ray meets nothing.
+// The white share wanted (DESIGN.md's L: what shows of the light filament; tone::ToneMap of the
+// texture's tone) at (x, y) on the surface nearest above (upward) or below z, by a vertical ray;
+// nullopt where the ray meets nothing (then 0.5).
 using SkinLightness = std::function<std::optional<double>(double x, double y, double z, bool upward)>;
 
 // Per layer index: the ooze shield's ring (convex, counter-clockwise; empty: none).
