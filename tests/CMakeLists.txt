@@ -20,7 +20,7 @@ hatch3d_test(test_mesh SOURCES test_mesh_load.cpp test_mesh_validate.cpp test_me
 hatch3d_test(test_surface_mesh SOURCES test_surface_mesh.cpp LIBS hatch3d_mesh)
 pkg_check_modules(CLIPPER REQUIRED IMPORTED_TARGET polyclipping)  # an independent oracle, tests only
 hatch3d_test(test_polygon SOURCES test_polygon.cpp LIBS hatch3d_polygon PkgConfig::CLIPPER)
-hatch3d_test(test_hatch SOURCES test_hatch.cpp LIBS hatch3d_hatch hatch3d_preview CGAL::CGAL)
+hatch3d_test(test_hatch SOURCES test_hatch.cpp LIBS hatch3d_hatch hatch3d_preview hatch3d_tone CGAL::CGAL)
 hatch3d_test(test_texture SOURCES test_texture.cpp LIBS hatch3d_texture PkgConfig::OIIO PNG::PNG)
 hatch3d_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli hatch3d)

@@ -72,6 +72,7 @@ struct Config {
   bool relative;        // relative E, z-hop 0.5 mm and a 0.3 mm first layer
   Shape shape;
   bool vertical_sides;  // every face the layers cut is vertical (no diagonal hatching term)
+  bool light_in_first = false;  // the light filament in extruder 0 (colours swapped)
 };
 
 const char* const kPlaque = "samples/plaque/plaque.obj";  // 35 x 5 x 35 mm box, textured front
@@ -90,9 +91,12 @@ const Config kConfigs[] = {
     {"CanUltimaker3Hatched", kCan, false, 0.2, kUm3, true, false, false, Shape::cylinder, true},
     {"CanMarlinPlain", kCan, false, 0.2, kMarlin, false, false, false, Shape::cylinder, true},
     {"GrailUltimaker3Plain", kGrail, true, 0.4, kUm3, false, false, false, Shape::other, false},
-    {"GrailMarlinHatched", kGrail, true, 0.4, kMarlin, true, false, false, Shape::other, false},
+    // At 0.4 the goblet's lip is thinner than a line at its top, and at 0.2 mm layers (eq. 1's
+    // a = A h / 2 = 0.16 mm) its white layers, moved in, leave nothing a wall can follow: walls
+    // need a line's width (the thin-feature limitation noted on issue 13). 0.5 keeps it printable.
+    {"GrailMarlinHatched", kGrail, true, 0.5, kMarlin, true, false, false, Shape::other, false},
     {"PlaqueUltimaker3TowerRelativeE", kPlaque, false, 0.3, kUm3, true, true, true, Shape::box, true},
-    {"PlaqueMarlinTowerRelativeE", kPlaque, false, 0.3, kMarlin, true, true, true, Shape::box, true},
+    {"PlaqueMarlinTowerRelativeE", kPlaque, false, 0.3, kMarlin, true, true, true, Shape::box, true, true},
 };
 
 // Test names show the configuration's name, not its bytes.
@@ -106,6 +110,7 @@ std::string slice_args(const Config& c) {
   a += c.relative ? " --set first_layer_height=0.3 --set relative_extrusion=true --set z_hop=0.5"
                   : " --set first_layer_height=0.2";
   if (!c.tower) a += " --set prime_tower=false --set skirt_loops=0";
+  if (c.light_in_first) a += " --set extruder0.colour=#f0f0eb --set extruder1.colour=#1e1e1e";
   return a;
 }
 
@@ -581,11 +586,27 @@ Bed bed_of(const json& r) {
   return b;
 }
 
-// The tool that prints layer i: colour by parity (first_layer_colour), extruder by colour.
+// The extruder of the darker filament: its luminance from the settings' sRGB colour (Rec. 709).
+int dark_extruder(const json& r) {
+  const auto luminance = [&](int t) {
+    const std::string hex = r.at("settings").at("extruder" + std::to_string(t) + ".colour").get<std::string>();
+    double y = 0;
+    const double weight[3] = {0.2126, 0.7152, 0.0722};
+    for (int k = 0; k < 3; ++k) {
+      const double c = std::stoi(hex.substr(1 + 2 * k, 2), nullptr, 16) / 255.0;
+      y += weight[k] * (c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+    }
+    return y;
+  };
+  return luminance(0) < luminance(1) ? 0 : 1;
+}
+
+// The tool that prints layer i: colour by parity (first_layer_colour), black by the darker
+// filament.
 int tool_of_layer(const json& r, std::size_t i) {
   const bool even_black = r.at("settings").at("first_layer_colour").get<std::string>() == "black";
   const bool black = (i % 2 == 0) == even_black;
-  return static_cast<int>(setting(r, black ? "black_extruder" : "white_extruder"));
+  return black ? dark_extruder(r) : 1 - dark_extruder(r);
 }
 
 // How far the outer wall's centre line may lie outside (grow) or inside (shrink) the model's
@@ -618,7 +639,7 @@ Tolerance tolerance(const json& r, const Config& c) {
   } else {
     EXPECT_EQ(r.at("settings").at("sag_table").get<std::string>(), "") << "the bound assumes the linear sag model";
     const double C = setting(r, "static_offset");
-    const double a = flag(r, "vertical_hatching") ? setting(r, "amplitude") : 0;
+    const double a = flag(r, "vertical_hatching") ? 0.5 * setting(r, "sag_ratio") * h : 0;  // a = A h / 2
     const double k = flag(r, "diagonal_hatching") ? setting(r, "diagonal_weight") : 0;
     const double diag = c.vertical_sides ? 0 : k * 0.5 * h * std::tan(setting(r, "max_slope") * kPi / 180);
     const double b = setting(r, "bevel_ratio");
@@ -743,8 +764,8 @@ TEST_P(CliGcodeRun, FilamentPerExtruderFromGcoderEqualsTheReport) {
     EXPECT_NEAR(read, reported, 0.005 * reported) << "extruder " << t << ": gcoder against the report";
     const double d = setting(r, "extruder" + std::to_string(t) + ".filament_diameter");
     EXPECT_NEAR(x.at("filament_mm3").get<double>(), reported * kPi * d * d / 4, 1e-6 * reported) << "extruder " << t;
-    EXPECT_EQ(x.at("colour").get<std::string>(),
-              static_cast<int>(t) == static_cast<int>(setting(r, "black_extruder")) ? "black" : "white");
+    EXPECT_EQ(x.at("colour").get<std::string>(), static_cast<int>(t) == dark_extruder(r) ? "black" : "white");
+    EXPECT_EQ(x.at("filament_colour"), r.at("settings").at("extruder" + std::to_string(t) + ".colour"));
   }
   // The header promises the same amounts.
   const json& header = s->gcoder.at("header");

@@ -4,6 +4,7 @@
 // by layer parity, offsets within eq. 1's bounds C +- a on the vertical faces, resolved areas
 // between the section offset by C - a and by C + a, one-line errors with exit code 2 and no
 // hatched.json for bad settings, the same bytes every run.
+#include <array>
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -196,7 +197,11 @@ TEST(CliHatch, BadSettingsGiveOneLineAndWriteNothing) {
   } cases[] = {
       {"--bevel-ratio 0.5", "--bevel-ratio"},     {"--bevel-ratio 1", "--bevel-ratio"},
       {"--sampling 0", "--sampling"},             {"--sampling -1", "--sampling"},
-      {"--sampling nan", "--sampling"},           {"--amplitude -0.1", "--amplitude"},
+      {"--sampling nan", "--sampling"},           {"--sag-ratio -0.1", "--sag-ratio"},
+      {"--set tone_model=gamma", "--set tone_model=gamma"},
+      {"--set extruder0.colour=#f0f0eb", "--set extruder0.colour=#f0f0eb"},
+      {"--set extruder1.colour=#12345", "--set extruder1.colour=#12345"},
+      {"--profile nowhere", "nowhere"},
       {"--static-offset 9", "--static-offset"},   {"--diagonal-weight 3", "--diagonal-weight"},
       {"--max-slope 90", "--max-slope"},          {"--max-slope 0", "--max-slope"},
       {"--layer-height 0", "--layer-height"},     {"--plane-position 2", "--plane-position"},
@@ -216,6 +221,38 @@ TEST(CliHatch, BadSettingsGiveOneLineAndWriteNothing) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_FALSE(fs::exists(dir + "/hatched.json"));
   }
+}
+
+// The offsets print the white share the tone model asks for: with the filaments' luminance mixed
+// (the default) a mid-grey needs much less white than the paper's "lightness is the share", so
+// the white layers of the plaque's image lie further in; the amplitude follows the layer height.
+TEST(CliHatch, OffsetsFollowTheToneModelAndTheLayerHeight) {
+  // Per colour, the hatched area summed over the layers, and the amplitude a.
+  const auto offsets = [](const std::string& options, const std::string& layers = "170:181") {
+    const std::string dir = out_dir();
+    const CliRun r = run("hatch-outlines -q --layers " + layers + " " + options + " " + quoted(plaque) + " -o " + quoted(dir));
+    EXPECT_EQ(r.code, 0) << r.err;
+    const auto j = hatch_json(dir);
+    double white = 0, black = 0;
+    for (const auto& l : j["layers"]) (l["colour"] == "white" ? white : black) += l["area_mm2"].get<double>();
+    return std::array<double, 3>{white, black, j["settings"]["amplitude_mm"].get<double>()};
+  };
+  // Under the luminance model every tone but pure black and white needs less white than its
+  // lightness: white layers lie further in, black ones further out (6 layers of an 80 mm outline,
+  // much of it the image's mid-tones: several mm^2).
+  const auto luminance = offsets(""), paper = offsets("--set tone_model=paper");
+  EXPECT_LT(luminance[0], paper[0] - 2);
+  EXPECT_GT(luminance[1], paper[1] + 2);
+  EXPECT_NEAR(luminance[2], 0.08, 1e-12);
+  // The same from a profile file, and the option over the profile.
+  const std::string profile = out_dir() + "_paper.json";
+  std::ofstream(profile) << R"({"name": "paper", "settings": {"tone_model": "paper", "sag_ratio": 2}})";
+  const auto from_profile = offsets("--profile " + quoted(profile));
+  EXPECT_NEAR(from_profile[2], 0.1, 1e-12);
+  EXPECT_GT(from_profile[0], luminance[0]);
+  EXPECT_NEAR(offsets("--profile " + quoted(profile) + " --sag-ratio 1.6")[0], paper[0], 1e-12);
+  // a = A h / 2: 0.2 mm layers get twice the offset of 0.1 mm ones.
+  EXPECT_NEAR(offsets("--layer-height 0.2", "80:91")[2], 0.16, 1e-12);
 }
 
 TEST(CliHatch, MissingInputsGiveExitCode2) {
@@ -239,7 +276,7 @@ TEST(CliHatch, HelpListsTheCommand) {
   const CliRun help = run("hatch-outlines --help");
   EXPECT_EQ(help.code, 0);
   for (const char* option : {"--layer-height", "--first-layer-height", "--plane-position", "--max-gap", "--layers", "--sampling",
-                             "--static-offset", "--amplitude", "--diagonal-weight", "--max-slope", "--bevel-ratio",
+                             "--static-offset", "--sag-ratio", "--diagonal-weight", "--profile", "--set", "--max-slope", "--bevel-ratio",
                              "--no-vertical", "--no-diagonal", "--white-first", "--svg", "--timings", "--unit"}) {
     EXPECT_NE(help.out.find(option), std::string::npos) << option;
   }

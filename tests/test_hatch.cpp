@@ -18,6 +18,7 @@
 #include "slice/slice.h"
 #include "test_paths.h"
 #include "texture/texture.h"
+#include "tone/tone.h"
 
 namespace hatch3d::hatch {
 namespace {
@@ -93,7 +94,7 @@ Region square_region(double side) {
   return r;
 }
 
-// Eq. 1, linear sag: C + a (2L - 1) s with C = 0.1, a = 0.08.
+// Eq. 1, linear sag: C + a (2L - 1) s with C = 0.1, a = A h / 2 = 0.08 at h = 0.1 (A = 1.6).
 TEST(HatchOffsets, VerticalByHand) {
   HatchSettings s;
   EXPECT_DOUBLE_EQ(vertical_offset(1.0, 0.1, Colour::white, s), 0.18);
@@ -102,23 +103,33 @@ TEST(HatchOffsets, VerticalByHand) {
   EXPECT_DOUBLE_EQ(vertical_offset(0.0, 0.1, Colour::black, s), 0.18);
   EXPECT_DOUBLE_EQ(vertical_offset(0.5, 0.1, Colour::white, s), 0.1);
   EXPECT_NEAR(vertical_offset(0.75, 0.1, Colour::white, s), 0.1 + 0.04, 1e-15);
-  // The amplitude is a at any layer height (A = 2a / h).
-  EXPECT_NEAR(vertical_offset(1.0, 0.2, Colour::white, s), 0.18, 1e-15);
+  // The sag model is the material's: a layer twice as thick needs twice the overhang to hang
+  // down over the whole of the layer below (a = A h / 2 = 0.16 mm at 0.2 mm).
+  EXPECT_NEAR(vertical_offset(1.0, 0.2, Colour::white, s), 0.1 + 0.16, 1e-15);
+  EXPECT_NEAR(vertical_offset(0.0, 0.2, Colour::white, s), 0.1 - 0.16, 1e-15);
+  EXPECT_NEAR(vertical_offset(1.0, 0.05, Colour::black, s), 0.1 - 0.04, 1e-15);
+  s.sag_ratio = 2.0;
+  EXPECT_NEAR(vertical_offset(1.0, 0.1, Colour::white, s), 0.1 + 0.1, 1e-15);
   // A sag table: f(z) = 2 z for z <= 0.05, then 0.1 + 4 (z - 0.05).
   s.sag_table = {{0.05, 0.1}, {0.1, 0.3}};
   EXPECT_NEAR(vertical_offset(1.0, 0.1, Colour::white, s), 0.1 + 0.5 * 0.3, 1e-15);
   EXPECT_NEAR(vertical_offset(0.75, 0.1, Colour::white, s), 0.1 + 0.5 * 0.1, 1e-15);
 }
 
-// Eq. 2: C + 1/2 (2L - 1) h nz / |n_xy| s, clamped at tan(80 deg).
+// Eq. 2: C + 1/2 (2L - 1) h |nz| / |n_xy| s, clamped at tan(80 deg).
 TEST(HatchOffsets, DiagonalByHand) {
   HatchSettings s;
   const Vec3 up45{std::sqrt(0.5), 0, std::sqrt(0.5)};
   EXPECT_NEAR(diagonal_offset(1.0, 0.1, up45, Colour::white, s), 0.1 + 0.05, 1e-15);
   EXPECT_NEAR(diagonal_offset(0.0, 0.1, up45, Colour::white, s), 0.1 - 0.05, 1e-15);
   EXPECT_NEAR(diagonal_offset(1.0, 0.1, up45, Colour::black, s), 0.1 - 0.05, 1e-15);
+  // Facing down, a white layer that should show more is widened as facing up: what shows of it
+  // from below is its bottom band beyond the layer below (offsets.cpp works it through).
   const Vec3 down45{0, std::sqrt(0.5), -std::sqrt(0.5)};
-  EXPECT_NEAR(diagonal_offset(1.0, 0.1, down45, Colour::white, s), 0.1 - 0.05, 1e-15);
+  EXPECT_NEAR(diagonal_offset(1.0, 0.1, down45, Colour::white, s), 0.1 + 0.05, 1e-15);
+  EXPECT_NEAR(diagonal_offset(1.0, 0.1, down45, Colour::black, s), 0.1 - 0.05, 1e-15);
+  EXPECT_NEAR(diagonal_offset(0.0, 0.1, down45, Colour::white, s), 0.1 - 0.05, 1e-15);
+  EXPECT_NEAR(diagonal_offset(1.0, 0.1, Vec3{0, 0, -1}, Colour::white, s), 0.1 + 0.05 * std::tan(80 * M_PI / 180), 1e-12);
   const Vec3 vertical{1, 0, 0};
   EXPECT_DOUBLE_EQ(diagonal_offset(1.0, 0.1, vertical, Colour::white, s), 0.1);
   const Vec3 nearly_flat{0.001, 0, 1};
@@ -300,6 +311,46 @@ TEST(HatchLayers, PlaqueOffsetsStayInTheirBounds) {
     const double area = region_area(layers[k].regions);
     EXPECT_GT(area, (35 + 2 * 0.02) * (5 + 2 * 0.02) - 0.5);
     EXPECT_LT(area, (35 + 2 * 0.18) * (5 + 2 * 0.18) + 0.5);
+  }
+}
+
+// A uniformly light sphere must show its light layers on both hemispheres: every white layer
+// sticks out beyond its black neighbours (and the other way round for a dark one). With eq. 2's
+// signed nz the lower hemisphere came out inverted wherever the diagonal term outweighed the
+// vertical one (the issue measured 27 of 399 pairs on a light sphere, all below the equator).
+TEST(HatchLayers, UniformSpheresKeepTheirLayerOrderOnBothHemispheres) {
+  const auto m = mesh::load_mesh(test::project_data("samples/sphere/sphere.obj"));
+  const auto stack = slice::slice_mesh(m, slice::SliceOptions{});
+  ASSERT_GT(stack.layers.size(), 250u);
+  const double equator = 0.5 * (m.report.bbox_mm[0][2] + m.report.bbox_mm[1][2]);
+  const tone::ToneMap map;  // the default filaments, luminance model
+  struct Case {
+    const char* name;
+    double share;
+  };
+  for (const Case c : {Case{"light, luminance", map.white_share(0.78)}, Case{"dark, luminance", map.white_share(0.22)},
+                       Case{"light, paper", 0.78}, Case{"dark, paper", 0.22}}) {
+    SCOPED_TRACE(c.name);
+    ASSERT_NE(c.share, 0.5);
+    const bool light = c.share > 0.5;
+    HatchSettings s;
+    const auto layers =
+        hatch_layers(stack, [&](const slice::OutlineSegment&, double) { return c.share; }, s);
+    std::size_t below = 0, above = 0;
+    for (std::size_t i = 0; i + 1 < layers.size(); ++i) {
+      const HatchedLayer& a = layers[i];
+      const HatchedLayer& b = layers[i + 1];
+      if (a.stats.offsets_seen == 0 || b.stats.offsets_seen == 0) continue;
+      const HatchedLayer& white = a.colour == Colour::white ? a : b;
+      const HatchedLayer& black = a.colour == Colour::white ? b : a;
+      ASSERT_NE(white.colour, black.colour);
+      SCOPED_TRACE("layers " + std::to_string(a.index) + ", " + std::to_string(b.index) + " at z " + std::to_string(a.z));
+      if (light) EXPECT_GT(white.stats.min_offset, black.stats.max_offset);
+      else EXPECT_GT(black.stats.min_offset, white.stats.max_offset);
+      ++(a.z < equator ? below : above);
+    }
+    EXPECT_GT(below, 120u);
+    EXPECT_GT(above, 120u);
   }
 }
 

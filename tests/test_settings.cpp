@@ -60,7 +60,7 @@ cli::SettingsOptions options(const std::string& profile, std::vector<std::string
 
 TEST(SettingsRegistry, EveryKeyIsDocumentedAndItsDefaultIsValid) {
   // Settings without a unit are ratios, fractions or counts by design.
-  const std::set<std::string> unitless = {"plane_position", "default_grey", "diagonal_weight", "bevel_ratio"};
+  const std::set<std::string> unitless = {"plane_position", "default_grey", "diagonal_weight", "bevel_ratio", "sag_ratio"};
   std::set<std::string> keys;
   Settings s;
   for (const SettingInfo& info : settings::all_settings()) {
@@ -93,7 +93,7 @@ TEST(SettingsRegistry, EveryKeyIsDocumentedAndItsDefaultIsValid) {
 }
 
 TEST(SettingsRegistry, SectionsComeInTheListedOrderAndCoverBothExtruders) {
-  const std::vector<std::string> expected = {"mesh & slicing", "hatching",   "walls & skin", "horizontal hatching",
+  const std::vector<std::string> expected = {"mesh & slicing", "tone", "hatching", "walls & skin", "horizontal hatching",
                                              "infill",         "travel",     "prime tower & skirt", "machine",
                                              "extruder 0",     "extruder 1"};
   std::vector<std::string> seen;
@@ -101,7 +101,7 @@ TEST(SettingsRegistry, SectionsComeInTheListedOrderAndCoverBothExtruders) {
     if (seen.empty() || seen.back() != info.section) seen.push_back(info.section);
   }
   EXPECT_EQ(seen, expected);  // each section once, in order
-  for (const char* name : {"nozzle_diameter", "filament_diameter", "offset_x", "retraction_distance", "material"}) {
+  for (const char* name : {"nozzle_diameter", "filament_diameter", "offset_x", "retraction_distance", "material", "colour"}) {
     EXPECT_NE(settings::find_setting(std::string("extruder0.") + name), nullptr) << name;
     EXPECT_NE(settings::find_setting(std::string("extruder1.") + name), nullptr) << name;
   }
