@@ -22,6 +22,7 @@ pkg_check_modules(CLIPPER REQUIRED IMPORTED_TARGET polyclipping)  # an independe
 hatch3d_test(test_polygon SOURCES test_polygon.cpp LIBS hatch3d_polygon PkgConfig::CLIPPER)
 hatch3d_test(test_hatch SOURCES test_hatch.cpp LIBS hatch3d_hatch hatch3d_preview hatch3d_tone CGAL::CGAL)
 hatch3d_test(test_texture SOURCES test_texture.cpp LIBS hatch3d_texture PkgConfig::OIIO PNG::PNG)
+hatch3d_test(test_tone SOURCES test_tone.cpp LIBS hatch3d_tone)
 hatch3d_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli hatch3d)
 hatch3d_test(test_preview SOURCES test_preview.cpp LIBS hatch3d_preview nlohmann_json::nlohmann_json)

@@ -63,7 +63,11 @@ double ToneMap::target_lightness(double tone) const {
 
 double ToneMap::white_share(double tone) const {
   if (settings_.model == ToneModel::paper) return clamp01(tone);
-  return clamp01((target_luminance(tone) - y_dark_) / (y_light_ - y_dark_));
+  // The filaments' own lightness gives exactly 0 or 1 (L* -> Y -> L* would round them).
+  const double l = target_lightness(tone);
+  if (l <= l_dark_) return 0.0;
+  if (l >= l_light_) return 1.0;
+  return clamp01((colour::luminance_of_lightness(l) - y_dark_) / (y_light_ - y_dark_));
 }
 
 }  // namespace hatch3d::tone
