@@ -84,14 +84,20 @@ std::vector<std::string> expected_files() {
                                     "fig7.svg", "fig7.png", "fig7.txt", "fig8.png", "fig8.txt",
                                     "tone_error.md", "tone_error.json", "inputs/fig4/slab.obj",
                                     "inputs/fig4/slab.mtl", "inputs/fig4/gradient.png", "inputs/fig5/box.obj",
-                                    "inputs/fig6/dome.obj", "inputs/fig8/plate_vertical.obj",
+                                    "inputs/fig6/sphere.obj", "inputs/fig8/plate_vertical.obj",
                                     "inputs/fig8/plate_diagonal.obj", "inputs/fig8/plate_horizontal.obj",
-                                    "inputs/fig8/camera.png"};
-  const std::vector<std::string> cases = {"fig4",          "fig5",          "fig6",
-                                          "fig8_vertical", "fig8_diagonal", "fig8_horizontal",
-                                          "fig1_holy_grail", "fig1_earth"};
+                                    "inputs/fig8/camera.png", "samples.png", "samples.txt", "fig6_below_target.png"};
+  const std::vector<std::string> cases = {"fig4",           "fig5",          "fig6",          "fig8_vertical",
+                                          "fig8_diagonal",  "fig8_horizontal", "fig1_holy_grail", "fig1_earth",
+                                          "sample_can",     "sample_cube",   "sample_plaque", "sample_sphere"};
   for (const auto& c : cases) {
-    for (const char* panel : {"_print", "_plain", "_target", "_compare", "_compare_plain"}) files.push_back(c + panel + std::string(".png"));
+    for (const char* panel : {"_print", "_luminance_print", "_plain", "_target", "_compare", "_compare_luminance",
+                              "_compare_plain"})
+      files.push_back(c + panel + std::string(".png"));
+  }
+  for (const char* view : {"fig5_above", "fig5_rigid", "fig6_below"}) {
+    for (const char* panel : {"_print", "_luminance_print", "_compare", "_compare_luminance", "_compare_plain"})
+      files.push_back(view + std::string(panel) + ".png");
   }
   return files;
 }
@@ -100,7 +106,8 @@ void check_lines(const std::string& out) {
   std::vector<std::string> lines;
   std::stringstream in(out);
   for (std::string line; std::getline(in, line);) lines.push_back(line);
-  const std::vector<std::string> heads = {"fig4: ", "fig5: ", "fig6: ", "fig7: ", "fig8: ", "fig1: ", "tone_error: "};
+  const std::vector<std::string> heads = {"fig4: ", "fig5: ", "fig6: ", "fig7: ", "fig8: ", "fig1: ", "samples: ",
+                                          "tone_error: "};
   ASSERT_EQ(lines.size(), heads.size()) << out;
   for (std::size_t i = 0; i < heads.size(); ++i) EXPECT_EQ(lines[i].rfind(heads[i], 0), 0u) << lines[i];
 }
@@ -143,7 +150,7 @@ void check_tone_error(const std::string& dir) {
   for (const auto& row : doc["rows"]) {
     const std::string name = row["case"].get<std::string>();
     cases.insert(name);
-    for (const char* which : {"hatched", "plain"}) {
+    for (const char* which : {"paper", "luminance", "plain"}) {
       const auto& m = row[which];
       ASSERT_TRUE(m["mae"].is_number()) << name << " " << which;
       const double mae = m["mae"].get<double>();
@@ -158,16 +165,19 @@ void check_tone_error(const std::string& dir) {
     EXPECT_GT(row["time_hatched_s"].get<double>(), 0) << name;
     EXPECT_GT(row["time_plain_s"].get<double>(), 0) << name;
     if (name == "fig5") {  // vertical hatching of a gradient follows it, on the whole view and its face
-      EXPECT_GT(row["hatched"]["correlation"].get<double>(), 0);
-      EXPECT_GT(row["hatched"]["class_correlation"].get<double>(), 0);
+      for (const char* which : {"paper", "luminance"}) {
+        EXPECT_GT(row[which]["correlation"].get<double>(), 0) << which;
+        EXPECT_GT(row[which]["class_correlation"].get<double>(), 0) << which;
+      }
     }
   }
-  for (const char* c : {"fig4", "fig5", "fig6", "fig8_vertical", "fig8_diagonal", "fig8_horizontal", "fig1_holy_grail",
-                        "fig1_earth"}) {
+  for (const char* c : {"fig4", "fig5", "fig5_above", "fig5_rigid", "fig6", "fig6_below", "fig8_vertical",
+                        "fig8_diagonal", "fig8_horizontal", "fig1_holy_grail", "fig1_earth", "sample_can",
+                        "sample_cube", "sample_plaque", "sample_sphere"}) {
     EXPECT_EQ(cases.count(c), 1u) << c;
   }
   const std::string md = slurp((fs::path(dir) / "tone_error.md").string());
-  EXPECT_EQ(count(md, "\n| fig") - count(md, "\n| figure |"), doc["rows"].size());  // rows under the header
+  EXPECT_EQ(count(md, "\n| ") - count(md, "\n| figure |"), doc["rows"].size());  // rows under the header
 }
 
 // A second run of some figures writes the same bytes as the first.

@@ -189,6 +189,39 @@ def dome(name, folder, radius, rings, segments, texture, tex_size, description):
     return m.write(folder, description)
 
 
+def sphere(name, folder, radius, rings, segments, texture, tex_size, description):
+    """A UV sphere of `radius` resting on z = 0 (centre at z = radius): `rings` rings from pole to
+    pole, `segments` meridians. The texture is read along v by |latitude|: v = |latitude| / 90 deg
+    (1 at both poles, 0 at the equator), u = longitude / 360 deg, so both hemispheres carry the
+    same gradient."""
+    tw, th = tex_size
+    m = Mesh(name)
+    m.material("sphere", texture)
+
+    def lat(i):  # ring i: 0 the top pole, rings the bottom one
+        return math.pi / 2 - math.pi * i / rings
+
+    def p(i, k):
+        lon = 2 * math.pi * (k % segments) / segments
+        return (radius * math.cos(lat(i)) * math.cos(lon), radius * math.cos(lat(i)) * math.sin(lon),
+                radius + radius * math.sin(lat(i)))
+
+    def uv(i, k, pole=False):
+        u = (k + 0.5) / segments if pole else k / segments
+        return inset_uv(u, abs(lat(i)) / (math.pi / 2), tw, th)
+
+    for k in range(segments):  # top pole fan
+        m.face("sphere", [((0.0, 0.0, 2 * radius), uv(0, k, True)), (p(1, k), uv(1, k)), (p(1, k + 1), uv(1, k + 1))])
+    for i in range(1, rings - 1):
+        for k in range(segments):
+            m.face("sphere", [(p(i, k), uv(i, k)), (p(i + 1, k), uv(i + 1, k)), (p(i + 1, k + 1), uv(i + 1, k + 1)),
+                              (p(i, k + 1), uv(i, k + 1))])
+    for k in range(segments):  # bottom pole fan
+        m.face("sphere", [(p(rings - 1, k), uv(rings - 1, k)), ((0.0, 0.0, 0.0), uv(rings, k, True)),
+                          (p(rings - 1, k + 1), uv(rings - 1, k + 1))])
+    return m.write(folder, description)
+
+
 def copy_texture(source, dest):
     """A byte copy of a shared image (its licence travels with it; see the caption)."""
     shutil.copyfile(source, dest)
