@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The appearance preview's stage (src/render) on inputs whose answer is known: a bead's drawn
 // width and height are its eq. 5 cross-section's, walls of joined beads show no cracks and their
-// corners are round, filaments map to albedo 0 and 1, the camera's convention, G-code read as a
+// corners are round, each filament shows its colour (albedo luminance Y of the colour, white share
+// 0 and 1, the darker colour the dark filament), the camera's convention, G-code read as a
 // printer moves (volume to width, layer heights, the machine transform undone, arcs, tools,
-// feature types, refusals), a uniform grey target stays that grey, the bundled cube's faces show
-// their cells' tones, surface classes, the eye model's kernel (sum 1, Naesaenen's a, fine layer
-// stripes blurred to their mean, coarse tones kept), comparisons (a target against itself, a
-// print lighter by a known amount), determinism across thread counts, PNG files, and the sag of
+// feature types, the filaments' colours, refusals), a uniform grey target stays the grey its tone
+// map asks for, the bundled cube's faces show their cells' tones, surface classes, the eye
+// model's kernel (sum 1, Naesaenen's a, fine layer stripes blurred to their mean, coarse tones
+// kept), physical mixing (layers of the two filaments blur to the Murray-Davies luminance, half
+// white is L* 73, not 58), comparisons (a target against itself, a print lighter by a known
+// amount in L* and in white share), determinism across thread counts, PNG files, and the sag of
 // beads that overhang the layer below (by the overhang over A, at most a layer; none supported).
 #include <png.h>
 #include <tbb/task_arena.h>
@@ -23,12 +26,14 @@
 
 #include <gtest/gtest.h>
 
+#include "core/colour.h"
 #include "core/error.h"
 #include "mesh/mesh.h"
 #include "obj_text.h"
 #include "render/render.h"
 #include "test_paths.h"
 #include "texture/texture.h"
+#include "tone/tone.h"
 #include "toolpath/toolpath.h"
 
 namespace hatch3d {
@@ -41,6 +46,18 @@ using render::Camera;
 using render::Render;
 
 constexpr double kPi = 3.14159265358979323846;
+
+const double kYDark = colour::relative_luminance(tone::kDefaultDark);    // #333333: L* 21
+const double kYLight = colour::relative_luminance(tone::kDefaultLight);  // #f0f0eb: L* 95
+
+// A tone map whose filaments are pure black and white: the target shows each tone's own
+// lightness (L* 0..100 scaled onto 0..100).
+tone::ToneMap identity_tones() {
+  tone::ToneSettings s;
+  s.dark = {0, 0, 0};
+  s.light = {1, 1, 1};
+  return tone::ToneMap(s);
+}
 
 std::string slurp_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -202,24 +219,41 @@ TEST(RenderBead, WallsOfJoinedBeadsShowNoCracksAndRoundCorners) {
   EXPECT_EQ(c.coverage[at(c, mi, mj)], 0.0f) << "the joint reaches out like a miter";
 }
 
-TEST(RenderBead, AlbedoLightnessIsTheFilamentOfTheTool) {
-  const std::vector<Bead> beads = {bead({-3, -1, 1}, {3, -1, 1}, 0.6, 0.2, 0), bead({-3, 1, 1}, {3, 1, 1}, 0.6, 0.2, 1)};
+TEST(RenderBead, EachFilamentShowsItsColourAndTheDarkerIsTheDarkOne) {
+  const std::vector<Bead> beads = {bead({-3, -1, 1}, {3, -1, 1}, 0.6, 0.2, 0), bead({-3, 1, 1}, {3, 1, 1}, 0.6, 0.2, 1),
+                                   bead({-3, 0, 1}, {3, 0, 1}, 0.6, 0.2, 2)};
   const Box box{{-4, -2, 0}, {4, 2, 2}};
   const Camera top = camera("top", 20, box);
   const auto [i0, j0] = pixel_of(top, {0, -1, 1});
   const auto [i1, j1] = pixel_of(top, {0, 1, 1});
+  const auto [i2, j2] = pixel_of(top, {0, 0, 1});
   const Render r = render::render_beads(beads, top, {});
-  EXPECT_EQ(r.lightness[at(r, i0, j0)], 0.0f);
-  EXPECT_EQ(r.lightness[at(r, i1, j1)], 1.0f);
-  render::BeadStyle swapped;
-  swapped.black_tool = 1, swapped.white_tool = 0;
+  // The albedo is the colour's luminance Y (linear light), the white share the filament's.
+  EXPECT_NEAR(r.luminance[at(r, i0, j0)], kYDark, 1e-6);
+  EXPECT_NEAR(r.luminance[at(r, i1, j1)], kYLight, 1e-6);
+  EXPECT_EQ(r.white_share[at(r, i0, j0)], 0.0f);
+  EXPECT_EQ(r.white_share[at(r, i1, j1)], 1.0f);
+  EXPECT_EQ(r.white_share[at(r, i2, j2)], 0.5f) << "a third tool is neither filament";
+  EXPECT_NEAR(r.luminance[at(r, i2, j2)], colour::relative_luminance(render::BeadStyle{}.other), 1e-6);
+  // T0 light and T1 a dark red: the darker colour is the dark filament whatever its tool, and
+  // the picture shows its colour.
+  const render::Rgb red = *colour::parse_hex("#a02828");
+  const render::BeadStyle swapped = render::filament_style({tone::kDefaultLight, red}, "test");
+  EXPECT_EQ(swapped.dark_tool, 1);
+  EXPECT_EQ(swapped.light_tool, 0);
   const Render s = render::render_beads(beads, top, swapped);
-  EXPECT_EQ(s.lightness[at(s, i0, j0)], 1.0f);
-  EXPECT_EQ(s.lightness[at(s, i1, j1)], 0.0f);
-  // The shaded picture shows the black filament darker than the white one.
+  EXPECT_EQ(s.white_share[at(s, i0, j0)], 1.0f);
+  EXPECT_EQ(s.white_share[at(s, i1, j1)], 0.0f);
+  EXPECT_NEAR(s.luminance[at(s, i1, j1)], colour::relative_luminance(red), 1e-6);
+  const std::uint8_t* px = &s.rgb[3 * at(s, i1, j1)];
+  EXPECT_GT(px[0], px[1] + 40) << "the dark filament is drawn red";
+  // The shaded picture shows the dark filament darker than the light one.
   EXPECT_LT(r.rgb[3 * at(r, i0, j0)] + 60, r.rgb[3 * at(r, i1, j1)]);
   EXPECT_EQ(r.coverage[0], 0.0f);
-  EXPECT_EQ(r.lightness[0], 0.0f);
+  EXPECT_EQ(r.luminance[0], 0.0f);
+  EXPECT_EQ(r.white_share[0], 0.0f);
+  // Two equally light colours make no tone.
+  EXPECT_THROW(render::filament_style({red, red}, "test"), InputError);
 }
 
 TEST(RenderBead, PrimeTowerAndSkirtAreHiddenUnlessAsked) {
@@ -247,7 +281,8 @@ TEST(RenderBead, SameBeadsGiveTheSameBuffersWhateverTheThreads) {
   Render one;
   tbb::task_arena(1).execute([&] { one = render::render_beads(beads, c, {}); });
   EXPECT_EQ(many.rgb, one.rgb);
-  EXPECT_EQ(many.lightness, one.lightness);
+  EXPECT_EQ(many.luminance, one.luminance);
+  EXPECT_EQ(many.white_share, one.white_share);
   EXPECT_EQ(many.coverage, one.coverage);
   EXPECT_EQ(many.depth, one.depth);
   // These beads overhang each other everywhere: the sag shows, the same way with one thread.
@@ -256,11 +291,11 @@ TEST(RenderBead, SameBeadsGiveTheSameBuffersWhateverTheThreads) {
   EXPECT_NE(render::render_beads(beads, c, rigid).rgb, many.rgb);
 }
 
-// The lowest row of column i whose pixel is mostly the white filament (lightness of the covered
-// samples above a half), -1 if none.
+// The lowest row of column i whose pixel is mostly the white filament (white share of the
+// covered samples above a half), -1 if none.
 int lowest_white_row(const Render& r, int i) {
   for (int j = r.height - 1; j >= 0; --j)
-    if (r.covered(at(r, i, j)) && r.lightness[at(r, i, j)] > 0.5f) return j;
+    if (r.covered(at(r, i, j)) && r.white_share[at(r, i, j)] > 0.5f) return j;
   return -1;
 }
 
@@ -298,7 +333,7 @@ TEST(RenderBead, BeadsOverhangingTheLayerBelowSagOverItByTheOverhangOverA) {
       // The hanging side is nearer than the black bead behind it: the depth buffer says so.
       const auto [i, j] = pixel_of(front, {0, 0, h - c.sag / 2});
       EXPECT_GT(sagged.depth[at(sagged, i, j)], stiff.depth[at(stiff, i, j)]);
-      EXPECT_EQ(sagged.lightness[at(sagged, i, j)], 1.0f);
+      EXPECT_EQ(sagged.white_share[at(sagged, i, j)], 1.0f);
       // Its widest point is now a vertical strip of height s, lit like a wall facing the eye.
       const auto [is, js] = pixel_of(front, {0, 0, 1.5 * h - c.sag / 2});
       EXPECT_LT(sagged.normal[at(sagged, is, js)][1], -0.99f);
@@ -316,7 +351,7 @@ TEST(RenderBead, BeadsOverhangingTheLayerBelowSagOverItByTheOverhangOverA) {
       // The first layer has no layer below: the black bead does not hang (its colour ends at
       // the bed, z = 0, seen from the back where no white curtain hides it).
       const auto [ib, jb] = pixel_of(back, {0, 0, 0.005});
-      EXPECT_EQ(from_back.lightness[at(from_back, ib, jb)], 0.0f);
+      EXPECT_EQ(from_back.white_share[at(from_back, ib, jb)], 0.0f);
     }
     EXPECT_EQ(sagged.coverage[at(sagged, pixel_of(front, {0, 0, 0}).first, pixel_of(front, {0, 0, -0.01}).second)], 0.0f)
         << "nothing hangs below the bed";
@@ -444,6 +479,40 @@ TEST(RenderGcode, SettingsUndoTheMachineTransformPerTool) {
   EXPECT_NEAR(render::parse_gcode(off, "t").beads[1].from[0], -18, 1e-9);
 }
 
+TEST(RenderGcode, ToolColoursAreTheSettingsElseTheOlderFilesBlackExtruderElseTheDefaults) {
+  const std::string body = "M83\nG1 Z0.2\nG1 X10 Y0 E1\n";
+  const render::Rgb red = *colour::parse_hex("#a02828");
+  // extruderN.colour lines, as hatch3d writes them now.
+  const render::GcodeRead now =
+      render::parse_gcode(body + ";SETTING extruder0.colour = #f0f0eb\n;SETTING extruder1.colour = #A02828\n", "t");
+  ASSERT_TRUE(now.tool_colour[0] && now.tool_colour[1]);
+  EXPECT_EQ(render::tool_colours(now), (std::array<render::Rgb, 2>{tone::kDefaultLight, red}));
+  // An older hatch3d file: black_extruder / white_extruder, drawn in the default colours.
+  const render::GcodeRead older = render::parse_gcode(body + ";SETTING black_extruder = 1\n;SETTING white_extruder = 0\n", "t");
+  EXPECT_EQ(older.black_tool, 1);
+  EXPECT_EQ(render::tool_colours(older), (std::array<render::Rgb, 2>{tone::kDefaultLight, tone::kDefaultDark}));
+  // Another slicer's file: T0 dark, T1 light.
+  EXPECT_EQ(render::tool_colours(render::parse_gcode(body, "t")),
+            (std::array<render::Rgb, 2>{tone::kDefaultDark, tone::kDefaultLight}));
+  // A colour that is none is said and left at its default.
+  const render::GcodeRead odd = render::parse_gcode(body + ";SETTING extruder1.colour = blue\n", "t");
+  EXPECT_FALSE(odd.tool_colour[1].has_value());
+  EXPECT_EQ(std::count_if(odd.warnings.begin(), odd.warnings.end(),
+                          [](const std::string& w) { return w.find("extruder1.colour = 'blue'") != std::string::npos; }),
+            1);
+  EXPECT_EQ(render::tool_colours(odd)[1], tone::kDefaultLight);
+  // parse_rgb reads colours as settings do, and names the option that gave a bad one.
+  EXPECT_EQ(render::parse_rgb("f0F0eb", "--x"), tone::kDefaultLight);
+  for (const std::string bad : {"red", "#12345", "#1234567", "#12345g", "", "#"}) {
+    try {
+      render::parse_rgb(bad, "--tool-colours");
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.path(), "--tool-colours");
+    }
+  }
+}
+
 TEST(RenderGcode, ToolCommandsAndFeatureTypes) {
   const double e = e_for(0.4, 0.2, 10);
   const std::string text = "M83\nG1 Z0.2\nM104 T1 S175 ; a temperature, not a tool change\n;TYPE:PRIME-TOWER\n"
@@ -559,8 +628,8 @@ TEST(RenderCamera, FrontLooksAlongPlusYWithXRightAndZUp) {
   const Render r = render::render_beads(beads, c, {});
   const auto [i_left, j_low] = pixel_of(c, {-2, 0, 1.85});
   const auto [i_right, j_low2] = pixel_of(c, {2, 0, 1.85});
-  EXPECT_EQ(r.lightness[at(r, i_left, j_low)], 0.0f) << "the nearer (-y) black bead hides the white one";
-  EXPECT_EQ(r.lightness[at(r, i_right, j_low2)], 1.0f) << "the white bead shows where nothing is before it";
+  EXPECT_EQ(r.white_share[at(r, i_left, j_low)], 0.0f) << "the nearer (-y) black bead hides the white one";
+  EXPECT_EQ(r.white_share[at(r, i_right, j_low2)], 1.0f) << "the white bead shows where nothing is before it";
   const auto [i_high, j_high] = pixel_of(c, {3, 0, 7.85});
   EXPECT_LT(j_high, j_low) << "z up";
   EXPECT_GT(i_high, c.width / 2) << "x right";
@@ -627,17 +696,33 @@ TEST(RenderTarget, UniformlyGreyMeshGivesThatGrey) {
   texture::ToneOptions options;
   options.default_grey = 0.37;
   const texture::MeshTones tones = texture::prepare_tones(m, options);
-  for (const std::string view : {"front", "iso", "top", "200,-30"}) {
-    SCOPED_TRACE(view);
-    const Camera c = camera(view, 12, render::grow(render::mesh_box(m), 1));
-    const Render r = render::render_mesh(m, tones, c);
-    std::size_t covered = 0;
-    for (std::size_t i = 0; i < r.coverage.size(); ++i) {
-      if (r.coverage[i] <= 0) continue;
-      ++covered;
-      ASSERT_NEAR(r.lightness[i], 0.37, 1e-6) << "pixel " << i;
+  // The default tone map (#333333 and #f0f0eb, range filaments): L* 37 is asked of the print as
+  // L* 21 + 0.37 (95 - 21), printed with the Murray-Davies share of white. Pure black and white
+  // filaments show the tone itself.
+  const tone::ToneMap filaments, identity = identity_tones();
+  EXPECT_NEAR(filaments.target_lightness(0.37), filaments.dark_lightness() + 0.37 * (filaments.light_lightness() - filaments.dark_lightness()), 1e-12);
+  EXPECT_NEAR(identity.target_lightness(0.37), 0.37, 1e-9);
+  for (const tone::ToneMap* map : {&filaments, &identity}) {
+    for (const std::string view : {"front", "iso", "top", "200,-30"}) {
+      SCOPED_TRACE(view);
+      const Camera c = camera(view, 12, render::grow(render::mesh_box(m), 1));
+      const Render r = render::render_mesh(m, tones, *map, c);
+      std::size_t covered = 0;
+      for (std::size_t i = 0; i < r.coverage.size(); ++i) {
+        if (r.coverage[i] <= 0) continue;
+        ++covered;
+        ASSERT_NEAR(r.luminance[i], map->target_luminance(0.37), 1e-6) << "pixel " << i;
+        ASSERT_NEAR(r.white_share[i], map->white_share(0.37), 1e-6) << "pixel " << i;
+      }
+      EXPECT_GT(covered, 1000u);
+      // The lightness picture shows L* of that luminance: the lightness asked for.
+      const render::Image l = render::lightness_image(r);
+      for (std::size_t i = 0; i < r.coverage.size(); ++i) {
+        if (r.coverage[i] < 1) continue;
+        ASSERT_EQ(l.pixels[2 * i], std::lround(255 * map->target_lightness(0.37))) << "pixel " << i;
+        ASSERT_EQ(l.pixels[2 * i + 1], 255);
+      }
     }
-    EXPECT_GT(covered, 1000u);
   }
   // Shown as the grey whose CIE lightness is 37.
   EXPECT_NEAR(texture::tone_of_color({render::grey_of_tone(0.37, texture::ToneSource::lightness),
@@ -662,10 +747,10 @@ TEST(RenderTarget, CubeSampleFacesShowTheirCellsTones) {
   for (const auto& [view, tone] : faces) {
     SCOPED_TRACE(view);
     const Camera c = camera(view, 8, render::grow(render::mesh_box(m), 1));
-    const Render r = render::render_mesh(m, tones, c);
+    const Render r = render::render_mesh(m, tones, identity_tones(), c);
     std::vector<float> seen;
     for (std::size_t i = 0; i < r.coverage.size(); ++i)
-      if (r.coverage[i] == 1) seen.push_back(r.lightness[i]);
+      if (r.coverage[i] == 1) seen.push_back(static_cast<float>(colour::lightness_of_luminance(r.luminance[i])));
     ASSERT_GT(seen.size(), 10000u);
     std::nth_element(seen.begin(), seen.begin() + static_cast<long>(seen.size() / 2), seen.end());
     EXPECT_NEAR(seen[seen.size() / 2], tone, 0.01) << "the background of the face's digit";
@@ -692,7 +777,7 @@ TEST(RenderTarget, SurfaceClassesFollowTheNormalsSlope) {
   const mesh::TexturedMesh m = mesh::load_mesh(test::project_data("samples/can/can.obj"));
   const texture::MeshTones tones = texture::prepare_tones(m);
   const Camera c = camera("0,30", 8, render::grow(render::mesh_box(m), 1));
-  const Render r = render::render_mesh(m, tones, c);
+  const Render r = render::render_mesh(m, tones, tone::ToneMap(), c);
   const auto [si, sj] = pixel_of(c, {0, -16.5, 20});
   const auto [ti, tj] = pixel_of(c, {0, 0, 40});
   EXPECT_EQ(render::surface_class(r.normal[at(r, si, sj)], 80), SurfaceClass::vertical);
@@ -709,8 +794,9 @@ TEST(RenderTarget, RealMeshSilhouettesMirrorBetweenOppositeViews) {
   const texture::MeshTones tones = texture::prepare_tones(m);
   const Box box = render::grow(render::mesh_box(m), 1);
   const double ppm = 600 / std::max(box.max[0] - box.min[0], box.max[2] - box.min[2]);
-  const Render front = render::render_mesh(m, tones, camera("front", ppm, box));
-  const Render back = render::render_mesh(m, tones, camera("back", ppm, box));
+  const tone::ToneMap identity = identity_tones();
+  const Render front = render::render_mesh(m, tones, identity, camera("front", ppm, box));
+  const Render back = render::render_mesh(m, tones, identity, camera("back", ppm, box));
   ASSERT_EQ(front.width, back.width);
   ASSERT_EQ(front.height, back.height);
   std::size_t covered = 0, differ = 0;
@@ -720,7 +806,10 @@ TEST(RenderTarget, RealMeshSilhouettesMirrorBetweenOppositeViews) {
       const bool f = front.covered(at(front, i, j)), b = back.covered(at(back, front.width - 1 - i, j));
       covered += f;
       differ += f != b;
-      if (f) lo_tone = std::min(lo_tone, double(front.lightness[at(front, i, j)])), hi_tone = std::max(hi_tone, double(front.lightness[at(front, i, j)]));
+      if (f) {
+        const double l = colour::lightness_of_luminance(front.luminance[at(front, i, j)]);
+        lo_tone = std::min(lo_tone, l), hi_tone = std::max(hi_tone, l);
+      }
     }
   }
   ASSERT_GT(covered, 20000u);
@@ -805,44 +894,163 @@ TEST(RenderEye, LayerStripesBlurToTheirMeanAndCoarseTonesRemain) {
 Render plaque_target(const std::string& view) {
   static const mesh::TexturedMesh m = mesh::load_mesh(test::project_data("samples/plaque/plaque.obj"));
   static const texture::MeshTones tones = texture::prepare_tones(m);
-  return render::render_mesh(m, tones, camera(view, 6, render::grow(render::mesh_box(m), 1)));
+  return render::render_mesh(m, tones, tone::ToneMap(), camera(view, 6, render::grow(render::mesh_box(m), 1)));
 }
 
 TEST(RenderCompare, TargetAgainstItselfHasNoErrorAndFullCorrelation) {
   const Render t = plaque_target("front");
   const render::Comparison c = render::compare_renders(t, t, render::eye_kernel({}, 6), 80);
-  ASSERT_GT(c.all.pixels, 10000u);
-  EXPECT_EQ(*c.all.mae, 0.0);
-  EXPECT_NEAR(*c.all.correlation, 1.0, 1e-9);
-  EXPECT_EQ(c.vertical.pixels, c.all.pixels) << "from the front the plaque shows its vertical face only";
-  // A class with no pixels: null metrics in the JSON.
-  EXPECT_EQ(c.horizontal.pixels, 0u);
-  const std::string json = render::comparison_json(c);
-  const auto h = json.find("\"horizontal\"");
-  ASSERT_NE(h, std::string::npos);
-  EXPECT_NE(json.find("\"mae\": null", h), std::string::npos) << json;
-  EXPECT_NE(json.find("\"correlation\": null", h), std::string::npos) << json;
+  for (const render::ToneMetrics* m : {&c.lightness, &c.coverage}) {
+    ASSERT_GT(m->all.pixels, 10000u);
+    EXPECT_EQ(*m->all.mae, 0.0);
+    EXPECT_NEAR(*m->all.correlation, 1.0, 1e-9);
+    EXPECT_EQ(m->vertical.pixels, m->all.pixels) << "from the front the plaque shows its vertical face only";
+    EXPECT_EQ(m->horizontal.pixels, 0u);
+  }
+  // The plaque's texture seen in L*/100: within what the default filaments can show.
+  EXPECT_GT(*c.lightness.all.target_mean, tone::ToneMap().dark_lightness());
+  EXPECT_LT(*c.lightness.all.target_mean, tone::ToneMap().light_lightness());
+  // The JSON: the lightness metric at the top with its units, the coverage one beside it; a
+  // class with no pixels has null metrics in both.
+  const std::string json = render::comparison_json(c, {{"input", "\"plaque\""}});
+  EXPECT_EQ(json.find("{\n  \"input\": \"plaque\",\n  \"metric\": \"lightness\",\n  \"units\": \"L*/100\""), 0u) << json;
+  const auto coverage = json.find("\"coverage\": {");
+  ASSERT_NE(coverage, std::string::npos) << json;
+  EXPECT_NE(json.find("\"metric\": \"white share\"", coverage), std::string::npos) << json;
+  for (const std::size_t from : {std::size_t{0}, coverage}) {
+    const auto h = json.find("\"horizontal\"", from);
+    ASSERT_NE(h, std::string::npos);
+    EXPECT_NE(json.find("\"mae\": null", h), std::string::npos) << json;
+    EXPECT_NE(json.find("\"correlation\": null", h), std::string::npos) << json;
+  }
+  EXPECT_LT(json.find("\"horizontal\""), coverage) << "the headline's classes come first";
 }
 
 TEST(RenderCompare, PrintLighterByATenthHasThatErrorAndStillCorrelates) {
   Render t = plaque_target("iso");
-  for (float& v : t.lightness) v *= 0.8f;
+  // Lighter by 0.1 in L*/100 (from a target scaled into 0.8 of its lightness), and, separately,
+  // by 0.1 in white share.
+  for (float& v : t.luminance) v = static_cast<float>(colour::luminance_of_lightness(0.8 * colour::lightness_of_luminance(v)));
   Render p = t;
-  for (float& v : p.lightness) v += 0.1f;
+  for (float& v : p.luminance) v = static_cast<float>(colour::luminance_of_lightness(colour::lightness_of_luminance(v) + 0.1));
+  for (float& v : t.white_share) v *= 0.8f;
+  for (std::size_t i = 0; i < p.white_share.size(); ++i) p.white_share[i] = t.white_share[i] + 0.1f;
   const render::Comparison c = render::compare_renders(t, p, render::eye_kernel({}, 6), 80);
-  EXPECT_NEAR(*c.all.mae, 0.1, 1e-4);
-  EXPECT_NEAR(*c.all.correlation, 1.0, 1e-6);
-  EXPECT_NEAR(*c.all.print_mean - *c.all.target_mean, 0.1, 1e-4);
-  EXPECT_GT(c.vertical.pixels, 0u);
-  EXPECT_GT(c.horizontal.pixels, 0u) << "iso sees the top";
-  EXPECT_EQ(c.vertical.pixels + c.diagonal.pixels + c.horizontal.pixels, c.all.pixels);
+  // L* is not linear in Y: where the texture varies within the blur, the blurred L* differ by
+  // about, not exactly, 0.1.
+  EXPECT_NEAR(*c.lightness.all.mae, 0.1, 2e-3);
+  EXPECT_NEAR(*c.lightness.all.correlation, 1.0, 1e-3);
+  EXPECT_NEAR(*c.lightness.all.print_mean - *c.lightness.all.target_mean, 0.1, 2e-3);
+  EXPECT_NEAR(*c.coverage.all.mae, 0.1, 1e-4);
+  EXPECT_NEAR(*c.coverage.all.correlation, 1.0, 1e-6);
+  EXPECT_NEAR(*c.coverage.all.print_mean - *c.coverage.all.target_mean, 0.1, 1e-4);
+  EXPECT_GT(c.lightness.vertical.pixels, 0u);
+  EXPECT_GT(c.lightness.horizontal.pixels, 0u) << "iso sees the top";
+  EXPECT_EQ(c.lightness.vertical.pixels + c.lightness.diagonal.pixels + c.lightness.horizontal.pixels,
+            c.lightness.all.pixels);
+  // The error map (third panel) is red where the print is lighter: 0.1 of the full 0.25.
+  const render::Image image = render::comparison_image(t, p, c, render::Shading{}.background);
+  const int gap = std::max(4, t.width / 50);
+  std::size_t reddish = 0, compared = 0;
+  for (int y = 0; y < t.height; ++y) {
+    for (int x = 0; x < t.width; ++x) {
+      if (!c.compared[at(t, x, y)]) continue;
+      const std::uint8_t* e = &image.pixels[3 * (static_cast<std::size_t>(y) * image.width + 2 * (t.width + gap) + x)];
+      ++compared;
+      // 0.1 of the way to the full colour at 0.25: (235, 165, 163).
+      reddish += std::abs(e[0] - 235) <= 3 && std::abs(e[1] - 165) <= 8 && std::abs(e[2] - 163) <= 8;
+    }
+  }
+  ASSERT_GT(compared, 1000u);
+  EXPECT_GT(reddish, 0.95 * compared);
   // A flat print has no correlation to report.
   Render flat = t;
-  for (float& v : flat.lightness) v = 0.5f;
-  EXPECT_FALSE(render::compare_renders(t, flat, render::eye_kernel({}, 6), 80).all.correlation.has_value());
+  for (float& v : flat.luminance) v = 0.2f;
+  for (float& v : flat.white_share) v = 0.5f;
+  const render::Comparison f = render::compare_renders(t, flat, render::eye_kernel({}, 6), 80);
+  EXPECT_FALSE(f.lightness.all.correlation.has_value());
+  EXPECT_FALSE(f.coverage.all.correlation.has_value());
   Render other = t;
   other.width -= 1;
   EXPECT_THROW(render::compare_renders(t, other, render::eye_kernel({}, 6), 80), std::invalid_argument);
+}
+
+// Layers of the two filaments, seen from the front with rigid beads: each shows its full height,
+// so the share of the light one is its height over the pair's.
+std::vector<Bead> filament_layers(double dark_height, double light_height, double top) {
+  std::vector<Bead> beads;
+  double z = 0;
+  for (int k = 0; z < top; ++k) {
+    const double h = k % 2 ? light_height : dark_height;
+    z += h;
+    beads.push_back(bead({-10, 0, z}, {10, 0, z}, 0.45, h, k % 2));
+  }
+  return beads;
+}
+
+TEST(RenderCompare, FilamentsMixAsLightNotAsLightness) {
+  // Murray-Davies: a pattern with a share f of the light filament looks like
+  // Y = (1 - f) Y_dark + f Y_light. With #333333 and #f0f0eb half white is L* 73, not 58.
+  const tone::ToneMap tones;
+  EXPECT_NEAR(100 * colour::lightness_of_luminance(tones.luminance_of_share(0.5)), 73.3, 0.5);
+  EXPECT_NEAR(100 * (tones.dark_lightness() + tones.light_lightness()) / 2, 58, 0.5);
+  render::BeadStyle rigid;
+  rigid.sag = false;
+  // 10 px/mm: the layers' edges fall on pixel edges, so that a window of whole periods holds
+  // exactly the share.
+  const double ppm = 10;
+  struct Case {
+    double dark_h, light_h;
+  };
+  for (const Case k : {Case{0.1, 0.1}, Case{0.3, 0.1}, Case{0.1, 0.3}}) {
+    const double f = k.light_h / (k.dark_h + k.light_h);
+    SCOPED_TRACE("white share " + std::to_string(f));
+    const std::vector<Bead> beads = filament_layers(k.dark_h, k.light_h, 12);
+    const Camera front = camera("front", ppm, {{-11, -1, 0}, {11, 1, 12}});
+    const Render print = render::render_beads(beads, front, rigid);
+    const render::BlurKernel eye = render::eye_kernel({}, ppm);
+    render::EyeModel far;
+    far.viewing_distance_mm = 1000;
+    const render::BlurKernel far_eye = render::eye_kernel(far, ppm);
+    const std::vector<float> y = render::blur(print.luminance, print.coverage, print.width, print.height, eye);
+    const std::vector<float> share = render::blur(print.white_share, print.coverage, print.width, print.height, eye);
+    const std::vector<float> y_far = render::blur(print.luminance, print.coverage, print.width, print.height, far_eye);
+    const double mixed = (1 - f) * kYDark + f * kYLight;
+    ASSERT_NEAR(mixed, tones.luminance_of_share(f), 1e-12);
+    // At 300 mm layers of 0.2 to 0.4 mm are at the eye's limit: a trace of them is left in each
+    // pixel; over whole periods, and in each pixel seen from a metre, the blurred luminance is
+    // the mix.
+    for (const double x : {-5.0, 0.0, 5.0}) {
+      for (const double z : {3.0, 6.0, 9.0}) {
+        const auto [i0, j0] = pixel_of(front, {x - 1, 0, z + 1.2 - 0.05});
+        const auto [i1, j1] = pixel_of(front, {x + 1, 0, z - 1.2 + 0.05});
+        double ys = 0, fs = 0, n = 0;
+        for (int j = j0; j <= j1; ++j) {
+          for (int i = i0; i <= i1; ++i) {
+            EXPECT_NEAR(y_far[at(print, i, j)], mixed, 0.02 * mixed) << "pixel " << i << ", " << j;
+            ys += y[at(print, i, j)], fs += share[at(print, i, j)], ++n;
+          }
+        }
+        EXPECT_NEAR(ys / n, mixed, 0.002 * mixed) << "x " << x << " z " << z;
+        EXPECT_NEAR(fs / n, f, 0.001) << "x " << x << " z " << z;
+      }
+    }
+    // Compared with targets: one of the Murray-Davies lightness agrees; one of the mean of the
+    // filaments' L* weighted by the share (what blurring L* would give) is far darker.
+    Render target = print;
+    const double lab_mean = (1 - f) * tones.dark_lightness() + f * tones.light_lightness();
+    const double wrong = colour::luminance_of_lightness(lab_mean);
+    for (float& v : target.luminance) v = static_cast<float>(mixed);
+    const render::Comparison right = render::compare_renders(target, print, far_eye, 80);
+    for (float& v : target.luminance) v = static_cast<float>(wrong);
+    const render::Comparison dark = render::compare_renders(target, print, far_eye, 80);
+    const double seen = colour::lightness_of_luminance(mixed);
+    EXPECT_NEAR(*right.lightness.all.print_mean, seen, 0.005);
+    EXPECT_LT(*right.lightness.all.mae, 0.01);
+    EXPECT_NEAR(*dark.lightness.all.target_mean, lab_mean, 0.001);
+    EXPECT_NEAR(*dark.lightness.all.mae, seen - lab_mean, 0.01);
+    EXPECT_GT(seen - lab_mean, f == 0.5 ? 0.14 : 0.08) << "light mixes far lighter than lightness";
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -2,8 +2,9 @@
 // hatch3d preview IN -o OUT.png: what a print looks like. IN is a G-code file (its beads read
 // back as a printer would move) or a mesh (sliced, hatched and planned in memory with the same
 // settings as `slice`, no G-code written). --texture-only draws the textured mesh instead (the
-// target); --compare draws both with one camera and writes target | print | tone error and a
-// JSON of metrics after the eye model's blur.
+// target, as the two filaments can show it); --compare draws both with one camera and writes
+// target | print | tone error and a JSON of metrics after the eye model's blur of light.
+#include <array>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -27,10 +28,12 @@
 #include "apps/hatch3d/progress_bar.h"
 #include "apps/hatch3d/stage_settings.h"
 #include "core/atomic_file.h"
+#include "core/colour.h"
 #include "core/error.h"
 #include "render/render.h"
 #include "settings/settings.h"
 #include "slice/slice.h"
+#include "tone/tone.h"
 
 namespace hatch3d::cli {
 namespace {
@@ -51,13 +54,11 @@ struct PreviewOptions {
   std::string lightness;
   std::string frame;
   double filament_diameter = 1.75;
-  std::string colors;
-  std::string black_color = "#333333";
-  std::string white_color = "#f0f0eb";
+  std::string tool_colours;
   int supersampling = 3;
   double margin = 1;
   bool no_sag = false;
-  double sag_ratio = 1.6;
+  std::optional<double> sag_ratio;
   bool timings = false;
 };
 
@@ -126,6 +127,29 @@ std::string resolve_source(const std::string& source, const std::string& gcode) 
   return source;
 }
 
+// --tool-colours C0,C1: exactly two colours, of T0 and T1.
+std::array<render::Rgb, 2> parse_tool_colours(const std::string& text) {
+  const std::size_t comma = text.find(',');
+  if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos) {
+    throw InputError("--tool-colours", "'" + text + "' is not two colours C0,C1 (#rrggbb of T0 and T1)");
+  }
+  return {render::parse_rgb(text.substr(0, comma), "--tool-colours"),
+          render::parse_rgb(text.substr(comma + 1), "--tool-colours")};
+}
+
+// The tone model the print was hatched with, for the filaments drawn. An older hatch3d file (it
+// names its black extruder and no tone model) used the lightness as the white share.
+tone::ToneSettings preview_tone(const settings::Settings& s, const render::BeadStyle& style, texture::ToneSource source,
+                                bool older_hatch3d) {
+  tone::ToneSettings t;
+  t.model = older_hatch3d ? tone::ToneModel::paper : tone::parse_tone_model(s.text("tone_model"), s.origin("tone_model"));
+  t.range = tone::parse_tone_range(s.text("tone_range"), s.origin("tone_range"));
+  t.dark = style.dark;
+  t.light = style.light;
+  t.source = source;
+  return t;
+}
+
 std::string json_number(double v) { return nlohmann::json(v).dump(); }
 std::string json_text(const std::string& v) { return nlohmann::json(v).dump(); }
 
@@ -159,28 +183,13 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
     throw InputError("--viewing-distance", "must be a positive number of mm (at most 10 m)");
   std::optional<render::Box> frame;
   if (!o.frame.empty()) frame = parse_frame(o.frame);
-  render::BeadStyle style;
-  style.black = render::parse_rgb(o.black_color, "--black-color");
-  style.white = render::parse_rgb(o.white_color, "--white-color");
-  style.show_support = o.show_tower;
-  if (!(o.sag_ratio > 0 && o.sag_ratio <= 100))
+  std::optional<std::array<render::Rgb, 2>> tool_colours;
+  if (!o.tool_colours.empty()) {
+    tool_colours = parse_tool_colours(o.tool_colours);
+    render::filament_style(*tool_colours, "--tool-colours");  // two equally light colours: refused now
+  }
+  if (o.sag_ratio && !(*o.sag_ratio > 0 && *o.sag_ratio <= 100))
     throw InputError("--sag-ratio", "must lie in (0, 100]: mm of overhang per mm of sag (the paper's 1.6)");
-  style.sag = !o.no_sag;
-  style.sag_ratio = o.sag_ratio;
-  bool colors_given = false;
-  if (!o.colors.empty() && !gcode_input) {
-    throw InputError("--colors", "only for a G-code input (for a mesh, black_extruder and white_extruder say)");
-  }
-  if (!o.colors.empty()) {
-    if (o.colors == "black,white") {
-      style.black_tool = 0, style.white_tool = 1;
-    } else if (o.colors == "white,black") {
-      style.black_tool = 1, style.white_tool = 0;
-    } else {
-      throw InputError("--colors", "'" + o.colors + "' is not black,white or white,black (the filaments of T0,T1)");
-    }
-    colors_given = true;
-  }
   if (!(o.filament_diameter > 0 && o.filament_diameter <= 10))
     throw InputError("--filament-diameter", "must be a positive number of mm (at most 10)");
   const mesh::LoadOptions load = mesh_options.load_options();
@@ -214,6 +223,8 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
     std::vector<render::Bead> beads;
     std::optional<render::GcodeRead> gcode;
     settings::Settings settings;
+    std::array<render::Rgb, 2> colours{};  // of T0 and T1
+    bool older_hatch3d = false;
     const bool want_mesh = o.texture_only || o.compare;
     if (gcode_input) {
       render::GcodeOptions go;
@@ -223,10 +234,11 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
       clock.lap("read G-code");
       for (const auto& w : gcode->warnings) warnings.emplace_back(mesh_options.path, w);
       settings = settings_of(*gcode, mesh_options.path);
-      if (!colors_given) {
-        if (gcode->black_tool >= 0) style.black_tool = gcode->black_tool;
-        if (gcode->white_tool >= 0) style.white_tool = gcode->white_tool;
-      }
+      colours = render::tool_colours(*gcode);
+      const auto said = [&](const char* key) {
+        return std::any_of(gcode->settings.begin(), gcode->settings.end(), [&](const auto& kv) { return kv.first == key; });
+      };
+      older_hatch3d = (gcode->black_tool >= 0 || gcode->white_tool >= 0) && !said("tone_model");
       beads = std::move(gcode->beads);
       if (want_mesh) {
         mesh_path = !o.mesh.empty() ? o.mesh : resolve_source(gcode->source, mesh_options.path);
@@ -237,9 +249,16 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
     } else {
       settings = setup->settings;
       mesh_path = mesh_options.path;
-      style.black_tool = setup->planning.black_extruder;
-      style.white_tool = setup->planning.white_extruder;
+      colours = {settings.colour("extruder0.colour"), settings.colour("extruder1.colour")};
     }
+    // Each filament in its colour (--tool-colours over what the settings say); the darker
+    // prints the black layers.
+    const std::array<render::Rgb, 2> colours_drawn = tool_colours ? *tool_colours : colours;
+    render::BeadStyle style = render::filament_style(colours_drawn, tool_colours ? "--tool-colours" : mesh_options.path);
+    style.show_support = o.show_tower;
+    style.sag = !o.no_sag;
+    // The material's sag model, as the hatching used it; linear even where sag_table is set.
+    style.sag_ratio = o.sag_ratio ? *o.sag_ratio : settings.number("sag_ratio");
     if (settings::find_setting("max_slope")) max_slope = settings.number("max_slope");
 
     mesh::TexturedMesh m;
@@ -310,8 +329,10 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
       have_print = true;
       clock.lap("render print");
     }
+    // The target: the texture as these two filaments can show it, under the print's tone model.
+    const tone::ToneMap target_tone(preview_tone(settings, style, tone_source.source, older_hatch3d));
     if (want_mesh) {
-      target = render::render_mesh(m, tones, camera, shading);
+      target = render::render_mesh(m, tones, target_tone, camera, shading);
       clock.lap("render target");
     }
     if (o.compare) {
@@ -330,7 +351,14 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
           {"height_px", std::to_string(camera.height)},
           {"viewing_distance_mm", json_number(o.viewing_distance)},
           {"eye_kernel", nlohmann::json({{"a_mm", kernel.a_mm}, {"radius_px", kernel.radius_px}}).dump()},
-          {"max_slope_deg", json_number(max_slope)}};
+          {"max_slope_deg", json_number(max_slope)},
+          {"tone", nlohmann::json({{"model", tone::to_string(target_tone.settings().model)},
+                                   {"range", tone::to_string(target_tone.settings().range)},
+                                   {"colours", {colour::to_hex(colours_drawn[0]), colour::to_hex(colours_drawn[1])}},
+                                   {"dark_tool", style.dark_tool},
+                                   {"light_tool", style.light_tool}})
+                       .dump()},
+          {"sag_ratio", style.sag ? json_number(style.sag_ratio) : "null"}};
       if (!gcode_input) extra.emplace_back("hatching", setup->hatched ? "true" : "false");
       const std::string text = render::comparison_json(*comparison, extra);
       write_file_atomically(metrics, [&](std::ostream& out) { out << text; });
@@ -346,12 +374,15 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
     for (const auto& [file, w] : warnings) std::cerr << "warning: " << file << ": " << w << "\n";
     std::cerr << o.output << ": " << camera.width << " x " << camera.height << " px";
     if (have_print) std::cerr << ", " << bead_count << " beads";
-    if (comparison && comparison->all.mae) {
-      char text[160];
-      std::snprintf(text, sizeof text, ", tone error %.3f", *comparison->all.mae);
+    if (comparison && comparison->lightness.all.mae) {
+      // The physical error: what the eye sees of the print against the target, in L*.
+      const render::ToneStats& l = comparison->lightness.all;
+      char text[200];
+      std::snprintf(text, sizeof text, ", tone error %.1f L* (print %.1f, target %.1f)", 100 * *l.mae, 100 * *l.print_mean,
+                    100 * *l.target_mean);
       std::cerr << text;
-      if (comparison->all.correlation) {
-        std::snprintf(text, sizeof text, ", correlation %.3f", *comparison->all.correlation);
+      if (l.correlation) {
+        std::snprintf(text, sizeof text, ", correlation %.3f", *l.correlation);
         std::cerr << text;
       }
       std::cerr << " (" << metrics << ")";
@@ -367,41 +398,56 @@ const char* kFooter = R"(Inputs:
     G92, M82/M83, G90/G91, G20/G21, T0/T1. A bead is a move with X/Y motion that pushes filament;
     its cross-section is filament area x E / length, its width eq. 5 inverted with the layer's Z
     step as height. hatch3d's own files end with ;SETTING lines: they give the filament
-    diameters, which tool is black, and the machine transform (origin, object_x/y, nozzle
-    offsets), which is undone so that the picture is in the mesh's frame. Other G-code: bed
-    coordinates, --filament-diameter and --colors.
+    diameters and colours (extruder0.colour, extruder1.colour; older files: black_extruder and
+    white_extruder, drawn #333333 and #f0f0eb), the tone model, the sag ratio and the machine
+    transform (origin, object_x/y, nozzle offsets), which is undone so that the picture is in
+    the mesh's frame. Other G-code: bed coordinates, --filament-diameter, T0 #333333 and
+    T1 #f0f0eb unless --tool-colours.
   MESH  sliced, hatched and planned in memory as `hatch3d slice` would with the same --profile,
-    --set and --no-hatching (no G-code is written).
+    --set and --no-hatching (no G-code is written); colours, tone model and sag ratio from those
+    settings.
 
 Views (--view): front looks along +y at the model's -y face (x right, z up); right, back, left
   turn the eye about z by 90, 180, 270 degrees; top looks down (x right, y up); iso is
   AZ,EL = 45,35.26; "AZ,EL" gives any azimuth and elevation in degrees (EL > 0 from above).
   Beads sag (--no-sag: rigid): the side of a bead that overhangs the layer below hangs down
-  over it by min(overhang / A, layer height), A = --sag-ratio (DESIGN.md eq. 1's linear model:
-  1.6, 0.16 mm of overhang sags 0.1 mm), so vertical hatching shows also seen straight from the
-  front, as on the printer. Rigid beads show every layer's full height at elevation 0: vertical
-  hatching then shows only from above or below (iso, "0,30").
+  over it by min(overhang / A, layer height), A = the sag_ratio setting (of the G-code or the
+  settings; 1.6 if none says: 0.16 mm of overhang sags 0.1 mm), or --sag-ratio (DESIGN.md
+  eq. 1's linear model; a sag_table setting is not drawn: the preview's sag stays linear), so
+  vertical hatching shows also seen straight from the front, as on the printer. Rigid beads
+  show every layer's full height at elevation 0: vertical hatching then shows only from above
+  or below (iso, "0,30").
 
 Pictures: 8-bit sRGB PNG. Beads are their eq. 5 cross-sections (flat top and bottom, round
-  sides) swept along the moves, with round joints; the black extruder's filament dark grey,
-  the white one near-white (--black-color, --white-color); diffuse light from the eye, 20
-  degrees above. --texture-only draws the mesh in the grey of its tone L (as the hatching reads
-  the texture, --tone-source). Prime tower and skirt are hidden unless --show-tower.
+  sides) swept along the moves, with round joints, each filament in its colour (the darker one
+  prints the black layers; --tool-colours C0,C1 sets T0's and T1's, #rrggbb); diffuse light
+  from the eye, 20 degrees above. --texture-only draws the target: the mesh in the grey the
+  print should show for its tone (as the hatching reads the texture, --tone-source), mapped by
+  tone_range into what the two filaments can show (filaments: L* 0..100 scaled between the
+  filaments' L*; clip: kept, clipped to them). Prime tower and skirt are hidden unless
+  --show-tower. --lightness writes L*/100 of the unshaded colour's luminance x 255 as grey,
+  coverage as alpha.
 
---compare: target | print | tone error in one PNG, and metrics in JSON. Both lightness buffers
-  (the target's L; the print's filament: 0 black, 1 white, so its blur is the share of white
-  seen, which the hatching makes equal to L) are first blurred by a model of the
-  eye at --viewing-distance: Naesaenen's contrast sensitivity H(f) = exp(-f / (c ln L + d)),
-  c = 0.525, d = 3.91, L = 11 cd/m^2, f in cycles per degree, applied as its point spread
-  a / (2 pi (a^2 + r^2)^(3/2)) with 2 pi a = (mm per degree at the distance) / (c ln L + d)
-  (a = 0.16 mm at 300 mm), cut where the weight outside is below 1 % and normalised to 1; each
-  buffer is weighted by its own coverage, so the background does not bleed in. Metrics over
-  the pixels both cover: mean absolute difference (mae) and Pearson correlation of the blurred
-  lightness, for the whole view and per surface class of the target's normal: vertical
-  (within 10 degrees of horizontal), horizontal (rising more than max_slope, 80 degrees by
-  default), diagonal between; a class with no pixels has pixels 0 and null metrics. The error
-  map is white where print and target agree, red where the print is lighter, blue where darker
-  (full colour at 0.5).
+--compare: target | print | tone error in one PNG, and metrics in JSON. The physics: the eye
+  averages light, not lightness. A pattern of the two filaments with a share f of the light one
+  looks like the luminance Y = (1 - f) Y_dark + f Y_light (Murray-Davies): half #f0f0eb and
+  half #333333 looks like L* 73, not the 58 halfway between their L*. So each pixel holds the
+  mean linear luminance Y of what its samples see (the filament's colour; the target's grey),
+  and the eye's optics blur Y in linear light: Naesaenen's contrast sensitivity
+  H(f) = exp(-f / (c ln L + d)), c = 0.525, d = 3.91, L = 11 cd/m^2, f in cycles per degree, as
+  its point spread a / (2 pi (a^2 + r^2)^(3/2)) with 2 pi a = (mm per degree at
+  --viewing-distance) / (c ln L + d) (a = 0.16 mm at 300 mm), cut where the weight outside is
+  below 1 % and normalised to 1; each render is weighted by its own coverage, so the background
+  does not bleed in. Only the blurred Y becomes L*/100. Metrics over the pixels both cover
+  (mae: mean absolute difference; correlation: Pearson; print_mean, target_mean), in L*/100
+  ("metric": "lightness"), for the whole view and per surface class of the target's normal:
+  vertical (within 10 degrees of horizontal), horizontal (rising more than max_slope, 80
+  degrees by default), diagonal between; a class with no pixels has pixels 0 and null metrics.
+  "coverage" holds the same for the blurred share of the light filament (print) against the
+  share the tone model asks for (target): what the hatching makes, blind to how light mixes.
+  "tone" says the model, range, colours of T0 and T1 and which is dark. The error map is the
+  L* difference: white where print and target agree, red where the print is lighter, blue
+  where darker (full colour at 25 L*).
 
 Errors are one line on stderr, "error: PATH: reason", exit code 2, and no file is written.)";
 
@@ -427,7 +473,8 @@ Command add_preview_command(CLI::App& app) {
   sub->add_flag("--show-tower", o->show_tower, "Also draw the prime tower and skirt");
   add_settings_options(*sub, o->settings);
   sub->add_flag("--no-hatching", o->no_hatching, "Mesh input: the reference print without hatching (no eq. 1-5)");
-  sub->add_flag("--texture-only", o->texture_only, "Draw the textured mesh (the target) in the grey of its tone instead");
+  sub->add_flag("--texture-only", o->texture_only,
+                "Draw the textured mesh (the target) instead, in the grey the print should show for its tone");
   sub->add_flag("--compare", o->compare, "Draw target | print | tone error and write the metrics (see below)");
   sub->add_option("--mesh", o->mesh, "G-code input with --compare or --texture-only: the textured mesh (default: the "
                                       "file's ;Source: line)");
@@ -435,15 +482,14 @@ Command add_preview_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--metrics", o->metrics, "--compare: the JSON of metrics (default: OUT.png with .json)");
   sub->add_option("--lightness", o->lightness,
-                  "Also write the unshaded lightness buffer as a PNG: grey = lightness x 255, alpha = coverage");
+                  "Also write the unshaded lightness as a PNG: grey = L*/100 of the colour's luminance x 255, alpha = "
+                  "coverage");
   sub->add_option("--filament-diameter", o->filament_diameter,
                   "G-code without hatch3d settings: filament diameter of every tool, mm")
       ->capture_default_str();
-  sub->add_option("--colors", o->colors,
-                  "Filaments of T0,T1: black,white or white,black (default: the G-code's black_extruder and "
-                  "white_extruder settings, else black,white)");
-  sub->add_option("--black-color", o->black_color, "How the black filament is drawn, #rrggbb sRGB")->capture_default_str();
-  sub->add_option("--white-color", o->white_color, "How the white filament is drawn, #rrggbb sRGB")->capture_default_str();
+  sub->add_option("--tool-colours", o->tool_colours,
+                  "C0,C1: the sRGB colours #rrggbb of T0's and T1's filaments (default: the G-code's or settings' "
+                  "extruder0.colour and extruder1.colour, else #333333,#f0f0eb); the darker is the dark filament");
   sub->add_option("--supersampling", o->supersampling,
                   "Jittered samples per pixel along each axis, 1..8 (layers about a pixel high alias into moire bands "
                   "without)")
@@ -451,9 +497,8 @@ Command add_preview_command(CLI::App& app) {
   sub->add_flag("--no-sag", o->no_sag,
                 "Rigid beads: do not hang the side of a bead that overhangs the layer below down over it");
   sub->add_option("--sag-ratio", o->sag_ratio,
-                  "The sag model's A: an overhang of A x s mm sags s mm (linear, DESIGN.md eq. 1; the paper's 0.16 mm "
-                  "for 0.1 mm)")
-      ->capture_default_str();
+                  "The sag model's A: an overhang of A x s mm sags s mm (linear, DESIGN.md eq. 1; default the "
+                  "sag_ratio setting of the G-code or settings, else 1.6: the paper's 0.16 mm for 0.1 mm)");
   sub->add_flag("--timings", o->timings, "Print the wall time of each stage on stderr");
   sub->footer(kFooter);
   return {sub, [mesh, o]() -> int {

@@ -1,10 +1,12 @@
 # Appearance previews: beads from G-code or toolpaths, a z-buffer renderer of our own, the
-# textured target, the eye model's blur and the tone comparison, PNG output.
+# textured target as the filaments can show it, the eye model's blur of light and the tone
+# comparison, PNG output.
 # SPDX-License-Identifier: GPL-3.0-or-later
 add_library(hatch3d_render STATIC
   bead_width.cpp
   parse_gcode.cpp
   read_gcode.cpp
+  tool_colours.cpp
   append_plan_beads.cpp
   parse_view.cpp
   bead_box.cpp
@@ -13,6 +15,7 @@ add_library(hatch3d_render STATIC
   grow.cpp
   make_camera.cpp
   parse_rgb.cpp
+  filament_style.cpp
   render_beads.cpp
   render_mesh.cpp
   grey_of_tone.cpp
@@ -31,5 +34,5 @@ add_library(hatch3d_render STATIC
   fft.h
   blur_several.h)
 target_link_libraries(hatch3d_render
-  PUBLIC hatch3d_toolpath hatch3d_texture hatch3d_mesh hatch3d_core
+  PUBLIC hatch3d_toolpath hatch3d_tone hatch3d_texture hatch3d_mesh hatch3d_core
   PRIVATE PNG::PNG TBB::tbb nlohmann_json::nlohmann_json hatch3d_warnings)

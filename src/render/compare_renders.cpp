@@ -1,12 +1,18 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Input: a target render and a print render of one camera, the eye's kernel, max_slope.
-// Output: both lightness buffers as seen from the viewing distance, the pixels both cover, the
-// surface class of each, and the tone metrics over the view and per class.
+// Output: both renders as seen from the viewing distance (luminance blurred, then L*/100; white
+// share blurred), the pixels both cover, the surface class of each, and the tone metrics of
+// each over the view and per class.
+//
+// The eye's optics blur light: it is the luminance that is averaged, and only what the eye then
+// sees becomes lightness. Blurring L* instead would make a fine pattern of the two filaments
+// look like the mean of their L*, far darker than it is.
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
 
+#include "core/colour.h"
 #include "render/blur_several.h"
 #include "render/render.h"
 
@@ -37,19 +43,37 @@ ToneStats stats(const std::vector<float>& t, const std::vector<float>& p, const 
   return s;
 }
 
+ToneMetrics metrics(const std::vector<float>& t, const std::vector<float>& p, const std::vector<std::size_t> (&by)[4],
+                    const std::vector<std::size_t>& all) {
+  ToneMetrics m;
+  m.all = stats(t, p, all);
+  m.vertical = stats(t, p, by[static_cast<int>(SurfaceClass::vertical)]);
+  m.diagonal = stats(t, p, by[static_cast<int>(SurfaceClass::diagonal)]);
+  m.horizontal = stats(t, p, by[static_cast<int>(SurfaceClass::horizontal)]);
+  return m;
+}
+
 }  // namespace
 
 Comparison compare_renders(const Render& target, const Render& print, const BlurKernel& kernel, double max_slope_deg) {
-  if (target.width != print.width || target.height != print.height || target.lightness.size() != print.lightness.size()) {
+  if (target.width != print.width || target.height != print.height || target.luminance.size() != print.luminance.size() ||
+      target.white_share.size() != print.white_share.size() || target.luminance.size() != target.white_share.size()) {
     throw std::invalid_argument("compare_renders: the renders differ in size");
   }
   Comparison c;
   c.width = target.width, c.height = target.height;
-  auto seen = detail::blur_several({{&target.lightness, &target.coverage}, {&print.lightness, &print.coverage}}, c.width,
-                                   c.height, kernel);
+  auto seen = detail::blur_several({{&target.luminance, &target.coverage},
+                                    {&print.luminance, &print.coverage},
+                                    {&target.white_share, &target.coverage},
+                                    {&print.white_share, &print.coverage}},
+                                   c.width, c.height, kernel);
+  for (auto* y : {&seen[0], &seen[1]})
+    for (float& v : *y) v = static_cast<float>(colour::lightness_of_luminance(v));
   c.target_seen = std::move(seen[0]);
   c.print_seen = std::move(seen[1]);
-  const std::size_t n = target.lightness.size();
+  c.target_share_seen = std::move(seen[2]);
+  c.print_share_seen = std::move(seen[3]);
+  const std::size_t n = target.luminance.size();
   c.compared.assign(n, 0);
   c.surface.assign(n, SurfaceClass::none);
   std::vector<std::size_t> all, by[4];
@@ -61,10 +85,8 @@ Comparison compare_renders(const Render& target, const Render& print, const Blur
     all.push_back(i);
     by[static_cast<int>(c.surface[i])].push_back(i);
   }
-  c.all = stats(c.target_seen, c.print_seen, all);
-  c.vertical = stats(c.target_seen, c.print_seen, by[static_cast<int>(SurfaceClass::vertical)]);
-  c.diagonal = stats(c.target_seen, c.print_seen, by[static_cast<int>(SurfaceClass::diagonal)]);
-  c.horizontal = stats(c.target_seen, c.print_seen, by[static_cast<int>(SurfaceClass::horizontal)]);
+  c.lightness = metrics(c.target_seen, c.print_seen, by, all);
+  c.coverage = metrics(c.target_share_seen, c.print_share_seen, by, all);
   return c;
 }
 

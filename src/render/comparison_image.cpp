@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Input: the target and print renders and their comparison. Output: one picture, target |
-// print | tone error side by side.
+// print | tone error (L*) side by side.
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -25,8 +25,9 @@ Image comparison_image(const Render& target, const Render& print, const Comparis
                             static_cast<std::size_t>(panel * (w + gap) + x)) * 3;
     std::copy(rgb, rgb + 3, image.pixels.begin() + static_cast<long>(at));
   };
-  // Diverging map in sRGB: white where the print looks as the texture asks, towards red where it
-  // is lighter and blue where darker, full at a difference of 0.5.
+  // Diverging map in sRGB of the L*/100 difference: white where the print looks as the texture
+  // asks, towards red where it is lighter and blue where darker, full at 0.25 (25 L*, about the
+  // step from a mid grey to a light one).
   const double lighter[3] = {0.80, 0.12, 0.10}, darker[3] = {0.10, 0.30, 0.85};
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
@@ -36,7 +37,7 @@ Image comparison_image(const Render& target, const Render& print, const Comparis
       std::uint8_t e[3];
       if (c.compared[i]) {
         const double d = double(c.print_seen[i]) - double(c.target_seen[i]);
-        const double t = std::min(1.0, std::abs(d) / 0.5);
+        const double t = std::min(1.0, std::abs(d) / 0.25);
         const double* to = d > 0 ? lighter : darker;
         for (int a = 0; a < 3; ++a) e[a] = byte(1 + (to[a] - 1) * t);
       } else if (target.covered(i) || print.covered(i)) {

@@ -5,7 +5,8 @@
 // Read as a printer would, not as our writer happens to write: modal G0/G1 with any subset of
 // X Y Z E, absolute or relative positioning and extrusion, G92 resets, units, arcs, line numbers
 // and checksums, comments in ';' and '(...)'. Our own files also end with every setting, which
-// says where the model's (0, 0) went on the bed and which nozzle offsets were applied.
+// says where the model's (0, 0) went on the bed, which nozzle offsets were applied and what
+// colours the filaments are.
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -21,6 +22,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/colour.h"
 #include "core/error.h"
 #include "render/render.h"
 
@@ -159,8 +161,23 @@ struct Parser {
         out.filament_diameter[t] = *d;
       }
     }
-    if (const auto b = setting_number(settings, "black_extruder")) out.black_tool = static_cast<int>(*b);
-    if (const auto w = setting_number(settings, "white_extruder")) out.white_tool = static_cast<int>(*w);
+  }
+
+  // What the filaments look like: extruderN.colour (older files: black_extruder, white_extruder).
+  void read_filaments() {
+    for (std::size_t t = 0; t < out.tool_colour.size(); ++t) {
+      const std::string key = "extruder" + std::to_string(t) + ".colour";
+      const auto it = settings.find(key);
+      if (it == settings.end()) continue;
+      out.tool_colour[t] = colour::parse_hex(it->second);
+      if (!out.tool_colour[t]) out.warnings.push_back(key + " = '" + it->second + "' is not a colour #rrggbb: ignored");
+    }
+    const auto tool = [&](const char* key) {
+      const auto v = setting_number(settings, key);
+      return v && (*v == 0 || *v == 1) ? static_cast<int>(*v) : -1;
+    };
+    out.black_tool = tool("black_extruder");
+    out.white_tool = tool("white_extruder");
   }
 
   double area_of(int t) {
@@ -438,6 +455,7 @@ GcodeRead parse_gcode(const std::string& text, const std::string& where, const G
   Parser parser(where, options.filament_diameter);
   parser.read_settings(text);
   parser.read_transform();
+  parser.read_filaments();
   parser.parse(text, options.progress);
   parser.close_group();
   GcodeRead out = std::move(parser.out);

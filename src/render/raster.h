@@ -196,11 +196,8 @@ inline Vec3 light_direction(const Camera& c) {
   return {ce * c.toward_eye[0] + se * c.up[0], ce * c.toward_eye[1] + se * c.up[1], ce * c.toward_eye[2] + se * c.up[2]};
 }
 
-inline double srgb_to_linear(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
-inline double linear_to_srgb(double c) {
-  c = std::clamp(c, 0.0, 1.0);
-  return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1 / 2.4) - 0.055;
-}
+using colour::linear_to_srgb;
+using colour::srgb_to_linear;
 inline std::uint8_t to_byte(double srgb) { return static_cast<std::uint8_t>(std::lround(std::clamp(srgb, 0.0, 1.0) * 255)); }
 
 // An empty render of the camera's size.
@@ -209,7 +206,8 @@ inline Render blank_render(const Camera& c) {
   r.width = c.width, r.height = c.height;
   const std::size_t n = static_cast<std::size_t>(c.width) * static_cast<std::size_t>(c.height);
   r.coverage.assign(n, 0.0f);
-  r.lightness.assign(n, 0.0f);
+  r.luminance.assign(n, 0.0f);
+  r.white_share.assign(n, 0.0f);
   r.normal.assign(n, {0.0f, 0.0f, 0.0f});
   r.depth.assign(n, -std::numeric_limits<float>::infinity());
   r.rgb.assign(3 * n, 0);
@@ -217,15 +215,17 @@ inline Render blank_render(const Camera& c) {
 }
 
 // What the samples of pixel (i, j) resolved to, summed: `covered` of `spp` samples met a surface,
-// with these sums of lightness, unit normals and linear RGB (background samples included in
-// rgb), and the nearest depth among them. Stores the pixel's coverage, mean lightness, mean
-// normal, depth and sRGB bytes into `out` (one place, so beads and target resolve alike).
-inline void store_pixel(Render& out, int i, int j, int spp, int covered, double lightness_sum, const double nsum[3],
-                        float nearest, const double rgb[3]) {
+// with these sums of albedo luminance, white share, unit normals and linear RGB (background
+// samples included in rgb), and the nearest depth among them. Stores the pixel's coverage, mean
+// luminance and share, mean normal, depth and sRGB bytes into `out` (one place, so beads and
+// target resolve alike).
+inline void store_pixel(Render& out, int i, int j, int spp, int covered, double luminance_sum, double share_sum,
+                        const double nsum[3], float nearest, const double rgb[3]) {
   const std::size_t p = static_cast<std::size_t>(j) * static_cast<std::size_t>(out.width) + static_cast<std::size_t>(i);
   out.coverage[p] = static_cast<float>(covered) / static_cast<float>(spp);
   if (covered > 0) {
-    out.lightness[p] = static_cast<float>(lightness_sum / covered);
+    out.luminance[p] = static_cast<float>(luminance_sum / covered);
+    out.white_share[p] = static_cast<float>(share_sum / covered);
     const double len = std::sqrt(nsum[0] * nsum[0] + nsum[1] * nsum[1] + nsum[2] * nsum[2]);
     if (len > 0) out.normal[p] = {float(nsum[0] / len), float(nsum[1] / len), float(nsum[2] / len)};
     out.depth[p] = nearest;

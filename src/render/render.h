@@ -2,10 +2,15 @@
 // Appearance previews: what a print looks like, what its texture asks for, and how far apart
 // the two are when seen from a viewing distance.
 //
-// Input: beads (read from G-code, or made from toolpath::LayerPlans without writing any), a
-// textured mesh with its tones, a camera. Output: renders (shaded sRGB picture, unshaded albedo
-// lightness, coverage, normals, depth) on one pixel grid, a comparison of two renders after an
-// eye model's blur, PNG files. Plain values; deterministic: the same input gives the same bytes.
+// Input: beads (read from G-code, or made from toolpath::LayerPlans without writing any), the
+// filaments' colours, a textured mesh with its tones and tone map, a camera. Output: renders
+// (shaded sRGB picture, unshaded albedo luminance and white share, coverage, normals, depth) on
+// one pixel grid, a comparison of two renders after an eye model's blur, PNG files. Plain values;
+// deterministic: the same input gives the same bytes.
+//
+// Physics: a pixel holds the mean linear luminance Y of the albedo its samples see, and the eye
+// model blurs Y (light mixes, as in Murray-Davies: a pattern of the two filaments with a share f of
+// the light one looks like (1 - f) Y_dark + f Y_light); only the blurred Y becomes L*.
 //
 // Coordinates are model millimetres (the mesh's frame after loading; G-code is moved back into
 // it through the machine transform its ;SETTING lines describe), z up.
@@ -26,9 +31,11 @@
 #include <utility>
 #include <vector>
 
+#include "core/colour.h"
 #include "core/progress.h"
 #include "mesh/mesh.h"
 #include "texture/texture.h"
+#include "tone/tone.h"
 #include "toolpath/toolpath.h"
 
 namespace hatch3d::render {
@@ -70,7 +77,10 @@ struct GcodeRead {
   std::array<double, 2> origin{};  // bed position of the model's (0, 0) that was subtracted
   std::vector<std::array<double, 2>> nozzle_offset;  // per tool: added back (apply_nozzle_offsets)
   std::vector<double> filament_diameter;  // per tool seen (index = tool), mm
-  int black_tool = -1, white_tool = -1;   // from the settings; -1 when not said
+  // ;SETTING extruder0.colour and extruder1.colour (empty when not said or not a colour).
+  std::array<std::optional<colour::Srgb>, 2> tool_colour;
+  // Older hatch3d files say black_extruder and white_extruder instead; -1 when not said.
+  int black_tool = -1, white_tool = -1;
   std::size_t layers = 0;                 // extrusion heights
   std::vector<double> volume_mm3;         // per tool: extruded, the sum over its beads
   std::vector<std::string> warnings;
@@ -85,6 +95,11 @@ struct GcodeRead {
 // for unreadable files, malformed or non-finite numbers and files without any extrusion.
 GcodeRead parse_gcode(const std::string& text, const std::string& where, const GcodeOptions& options = {});
 GcodeRead read_gcode(const std::string& path, const GcodeOptions& options = {});
+
+// The colours of T0 and T1 as a G-code file says: its extruderN.colour settings; for an older
+// hatch3d file, the default dark colour for its black_extruder and the light one for its
+// white_extruder; otherwise (another slicer's file) the defaults, T0 dark and T1 light.
+std::array<colour::Srgb, 2> tool_colours(const GcodeRead& read);
 
 // The beads of one layer plan (width > 0 segments; z = the layer's z, height its height, tool
 // its extruder; prime tower and skirt paths get their roles). Appended to `beads`.
@@ -134,9 +149,8 @@ Camera make_camera(const View& view, double px_per_mm, const Box& frame);
 // ---------------------------------------------------------------------------------------------
 // Renders
 
-struct Rgb {
-  double r = 0, g = 0, b = 0;  // sRGB-encoded, 0..1
-};
+// sRGB-encoded, 0..1: the one colour type of the project.
+using Rgb = colour::Srgb;
 
 // "#rrggbb" (or "rrggbb"); throws InputError(option, reason).
 Rgb parse_rgb(const std::string& text, const std::string& option);
@@ -150,10 +164,11 @@ struct Shading {
 };
 
 struct BeadStyle {
-  int black_tool = 0, white_tool = 1;
-  Rgb black{0.20, 0.20, 0.20};  // filament colours as shown; albedo lightness 0 and 1
-  Rgb white{0.94, 0.94, 0.92};
-  Rgb other{0.75, 0.45, 0.20};  // a tool that is neither: albedo lightness 0.5
+  // The two filaments (the darker prints the black layers: white share 0; the lighter 1), each
+  // drawn in its colour, whose luminance is its albedo.
+  int dark_tool = 0, light_tool = 1;
+  Rgb dark = tone::kDefaultDark, light = tone::kDefaultLight;
+  Rgb other{0.75, 0.45, 0.20};  // a tool that is neither: white share 0.5
   bool show_support = false;    // prime tower and skirt
   // Sag: a bead overhanging the layer below (one bead height lower) by o at its edge hangs that
   // side of its cross-section down by min(o / sag_ratio, height) (DESIGN.md eq. 1's linear model
@@ -162,12 +177,19 @@ struct BeadStyle {
   double sag_ratio = 1.6;
 };
 
+// The style whose filaments are T0 and T1 in these colours: the darker (lower luminance) is the
+// dark one. Throws InputError(where, reason) when both are equally light.
+BeadStyle filament_style(const std::array<Rgb, 2>& tool_colours, const std::string& where);
+
 // Every buffer has width * height entries, row-major from the top row.
 struct Render {
   int width = 0, height = 0;
-  std::vector<float> coverage;   // 0..1: share of the pixel's samples that see a surface
-  std::vector<float> lightness;  // mean albedo lightness of the covered samples (0 black filament,
-                                 // 1 white; the target's tone L), 0 where nothing is seen
+  std::vector<float> coverage;     // 0..1: share of the pixel's samples that see a surface
+  // Mean over the covered samples, 0 where nothing is seen:
+  std::vector<float> luminance;    // linear luminance Y of the albedo (a filament's colour; the
+                                   // target's: Y of the lightness the tone map asks for)
+  std::vector<float> white_share;  // 1 light filament, 0 dark, 0.5 another tool; the target's:
+                                   // the share its tone map prints
   std::vector<std::array<float, 3>> normal;  // mean unit normal seen (model frame), 0 where none
   std::vector<float> depth;      // nearest surface, mm along toward_eye; -infinity where none
   std::vector<std::uint8_t> rgb; // shaded picture, 8-bit sRGB, 3 bytes per pixel
@@ -180,12 +202,13 @@ struct Render {
 Render render_beads(const std::vector<Bead>& beads, const Camera& camera, const BeadStyle& style,
                     const Shading& shading = {});
 
-// The textured mesh in the grey of its tone (texture::tone_at, as the hatching reads it); normals
-// are face normals.
-Render render_mesh(const mesh::TexturedMesh& mesh, const texture::MeshTones& tones, const Camera& camera,
-                   const Shading& shading = {});
+// The textured mesh as the print should look: each sample's tone (texture::tone_at, as the
+// hatching reads it) shown as the grey of tone_map.target_lightness (the texture mapped into what
+// the two filaments can show), white share tone_map.white_share; normals are face normals.
+Render render_mesh(const mesh::TexturedMesh& mesh, const texture::MeshTones& tones, const tone::ToneMap& tone_map,
+                   const Camera& camera, const Shading& shading = {});
 
-// The sRGB grey whose tone (under `source`) is `tone`: how the target shows a lightness.
+// The sRGB grey whose tone (under `source`) is `tone`, unmapped: a texture that shows that tone.
 double grey_of_tone(double tone, texture::ToneSource source);
 
 // ---------------------------------------------------------------------------------------------
@@ -229,20 +252,31 @@ struct ToneStats {
   std::optional<double> target_mean, print_mean;
 };
 
-struct Comparison {
-  int width = 0, height = 0;
-  std::vector<float> target_seen, print_seen;  // blurred lightness
-  std::vector<std::uint8_t> compared;          // 1 where both renders cover the pixel
-  std::vector<SurfaceClass> surface;           // per pixel, from the target's normals
-  std::size_t target_pixels = 0, print_pixels = 0;  // covered by each
+// Over the pixels both renders cover, and per surface class.
+struct ToneMetrics {
   ToneStats all, vertical, diagonal, horizontal;
 };
 
-// Both lightness buffers blurred (each with its own coverage as weight), then compared where both
-// cover. The renders must have the same size (the same camera). Throws std::invalid_argument.
+struct Comparison {
+  int width = 0, height = 0;
+  // L*/100 of the blurred luminance: what the eye sees (the physical tone).
+  std::vector<float> target_seen, print_seen;
+  // The blurred white share: the coverage the hatching makes (blind to how light mixes).
+  std::vector<float> target_share_seen, print_share_seen;
+  std::vector<std::uint8_t> compared;          // 1 where both renders cover the pixel
+  std::vector<SurfaceClass> surface;           // per pixel, from the target's normals
+  std::size_t target_pixels = 0, print_pixels = 0;  // covered by each
+  ToneMetrics lightness;  // of target_seen and print_seen, L*/100: the headline
+  ToneMetrics coverage;   // of the white shares
+};
+
+// Both renders' luminance and white share blurred (each with its own coverage as weight), the
+// blurred luminance turned into L*/100, then compared where both cover. The renders must have
+// the same size (the same camera). Throws std::invalid_argument.
 Comparison compare_renders(const Render& target, const Render& print, const BlurKernel& kernel, double max_slope_deg);
 
 // The metrics as a JSON object (text); `extra` entries (already JSON values) are added first.
+// The top level is the lightness (L*/100) metric, "coverage" the white share's.
 std::string comparison_json(const Comparison& comparison,
                             const std::vector<std::pair<std::string, std::string>>& extra = {});
 
@@ -256,11 +290,12 @@ struct Image {
 };
 
 Image shaded_image(const Render& render);
-// The lightness buffer as grey, alpha = coverage.
+// L*/100 of the albedo luminance as grey (x 255), alpha = coverage.
 Image lightness_image(const Render& render);
 // target | print | tone error, side by side with gaps of the background colour. The error map is
-// print seen minus target seen: white where they agree, red where the print is lighter, blue where
-// darker, full colour at 0.5; grey where only one covers, background where neither.
+// the L*/100 print seen minus target seen: white where they agree, red where the print is
+// lighter, blue where darker, full colour at 0.25 (25 L*); grey where only one covers, background
+// where neither.
 Image comparison_image(const Render& target, const Render& print, const Comparison& comparison, const Rgb& background);
 
 // Writes an 8-bit sRGB PNG (with an sRGB chunk) through a temporary renamed over `path`.

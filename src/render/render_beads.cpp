@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Input: beads, a camera, colours. Output: their render (picture, albedo lightness, coverage,
-// normals, depth).
+// Input: beads, a camera, the filaments' colours. Output: their render (picture, albedo luminance
+// and white share, coverage, normals, depth).
 //
 // A bead is its eq. 5 cross-section swept along the segment: a stadium (flat top and bottom of
 // the layer height, semicircular sides) or, narrower than the layer, a circle resting on the
@@ -350,7 +350,7 @@ Extent extent_of(const Bead& b, std::uint32_t i, std::uint32_t n, const SampleGr
   return e;
 }
 
-enum Code : std::uint8_t { kNone = 0, kBlack = 1, kWhite = 2, kOther = 3 };
+enum Code : std::uint8_t { kNone = 0, kDark = 1, kLight = 2, kOther = 3 };
 
 struct Drawer {
   const std::vector<Bead>& beads;
@@ -410,8 +410,8 @@ struct Drawer {
   }
 
   Code code_of(int tool) const {
-    if (tool == style.black_tool) return kBlack;
-    if (tool == style.white_tool) return kWhite;
+    if (tool == style.dark_tool) return kDark;
+    if (tool == style.light_tool) return kLight;
     return kOther;
   }
 
@@ -602,9 +602,12 @@ Render render_beads(const std::vector<Bead>& beads, const Camera& camera, const 
   const auto linear = [](const Rgb& c) {
     return std::array<double, 3>{detail::srgb_to_linear(c.r), detail::srgb_to_linear(c.g), detail::srgb_to_linear(c.b)};
   };
-  const std::array<std::array<double, 3>, 4> colour = {linear(shading.background), linear(style.black), linear(style.white),
+  const std::array<std::array<double, 3>, 4> colour = {linear(shading.background), linear(style.dark), linear(style.light),
                                                        linear(style.other)};
-  const float albedo[4] = {0.0f, 0.0f, 1.0f, 0.5f};
+  // Per code: the albedo's luminance (averaged in linear light) and the white share.
+  const double albedo[4] = {0, colour::relative_luminance(style.dark), colour::relative_luminance(style.light),
+                            colour::relative_luminance(style.other)};
+  const double share[4] = {0, 0, 1, 0.5};
   const Vec3 light = detail::light_direction(camera);
   const double ambient = std::clamp(shading.ambient, 0.0, 1.0);
 
@@ -628,7 +631,7 @@ Render render_beads(const std::vector<Bead>& beads, const Camera& camera, const 
       for (int i = 0; i < camera.width; ++i) {
         const std::size_t base = d.band.index(i, j, 0);
         int covered = 0;
-        double light_sum = 0, rgb[3] = {0, 0, 0}, nsum[3] = {0, 0, 0};
+        double y_sum = 0, share_sum = 0, rgb[3] = {0, 0, 0}, nsum[3] = {0, 0, 0};
         float nearest = -std::numeric_limits<float>::infinity();
         for (int k = 0; k < spp; ++k) {
           const std::size_t at = base + static_cast<std::size_t>(k);
@@ -641,12 +644,13 @@ Render render_beads(const std::vector<Bead>& beads, const Camera& camera, const 
             for (int a = 0; a < 3; ++a) nsum[a] += u[a];
             shade = ambient + (1 - ambient) * std::max(0.0, u[0] * light[0] + u[1] * light[1] + u[2] * light[2]);
             ++covered;
-            light_sum += albedo[c];
+            y_sum += albedo[c];
+            share_sum += share[c];
             nearest = std::max(nearest, d.band.depth[at]);
           }
           for (int a = 0; a < 3; ++a) rgb[a] += colour[c][static_cast<std::size_t>(a)] * shade;
         }
-        detail::store_pixel(out, i, j, spp, covered, light_sum, nsum, nearest, rgb);
+        detail::store_pixel(out, i, j, spp, covered, y_sum, share_sum, nsum, nearest, rgb);
       }
     }
     const int finished = ++done;

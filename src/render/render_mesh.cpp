@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Input: a textured mesh with its tones and a camera. Output: the target render: each sample's
-// tone read by texture::tone_at at the point the sample sees (triangle and barycentric weights,
-// as the hatching reads the texture along outlines), face normals, the tone's grey shaded.
+// Input: a textured mesh with its tones, the tone map and a camera. Output: the target render:
+// each sample's tone read by texture::tone_at at the point the sample sees (triangle and
+// barycentric weights, as the hatching reads the texture along outlines), shown as the grey the
+// tone map asks the print for (its luminance is the albedo), face normals, shaded.
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -16,8 +17,8 @@
 
 namespace hatch3d::render {
 
-Render render_mesh(const mesh::TexturedMesh& mesh, const texture::MeshTones& tones, const Camera& camera,
-                   const Shading& shading) {
+Render render_mesh(const mesh::TexturedMesh& mesh, const texture::MeshTones& tones, const tone::ToneMap& tone_map,
+                   const Camera& camera, const Shading& shading) {
   using detail::ScreenPoint;
   const detail::SampleGrid grid(camera, shading.supersampling);
   Render out = detail::blank_render(camera);
@@ -68,7 +69,7 @@ Render render_mesh(const mesh::TexturedMesh& mesh, const texture::MeshTones& ton
       for (int i = 0; i < camera.width; ++i) {
         const std::size_t base = band.index(i, j, 0);
         int covered = 0;
-        double tone_sum = 0, rgb[3] = {0, 0, 0}, nsum[3] = {0, 0, 0};
+        double y_sum = 0, share_sum = 0, rgb[3] = {0, 0, 0}, nsum[3] = {0, 0, 0};
         float nearest = -std::numeric_limits<float>::infinity();
         for (int k = 0; k < spp; ++k) {
           const std::size_t at = base + static_cast<std::size_t>(k);
@@ -82,13 +83,15 @@ Render render_mesh(const mesh::TexturedMesh& mesh, const texture::MeshTones& ton
           Vec3 n = face_normal[t];
           if (detail::dot(n, camera.toward_eye) < 0) n = {-n[0], -n[1], -n[2]};  // the side seen
           const double shade = ambient + (1 - ambient) * std::max(0.0, detail::dot(n, light));
-          const double grey = detail::srgb_to_linear(grey_of_tone(tone, tones.options.source));
+          // A grey of linear value Y has luminance Y.
+          const double grey = tone_map.target_luminance(tone);
           for (int a = 0; a < 3; ++a) rgb[a] += grey * shade, nsum[a] += n[static_cast<std::size_t>(a)];
-          tone_sum += tone;
+          y_sum += grey;
+          share_sum += tone_map.white_share(tone);
           ++covered;
           nearest = std::max(nearest, band.depth[at]);
         }
-        detail::store_pixel(out, i, j, spp, covered, tone_sum, nsum, nearest, rgb);
+        detail::store_pixel(out, i, j, spp, covered, y_sum, share_sum, nsum, nearest, rgb);
       }
     }
     const int finished = ++done;
