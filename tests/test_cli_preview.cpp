@@ -2,12 +2,16 @@
 // hatch3d preview as a user runs it. G-code written by `hatch3d slice` of the bundled can (Marlin
 // defaults) and plaque (Ultimaker 3: 2.85 mm filament, the second nozzle 18 mm off, relative E,
 // z-hop) read back as beads: their volume is the report's filament per extruder, every layer is
-// one tool and the tools alternate, the part's beads cover the mesh's box grown by no more than
-// the hatching offsets, prime tower and skirt keep their roles. The picture of a print made from
-// the mesh in memory equals the one read back from its G-code; a box whose front is a
-// left-to-right gradient, hatched, looks like its texture after the eye's blur, and better than
-// the print without hatching (from 30 degrees above with rigid beads; exactly from the front
-// only through the sag of the protruding layers); a G-code compares against its mesh through its ;Source: line and
+// one tool and the tools alternate (the darker colour's first), the part's beads cover the mesh's
+// box grown by no more than the hatching offsets, prime tower and skirt keep their roles. The
+// picture of a print made from the mesh in memory equals the one read back from its G-code; each
+// filament is drawn in the colour the G-code's settings give its tool (older files: by
+// black_extruder; --tool-colours over both); a box whose front is a left-to-right gradient,
+// hatched, looks like its texture after the eye's blur, and better than the print without
+// hatching (from 30 degrees above with rigid beads; exactly from the front only through the sag
+// of the protruding layers); a uniformly grey box hatched with tone_model=luminance shows the
+// target's lightness, with tone_model=paper it shows lighter by 15 L* though its coverage is
+// what that model asked for; a G-code compares against its mesh through its ;Source: line and
 // the ;SETTING transform; the same input gives the same bytes; bad input is one line, exit 2
 // and no file.
 //
@@ -31,9 +35,11 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_run.h"
+#include "core/colour.h"
 #include "mesh/mesh.h"
 #include "render/render.h"
 #include "test_paths.h"
+#include "tone/tone.h"
 #include "toolpath/toolpath.h"
 
 namespace hatch3d {
@@ -160,12 +166,15 @@ TEST_P(CliPreviewGcode, EachLayerIsOneToolAndTheToolsAlternate) {
   for (const render::Bead& b : g.beads) tools[std::llround(b.to[2] * 1000)].insert(b.tool);
   ASSERT_GT(tools.size(), 100u);
   EXPECT_EQ(g.layers, tools.size());
+  // The darker filament prints the black layers; the first layer is first_layer_colour's.
+  const render::BeadStyle filaments = render::filament_style(render::tool_colours(g), "test");
+  const bool black_first = settings_of(g).at("first_layer_colour") == "black";
   int previous = -1;
   for (const auto& [z, set] : tools) {
     ASSERT_EQ(set.size(), 1u) << "layer at z = " << z / 1000.0 << " mm prints with several tools";
     const int tool = *set.begin();
     if (previous < 0) {
-      EXPECT_EQ(tool, g.black_tool) << "the first layer is black";
+      EXPECT_EQ(tool, black_first ? filaments.dark_tool : filaments.light_tool) << "the first layer's colour";
     } else {
       EXPECT_NE(tool, previous) << "layer at z = " << z / 1000.0 << " mm has the tool of the layer below";
     }
@@ -177,10 +186,15 @@ TEST_P(CliPreviewGcode, PartBoxIsTheMeshBoxWithinTheHatchingOffsets) {
   const render::GcodeRead g = render::read_gcode(sliced(GetParam()).gcode);
   ASSERT_TRUE(g.transformed);
   const auto s = settings_of(g);
-  const double c = std::stod(s.at("static_offset")), a = std::stod(s.at("amplitude"));
+  const double c = std::stod(s.at("static_offset")), ratio = std::stod(s.at("sag_ratio"));
+  const double h = std::stod(s.at("layer_height")), h1 = std::stod(s.at("first_layer_height"));
   const mesh::TexturedMesh m = mesh::load_mesh(test::project_data(GetParam().mesh));
   const auto& [lo, hi] = m.report.bbox_mm;
   const render::Box part = render::bead_box(g.beads, false);
+  // Eq. 1's amplitude a = A h / 2 of each layer's own height: the layers reach out by at least
+  // the least (C - a) and at most the most (C + a).
+  const double a_least = ratio * std::min(h, h1) / 2, a_most = ratio * std::max(h, h1) / 2;
+  ASSERT_GT(a_least, 0.01);
   // The outer wall's outer edge is the hatched outline: out by C - a .. C + a. Coordinates are
   // rounded to 1 um, and E to 1e-5 mm, which over the reader's 0.1 mm groups leaves a bead's
   // width uncertain by up to 6 um with 2.85 mm filament (half of it on each side). Any nozzle
@@ -188,10 +202,10 @@ TEST_P(CliPreviewGcode, PartBoxIsTheMeshBoxWithinTheHatchingOffsets) {
   const double slack = 0.001 + 0.004;
   for (int axis = 0; axis < 2; ++axis) {
     SCOPED_TRACE("axis " + std::to_string(axis));
-    EXPECT_GE(lo[axis] - part.min[axis], c - a - slack);
-    EXPECT_LE(lo[axis] - part.min[axis], c + a + slack);
-    EXPECT_GE(part.max[axis] - hi[axis], c - a - slack);
-    EXPECT_LE(part.max[axis] - hi[axis], c + a + slack);
+    EXPECT_GE(lo[axis] - part.min[axis], c - a_least - slack);
+    EXPECT_LE(lo[axis] - part.min[axis], c + a_most + slack);
+    EXPECT_GE(part.max[axis] - hi[axis], c - a_least - slack);
+    EXPECT_LE(part.max[axis] - hi[axis], c + a_most + slack);
   }
   EXPECT_NEAR(part.min[2], lo[2], 1e-6) << "the first layer stands on the plate";
   EXPECT_NEAR(part.max[2], hi[2], 1e-6) << "the top layer is the model's top";
@@ -287,8 +301,15 @@ TEST(CliPreview, HatchedGradientLooksLikeItsTextureAndBetterThanThePlainPrint) {
   EXPECT_GT(h["correlation"].get<double>(), 0.8) << metrics[1].dump(2);
   EXPECT_LT(h["mae"].get<double>(), p["mae"].get<double>()) << "hatched " << h.dump() << " plain " << p.dump();
   EXPECT_LT(h["mae"].get<double>(), 0.1);
-  // The plain print is the same grey everywhere: 50 % white.
-  EXPECT_NEAR(p["print_mean"].get<double>(), 0.5, 0.05);
+  // The plain print is the same grey everywhere: 50 % white, which looks like L* 73 (light
+  // mixes), not 58.
+  const tone::ToneMap tones;
+  EXPECT_NEAR(p["print_mean"].get<double>(), colour::lightness_of_luminance(tones.luminance_of_share(0.5)), 0.03);
+  EXPECT_NEAR(metrics[0]["coverage"]["by_surface"]["vertical"]["print_mean"].get<double>(), 0.5, 0.05);
+  // The hatching's white share follows its target's share too.
+  EXPECT_GT(metrics[1]["coverage"]["by_surface"]["vertical"]["correlation"].get<double>(), 0.8) << metrics[1].dump(2);
+  EXPECT_EQ(metrics[1]["metric"], "lightness");
+  EXPECT_EQ(metrics[1]["units"], "L*/100");
   EXPECT_EQ(metrics[1]["hatching"], true);
   EXPECT_EQ(metrics[0]["hatching"], false);
 }
@@ -311,8 +332,9 @@ TEST(CliPreview, SeenFromTheFrontTheHatchedGradientShowsThroughTheSagOnly) {
   EXPECT_GT(hatched["correlation"].get<double>(), 0.8) << hatched.dump();
   EXPECT_LT(hatched["mae"].get<double>(), plain["mae"].get<double>()) << "hatched " << hatched.dump() << " plain " << plain.dump();
   EXPECT_LT(hatched["mae"].get<double>(), 0.1) << hatched.dump();
-  // The plain print's layers lie on each other: nothing hangs, 50 % white.
-  EXPECT_NEAR(plain["print_mean"].get<double>(), 0.5, 0.05);
+  // The plain print's layers lie on each other: nothing hangs, 50 % white: L* 73.
+  EXPECT_NEAR(plain["print_mean"].get<double>(), colour::lightness_of_luminance(tone::ToneMap().luminance_of_share(0.5)),
+              0.03);
   EXPECT_EQ(plain["mae"], rigid_plain["mae"]) << "a print without overhangs looks the same rigid";
   // Rigid: stripes, no image.
   EXPECT_LT(std::abs(rigid["correlation"].is_null() ? 0.0 : rigid["correlation"].get<double>()), 0.3) << rigid.dump();
@@ -349,14 +371,156 @@ TEST(CliPreview, TextureOnlyShowsAUniformGreyAsThatGrey) {
   const test::CliRun r = test::run_cli("preview -q " + dir + "/box.obj --texture-only --default-grey 0.3 -o " + dir +
                                        "/t.png --lightness " + dir + "/l.png");
   ASSERT_EQ(r.code, 0) << r.err;
+  // Tone 0.3 as the default filaments can show it (tone_range filaments): L* 21 + 0.3 (95 - 21).
+  const double shown = tone::ToneMap().target_lightness(0.3);
+  EXPECT_NEAR(shown, 0.435, 0.005);
   const Grey g = read_grey(dir + "/l.png");
   std::size_t covered = 0;
   for (std::size_t i = 0; i < g.ga.size() / 2; ++i) {
     if (g.ga[2 * i + 1] == 0) continue;
     ++covered;
-    ASSERT_EQ(g.ga[2 * i], std::lround(0.3 * 255)) << "pixel " << i;
+    // Within a step: the luminance is kept as a float, L* computed from it again.
+    ASSERT_NEAR(g.ga[2 * i], shown * 255, 1) << "pixel " << i;
   }
   EXPECT_GT(covered, 5000u);
+  // tone_range clip keeps L* 30 (within the filaments' 21..95).
+  const test::CliRun c = test::run_cli("preview -q " + dir + "/box.obj --texture-only --default-grey 0.3 --set tone_range=clip -o " +
+                                       dir + "/c.png --lightness " + dir + "/cl.png");
+  ASSERT_EQ(c.code, 0) << c.err;
+  const Grey clipped = read_grey(dir + "/cl.png");
+  for (std::size_t i = 0; i < clipped.ga.size() / 2; ++i)
+    if (clipped.ga[2 * i + 1] != 0) ASSERT_NEAR(clipped.ga[2 * i], 0.3 * 255, 1) << "pixel " << i;
+}
+
+// The shaded picture's pixels as RGB.
+std::vector<std::uint8_t> read_rgb(const std::string& path) {
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&image, path.c_str())) {
+    ADD_FAILURE() << "cannot read " << path;
+    return {};
+  }
+  image.format = PNG_FORMAT_RGB;
+  std::vector<std::uint8_t> rgb(PNG_IMAGE_SIZE(image));
+  if (!png_image_finish_read(&image, nullptr, rgb.data(), 0, nullptr)) ADD_FAILURE() << "cannot decode " << path;
+  return rgb;
+}
+
+// `text` with every line that starts with one of `prefixes` left out.
+std::string without_lines(const std::string& text, const std::vector<std::string>& prefixes) {
+  std::string out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (std::none_of(prefixes.begin(), prefixes.end(), [&](const std::string& p) { return line.rfind(p, 0) == 0; }))
+      out += line + "\n";
+  }
+  return out;
+}
+
+TEST(CliPreview, EachFilamentIsDrawnInTheColourTheGcodeGivesItsTool) {
+  // The can sliced with the colours swapped: T1 holds the dark filament, so it prints the black
+  // layers, and the picture is the same as the usual print's.
+  const Sliced usual = sliced(kConfigs[0]);
+  const Sliced swapped = slice_cached("CanSwapped", test::quoted(test::project_data(kConfigs[0].mesh)) +
+                                                        " --set extruder0.colour=#f0f0eb --set extruder1.colour=#333333");
+  const render::GcodeRead g = render::read_gcode(swapped.gcode);
+  EXPECT_EQ(render::filament_style(render::tool_colours(g), "test").dark_tool, 1);
+  const std::string dir = fresh_dir();
+  const std::string common = " -q --view iso --px-per-mm 4 --frame=-18,-18,-0.5,18,18,40.5";
+  const auto picture = [&](const std::string& gcode, const std::string& name, const std::string& args = "") {
+    const test::CliRun r = test::run_cli("preview " + test::quoted(gcode) + common + " -o " + dir + "/" + name + ".png " + args);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return read_rgb(dir + "/" + name + ".png");
+  };
+  const std::vector<std::uint8_t> a = picture(usual.gcode, "usual"), b = picture(swapped.gcode, "swapped");
+  ASSERT_GT(a.size(), 30000u);
+  EXPECT_TRUE(a == b) << "the colours follow the tools";
+  // The pixels that differ between two pictures (any channel by more than 30).
+  const auto differing = [&](const std::vector<std::uint8_t>& x, const std::vector<std::uint8_t>& y) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i + 2 < x.size() && x.size() == y.size(); i += 3)
+      n += std::abs(x[i] - y[i]) > 30 || std::abs(x[i + 1] - y[i + 1]) > 30 || std::abs(x[i + 2] - y[i + 2]) > 30;
+    return n;
+  };
+  std::size_t part = 0;  // pixels of the part: not the background
+  for (std::size_t i = 0; i + 2 < a.size(); i += 3) part += a[i] != a[0] || a[i + 1] != a[1] || a[i + 2] != a[2];
+  ASSERT_GT(part, 3000u);
+  // --tool-colours says otherwise: the dark layers are drawn light and the light ones dark.
+  const std::vector<std::uint8_t> forced = picture(swapped.gcode, "forced", "--tool-colours '#333333,#f0f0eb'");
+  EXPECT_GT(differing(a, forced), part / 4);
+  EXPECT_TRUE(picture(swapped.gcode, "same", "--tool-colours '#f0f0eb,#333333'") == a);
+  // A dark red for T1: the part's dark pixels turn red.
+  const std::vector<std::uint8_t> red = picture(swapped.gcode, "red", "--tool-colours '#f0f0eb,#a02828'");
+  std::size_t dark = 0, reddened = 0;
+  for (std::size_t i = 0; i + 2 < a.size(); i += 3) {
+    if (a[i] > 70 || !(a[i] != a[0] || a[i + 1] != a[1])) continue;  // the usual print's dark pixels
+    ++dark;
+    reddened += red[i] > red[i + 1] + 30 && red[i] > red[i + 2] + 30;
+  }
+  ASSERT_GT(dark, 1000u);
+  EXPECT_GT(reddened, 0.9 * dark);
+  // The same G-code as an older hatch3d wrote it (black_extruder / white_extruder, no colours):
+  // the same picture; as another slicer's (no word on filaments): T0 is dark, the layers invert.
+  const std::string text = test::slurp(swapped.gcode);
+  const std::string older = dir + "/older.gcode", foreign = dir + "/foreign.gcode";
+  std::ofstream(older) << without_lines(text, {";SETTING extruder0.colour", ";SETTING extruder1.colour", ";SETTING tone_"})
+                       << ";SETTING black_extruder = 1\n;SETTING white_extruder = 0\n";
+  std::ofstream(foreign) << without_lines(text, {";SETTING extruder0.colour", ";SETTING extruder1.colour"});
+  EXPECT_TRUE(picture(older, "older") == a);
+  EXPECT_GT(differing(a, picture(foreign, "foreign")), part / 4);
+  // --compare says which colours and tone model it drew with.
+  const test::CliRun r = test::run_cli("preview " + test::quoted(swapped.gcode) + common + " --compare -o " + dir + "/c.png");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json tone = json::parse(test::slurp(dir + "/c.json"))["tone"];
+  EXPECT_EQ(tone["colours"], json({"#f0f0eb", "#333333"})) << tone.dump();
+  EXPECT_EQ(tone["dark_tool"], 1);
+  EXPECT_EQ(tone["light_tool"], 0);
+  EXPECT_EQ(tone["model"], "luminance");
+  EXPECT_EQ(tone["range"], "filaments");
+  const test::CliRun o = test::run_cli("preview " + test::quoted(older) + common + " --compare -o " + dir + "/o.png");
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(json::parse(test::slurp(dir + "/o.json"))["tone"]["model"], "paper")
+      << "an older hatch3d file used the lightness as the white share";
+}
+
+// A 20 x 6 x 16 mm box in one grey (no texture: --default-grey), as the plaque stands.
+std::string grey_box(const std::string& dir) {
+  fs::create_directories(dir);
+  std::ofstream(dir + "/grey.obj") << "v -10 -3 0\nv 10 -3 0\nv -10 3 0\nv 10 3 0\nv -10 -3 16\nv 10 -3 16\nv -10 3 16\n"
+                                      "v 10 3 16\nf 1 2 6 5\nf 2 4 8 6\nf 4 3 7 8\nf 3 1 5 7\nf 5 6 8 7\nf 1 3 4 2\n";
+  return dir + "/grey.obj";
+}
+
+TEST(CliPreview, LuminanceModelShowsTheTargetsLightnessThePaperModelPrintsTooLight) {
+  // L* 50 asks the print for L* 21 + 0.5 (95 - 21) = 58. The luminance model prints 27 % white,
+  // which looks like that; the paper model prints 50 %, which looks like L* 73. Its coverage is
+  // what it asked for, so the old coverage comparison saw no error; the physical one does.
+  // Seen from the front, as vertical hatching is made to be seen (the protruding layers sag).
+  const std::string dir = fresh_dir();
+  const std::string box = grey_box(dir);
+  const auto compare = [&](const std::string& model) {
+    const test::CliRun r = test::run_cli("preview " + test::quoted(box) + " --default-grey 0.5 --compare --view front --set tone_model=" +
+                                         model + " -o " + dir + "/" + model + ".png");
+    EXPECT_EQ(r.code, 0) << r.err;
+    // The summary line gives the physical error, in L*.
+    EXPECT_NE(r.err.find(" L* (print "), std::string::npos) << r.err;
+    return json::parse(test::slurp(dir + "/" + model + ".json"));
+  };
+  const json luminance = compare("luminance"), paper = compare("paper");
+  const double target = tone::ToneMap().target_lightness(0.5);
+  for (const json* m : {&luminance, &paper}) {
+    ASSERT_GT((*m)["pixels"].get<double>(), 20000) << m->dump(2);
+    EXPECT_NEAR((*m)["target_mean"].get<double>(), target, 0.002);
+    EXPECT_LT((*m)["coverage"]["mae"].get<double>(), 0.03) << "each prints the share its model asks for";
+  }
+  EXPECT_EQ(luminance["tone"]["model"], "luminance");
+  EXPECT_EQ(paper["tone"]["model"], "paper");
+  EXPECT_NEAR(luminance["coverage"]["target_mean"].get<double>(), tone::ToneMap().white_share(0.5), 0.002);
+  EXPECT_NEAR(paper["coverage"]["target_mean"].get<double>(), 0.5, 0.002);
+  EXPECT_LT(luminance["mae"].get<double>(), 0.03) << luminance.dump(2);
+  EXPECT_LT(std::abs(luminance["print_mean"].get<double>() - target), 0.02);
+  EXPECT_GT(paper["print_mean"].get<double>() - paper["target_mean"].get<double>(), 0.08) << paper.dump(2);
+  EXPECT_GT(paper["mae"].get<double>(), 0.08);
 }
 
 TEST(CliPreview, SameInputGivesTheSameBytesWhateverTheThreads) {
@@ -434,7 +598,12 @@ TEST(CliPreview, BadInputsGiveOneLineExitTwoAndNoFile) {
   expect_refused(plaque + " --viewing-distance 0 --compare", "--viewing-distance", dir);
   expect_refused(plaque + " --frame 1,2,3", "--frame", dir);
   expect_refused(plaque + " --set layer_height=-1", "--set layer_height=-1", dir);
-  expect_refused(plaque + " --black-color red", "--black-color", dir);
+  expect_refused(plaque + " --tool-colours red", "--tool-colours", dir);
+  expect_refused(plaque + " --tool-colours '#333333'", "--tool-colours", dir);
+  expect_refused(plaque + " --tool-colours '#333333,#f0f0eb,#ffffff'", "--tool-colours", dir);
+  expect_refused(plaque + " --tool-colours '#333333,#f0f0eg'", "--tool-colours", dir);
+  expect_refused(plaque + " --tool-colours '#808080,#808080'", "--tool-colours", dir);
+  expect_refused(plaque + " --set extruder1.colour=#333333", "--set extruder1.colour=#333333", dir);
   expect_refused(plaque + " --texture-only --compare", "--compare", dir);
   expect_refused(plaque + " --sag-ratio 0", "--sag-ratio", dir);
   // An output in a folder that does not exist.
@@ -449,12 +618,17 @@ TEST(CliPreview, HelpExplainsEveryOptionWithItsUnit) {
   for (const char* option : {"--view", "--px-per-mm", "--dpi", "--show-tower", "--profile", "--set", "--no-hatching",
                              "--no-sag", "--sag-ratio",
                              "--texture-only", "--compare", "--mesh", "--viewing-distance", "--metrics", "--frame",
-                             "--filament-diameter", "--colors", "--lightness", "--quiet"}) {
+                             "--filament-diameter", "--tool-colours", "--lightness", "--quiet"}) {
     EXPECT_NE(r.out.find(option), std::string::npos) << option;
   }
   for (const char* words : {"px/mm", "dpi", "mm", "degrees", "exp(-f / (c ln L + d))", "0.525", "3.91", "11 cd/m^2",
-                            "a / (2 pi (a^2 + r^2)^(3/2))", "normalised", "vertical", "diagonal", "horizontal"}) {
+                            "a / (2 pi (a^2 + r^2)^(3/2))", "normalised", "vertical", "diagonal", "horizontal",
+                            "Murray-Davies", "Y = (1 - f) Y_dark + f Y_light", "linear light", "L*/100", "coverage",
+                            "extruder0.colour", "sag_ratio", "sag_table", "tone_range"}) {
     EXPECT_NE(r.out.find(words), std::string::npos) << words;
+  }
+  for (const char* gone : {"--colors", "--black-color", "--white-color"}) {
+    EXPECT_EQ(r.out.find(gone), std::string::npos) << gone << " was replaced by --tool-colours";
   }
   const test::CliRun top = test::run_cli("--help");
   EXPECT_NE(top.out.find("preview"), std::string::npos);

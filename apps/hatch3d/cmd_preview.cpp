@@ -4,8 +4,8 @@
 // settings as `slice`, no G-code written). --texture-only draws the textured mesh instead (the
 // target, as the two filaments can show it); --compare draws both with one camera and writes
 // target | print | tone error and a JSON of metrics after the eye model's blur of light.
-#include <array>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -151,7 +151,20 @@ tone::ToneSettings preview_tone(const settings::Settings& s, const render::BeadS
 }
 
 std::string json_number(double v) { return nlohmann::json(v).dump(); }
+
 std::string json_text(const std::string& v) { return nlohmann::json(v).dump(); }
+
+// What the target was mapped with and how the print was drawn: the tone model and range, the
+// colours of T0 and T1, which tool is the dark filament.
+std::string tone_json(const tone::ToneMap& map, const std::array<render::Rgb, 2>& colours, const render::BeadStyle& style) {
+  nlohmann::ordered_json j;
+  j["model"] = tone::to_string(map.settings().model);
+  j["range"] = tone::to_string(map.settings().range);
+  j["colours"] = {colour::to_hex(colours[0]), colour::to_hex(colours[1])};
+  j["dark_tool"] = style.dark_tool;
+  j["light_tool"] = style.light_tool;
+  return j.dump();
+}
 
 int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
   // Every option is checked before the (possibly long) work and before any file is touched.
@@ -352,12 +365,7 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
           {"viewing_distance_mm", json_number(o.viewing_distance)},
           {"eye_kernel", nlohmann::json({{"a_mm", kernel.a_mm}, {"radius_px", kernel.radius_px}}).dump()},
           {"max_slope_deg", json_number(max_slope)},
-          {"tone", nlohmann::json({{"model", tone::to_string(target_tone.settings().model)},
-                                   {"range", tone::to_string(target_tone.settings().range)},
-                                   {"colours", {colour::to_hex(colours_drawn[0]), colour::to_hex(colours_drawn[1])}},
-                                   {"dark_tool", style.dark_tool},
-                                   {"light_tool", style.light_tool}})
-                       .dump()},
+          {"tone", tone_json(target_tone, colours_drawn, style)},
           {"sag_ratio", style.sag ? json_number(style.sag_ratio) : "null"}};
       if (!gcode_input) extra.emplace_back("hatching", setup->hatched ? "true" : "false");
       const std::string text = render::comparison_json(*comparison, extra);
