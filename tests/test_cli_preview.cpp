@@ -388,8 +388,11 @@ TEST(CliPreview, TextureOnlyShowsAUniformGreyAsThatGrey) {
                                        dir + "/c.png --lightness " + dir + "/cl.png");
   ASSERT_EQ(c.code, 0) << c.err;
   const Grey clipped = read_grey(dir + "/cl.png");
-  for (std::size_t i = 0; i < clipped.ga.size() / 2; ++i)
-    if (clipped.ga[2 * i + 1] != 0) ASSERT_NEAR(clipped.ga[2 * i], 0.3 * 255, 1) << "pixel " << i;
+  for (std::size_t i = 0; i < clipped.ga.size() / 2; ++i) {
+    if (clipped.ga[2 * i + 1] != 0) {
+      ASSERT_NEAR(clipped.ga[2 * i], 0.3 * 255, 1) << "pixel " << i;
+    }
+  }
 }
 
 // The shaded picture's pixels as RGB.

@@ -98,7 +98,9 @@ TEST(ToneModel, TheMixedLightOfTheShareIsTheTarget) {
         worst_paper = std::max(worst_paper,
                                colour::lightness_of_luminance(paper.luminance_of_share(t)) - paper.target_lightness(t));
       }
-      if (range == tone::ToneRange::filaments && dark == tone::kDefaultDark) EXPECT_GT(worst_paper, 0.14);
+      if (range == tone::ToneRange::filaments && dark == tone::kDefaultDark) {
+        EXPECT_GT(worst_paper, 0.14);
+      }
       EXPECT_GT(worst_paper, 0.08);  // always lighter than the target somewhere
     }
   }

@@ -8,12 +8,7 @@
 namespace hatch3d::colour {
 namespace {
 
-// NaN and out-of-range components (HDR images, odd material values) are clamped to [0, 1]
-// first, so the decode never sees a negative base and the result is always finite.
-double clamp01(double c) {
-  if (!(c > 0.0)) return 0.0;  // also NaN
-  return c < 1.0 ? c : 1.0;
-}
+double clamp01(double c) { return clamp_unit(c); }
 
 constexpr double kDelta = 6.0 / 29.0;
 

@@ -17,6 +17,13 @@ struct Srgb {
   friend bool operator==(const Srgb& a, const Srgb& b) { return a.r == b.r && a.g == b.g && a.b == b.b; }
 };
 
+// x clamped to [0, 1]; NaN (an HDR image's, an odd material value) becomes 0, so what follows
+// never sees a negative base and every result is finite.
+inline double clamp_unit(double x) {
+  if (!(x > 0.0)) return 0.0;
+  return x < 1.0 ? x : 1.0;
+}
+
 // Component decoding and encoding (the curve with its linear segment near black).
 double srgb_to_linear(double encoded);
 double linear_to_srgb(double linear);

@@ -8,14 +8,7 @@
 #include "core/error.h"
 
 namespace hatch3d::tone {
-namespace {
-
-double clamp01(double x) {
-  if (!(x > 0.0)) return 0.0;  // also NaN
-  return x < 1.0 ? x : 1.0;
-}
-
-}  // namespace
+using colour::clamp_unit;
 
 ToneModel parse_tone_model(const std::string& text, const std::string& what) {
   if (text == "luminance") return ToneModel::luminance;
@@ -39,7 +32,7 @@ std::optional<int> lighter_of(const colour::Srgb& first, const colour::Srgb& sec
 }
 
 double lightness_of_tone(double tone, texture::ToneSource source) {
-  const double t = clamp01(tone);
+  const double t = clamp_unit(tone);
   switch (source) {
     case texture::ToneSource::lightness: return t;
     case texture::ToneSource::luminance: return colour::lightness_of_luminance(t);
@@ -62,12 +55,12 @@ double ToneMap::target_lightness(double tone) const {
 }
 
 double ToneMap::white_share(double tone) const {
-  if (settings_.model == ToneModel::paper) return clamp01(tone);
+  if (settings_.model == ToneModel::paper) return clamp_unit(tone);
   // The filaments' own lightness gives exactly 0 or 1 (L* -> Y -> L* would round them).
   const double l = target_lightness(tone);
   if (l <= l_dark_) return 0.0;
   if (l >= l_light_) return 1.0;
-  return clamp01((colour::luminance_of_lightness(l) - y_dark_) / (y_light_ - y_dark_));
+  return clamp_unit((colour::luminance_of_lightness(l) - y_dark_) / (y_light_ - y_dark_));
 }
 
 }  // namespace hatch3d::tone
