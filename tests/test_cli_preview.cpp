@@ -526,6 +526,32 @@ TEST(CliPreview, LuminanceModelShowsTheTargetsLightnessThePaperModelPrintsTooLig
   EXPECT_GT(paper["mae"].get<double>(), 0.08);
 }
 
+// From 30 degrees above, a wall hatched for the side view (eq. 1) shows its pushed-out layers'
+// tops as well as their sagging sides: the luminance model's mid-grey, made of dark layers
+// pushed out, comes out too dark. hatch_blend=seen made for that view (view_direction=30)
+// counts the tops and the sides as they are seen from there, and shows the target; seen from the
+// side it is then the one that misses.
+TEST(CliPreview, OffsetsMadeForTheViewShowTheTargetFromThere) {
+  const std::string dir = fresh_dir();
+  const std::string box = grey_box(dir);
+  const auto error = [&](const std::string& design, const std::string& view) {
+    const std::string out = dir + "/" + design + "_" + view + ".png";
+    const test::CliRun r = test::run_cli("preview -q " + test::quoted(box) + " --default-grey 0.5 --compare --view " + view +
+                                         " --set view_direction=" + design + " --frame=-12,-5,-1,12,5,17 -o " + out);
+    EXPECT_EQ(r.code, 0) << r.err;
+    const json m = json::parse(test::slurp(dir + "/" + design + "_" + view + ".json"));
+    return m["by_surface"]["vertical"]["mae"].get<double>();
+  };
+  const double side_from_side = error("0", "front"), side_from_above = error("0", "0,30");
+  const double above_from_above = error("30", "0,30"), above_from_side = error("30", "front");
+  EXPECT_LT(side_from_side, 0.03);
+  EXPECT_GT(side_from_above, 0.06);
+  EXPECT_LT(above_from_above, 0.03);
+  EXPECT_GT(above_from_side, 0.06);
+  // The default, each surface square on: a wall is seen from the side.
+  EXPECT_NEAR(error("normal", "front"), side_from_side, 1e-9);
+}
+
 TEST(CliPreview, SameInputGivesTheSameBytesWhateverTheThreads) {
   const Sliced s = sliced(kConfigs[1]);
   const std::string dir = fresh_dir();

@@ -91,12 +91,13 @@ std::vector<std::string> expected_files() {
                                           "fig8_diagonal",  "fig8_horizontal", "fig1_holy_grail", "fig1_earth",
                                           "sample_can",     "sample_cube",   "sample_plaque", "sample_sphere"};
   for (const auto& c : cases) {
-    for (const char* panel : {"_print", "_luminance_print", "_plain", "_target", "_compare", "_compare_luminance",
-                              "_compare_plain"})
+    for (const char* panel : {"_print", "_luminance_print", "_seen_print", "_plain", "_target", "_compare",
+                              "_compare_luminance", "_compare_seen", "_compare_plain"})
       files.push_back(c + panel + std::string(".png"));
   }
   for (const char* view : {"fig5_above", "fig5_rigid", "fig6_below"}) {
-    for (const char* panel : {"_print", "_luminance_print", "_compare", "_compare_luminance", "_compare_plain"})
+    for (const char* panel : {"_print", "_luminance_print", "_seen_print", "_compare", "_compare_luminance",
+                              "_compare_seen", "_compare_plain"})
       files.push_back(view + std::string(panel) + ".png");
   }
   return files;
@@ -150,7 +151,7 @@ void check_tone_error(const std::string& dir) {
   for (const auto& row : doc["rows"]) {
     const std::string name = row["case"].get<std::string>();
     cases.insert(name);
-    for (const char* which : {"paper", "luminance", "plain"}) {
+    for (const char* which : {"paper", "luminance", "seen", "plain"}) {
       const auto& m = row[which];
       ASSERT_TRUE(m["mae"].is_number()) << name << " " << which;
       const double mae = m["mae"].get<double>();
@@ -165,7 +166,7 @@ void check_tone_error(const std::string& dir) {
     EXPECT_GT(row["time_hatched_s"].get<double>(), 0) << name;
     EXPECT_GT(row["time_plain_s"].get<double>(), 0) << name;
     if (name == "fig5") {  // vertical hatching of a gradient follows it, on the whole view and its face
-      for (const char* which : {"paper", "luminance"}) {
+      for (const char* which : {"paper", "luminance", "seen"}) {
         EXPECT_GT(row[which]["correlation"].get<double>(), 0) << which;
         EXPECT_GT(row[which]["class_correlation"].get<double>(), 0) << which;
       }

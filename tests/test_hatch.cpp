@@ -138,8 +138,98 @@ TEST(HatchOffsets, DiagonalByHand) {
   EXPECT_NEAR(diagonal_offset(1.0, 0.1, Vec3{0, 0, 1}, Colour::white, s), 0.1 + 0.05 * limit, 1e-12);
 }
 
+// Blend::seen by hand (DESIGN.md's symbols; A = 1.6, h = 0.1, C = 0.1): the white-minus-black
+// offset D whose seen white share 1/2 + (D sin E + Z(D) cos E) / (2 (s sin E + h cos E)) is L.
+TEST(SeenOffsets, ByHand) {
+  HatchSettings s;
+  const double h = 0.1;
+  const Vec3 wall{1, 0, 0};
+  // A vertical wall seen square on (from the side): eq. 1 exactly, D = (2L - 1) A h.
+  EXPECT_NEAR(seen_offset(1.0, h, wall, Colour::white, s), 0.18, 1e-12);
+  EXPECT_NEAR(seen_offset(0.0, h, wall, Colour::white, s), 0.02, 1e-12);
+  EXPECT_NEAR(seen_offset(0.75, h, wall, Colour::black, s), 0.1 - 0.04, 1e-12);
+  EXPECT_DOUBLE_EQ(seen_offset(0.5, h, wall, Colour::white, s), 0.1);  // no offset where nothing is asked
+  // Seen from above a 45 degree slope: only the bands show, eq. 2 with k = 1, D = (2L - 1) s.
+  const Vec3 up45{std::sqrt(0.5), 0, std::sqrt(0.5)};
+  s.view_elevation_deg = 90;
+  EXPECT_NEAR(seen_offset(1.0, h, up45, Colour::white, s), 0.1 + 0.05, 1e-12);
+  EXPECT_NEAR(seen_offset(0.25, h, up45, Colour::black, s), 0.1 + 0.025, 1e-12);
+  // The same wall made to be seen from 30 degrees above: the pushed-out layer's top shows too,
+  // D = (2L - 1) h cos 30 / (sin 30 + cos 30 / A) (0.0832 mm at L = 1, half of eq. 1's).
+  s.view_elevation_deg = 30;
+  const double c30 = std::cos(M_PI / 6), s30 = 0.5;
+  EXPECT_NEAR(seen_offset(1.0, h, wall, Colour::white, s), 0.1 + 0.5 * h * c30 / (s30 + c30 / 1.6), 1e-12);
+  // 45 degrees, seen square on, facing up: beyond D = s the layer overhangs the one below and
+  // sags: D = s + (h sqrt 2 sin 45 - s sin 45) / (sin 45 + cos 45 / A) = 0.1615 at L = 1.
+  s.view_elevation_deg = std::numeric_limits<double>::quiet_NaN();
+  const double up = 0.1 + (h * std::sqrt(2.0) - h * std::sqrt(0.5)) / (std::sqrt(0.5) + std::sqrt(0.5) / 1.6);
+  EXPECT_NEAR(seen_offset(1.0, h, up45, Colour::white, s), 0.1 + 0.5 * up, 1e-12);
+  // Facing down every layer overhangs the one below by s already, so pushing white out sags it
+  // more and the black less: twice the sag's effect, and D = 0.1 at L = 1 (the black layer's
+  // overhang just vanishes there).
+  const Vec3 down45{std::sqrt(0.5), 0, -std::sqrt(0.5)};
+  EXPECT_NEAR(seen_offset(1.0, h, down45, Colour::white, s), 0.1 + 0.05, 1e-12);
+  // A sag table that is the linear model gives the same offsets.
+  HatchSettings t = s;
+  t.sag_table = {{0.05, 0.08}, {0.1, 0.16}};
+  for (const Vec3& n : {wall, up45, down45, Vec3{0.2, 0, 0.98}})
+    for (const double L : {0.0, 0.2, 0.5, 0.9, 1.0})
+      EXPECT_NEAR(seen_offset(L, h, n, Colour::white, t), seen_offset(L, h, n, Colour::white, s), 1e-12) << L;
+  // Without either mechanism there is nothing to lean on: the static offset only.
+  s.vertical = s.diagonal = false;
+  EXPECT_DOUBLE_EQ(seen_offset(1.0, h, up45, Colour::white, s), 0.1);
+}
+
+// A view with an azimuth is seen in each surface's own profile: a wall 60 degrees round from the
+// eye, seen from 30 degrees up, is seen as from atan(sin 30 / (cos 30 cos 60)) = 49.1 degrees up
+// in its profile; a wall facing away is not seen at all (no offset but C); a surface facing down
+// seen from above shows only the sides the overhang above leaves.
+TEST(SeenOffsets, ADirectionIsSeenInEachSurfacesProfile) {
+  HatchSettings s, faced;
+  s.view_azimuth_deg = 60;
+  s.view_elevation_deg = 30;
+  faced.view_elevation_deg = std::atan2(0.5, std::cos(M_PI / 6) * 0.5) * 180 / M_PI;
+  const Vec3 front_wall{0, -1, 0};  // faces the eye at azimuth 0
+  for (const double L : {0.0, 0.3, 0.8, 1.0})
+    EXPECT_NEAR(seen_offset(L, 0.1, front_wall, Colour::white, s), seen_offset(L, 0.1, front_wall, Colour::white, faced), 1e-12);
+  const Vec3 back_wall{0, 1, 0};
+  s.view_azimuth_deg = 0;
+  EXPECT_DOUBLE_EQ(seen_offset(1.0, 0.1, back_wall, Colour::white, s), 0.1);
+  // Facing down 45 degrees, seen from 30 degrees above: P = h cos 30 - s sin 30 and the share
+  // 1/2 + (D sin 30 + (z(s + D) - z(s - D)) cos 30) / (2 P); below full sag, z(s +- D) = (s +- D) / A.
+  HatchSettings above;
+  above.view_elevation_deg = 30;
+  const double p = 0.1 * std::cos(M_PI / 6) - 0.1 * 0.5;
+  const double slope = 0.5 + 2 / 1.6 * std::cos(M_PI / 6);  // d(2 P share)/dD while both layers overhang
+  const Vec3 down45{std::sqrt(0.5), 0, -std::sqrt(0.5)};
+  EXPECT_NEAR(seen_offset(0.6, 0.1, down45, Colour::white, above), 0.1 + 0.5 * (0.2 * p / slope), 1e-12);
+}
+
+TEST(SeenOffsets, AreMonotoneSymmetricAndBounded) {
+  HatchSettings s;
+  for (const double view : {std::numeric_limits<double>::quiet_NaN(), 0.0, 35.0, 90.0, -60.0}) {
+    s.view_elevation_deg = view;
+    s.view_azimuth_deg = view == 35.0 ? 45.0 : std::numeric_limits<double>::quiet_NaN();
+    for (int a = -90; a <= 90; a += 5) {
+      const double r = a * M_PI / 180;
+      const Vec3 n{std::cos(r), 0, std::sin(r)};
+      double previous = -1;
+      for (int i = 0; i <= 20; ++i) {
+        const double L = i / 20.0;
+        const double w = seen_offset(L, 0.1, n, Colour::white, s), b = seen_offset(L, 0.1, n, Colour::black, s);
+        EXPECT_NEAR(w - 0.1, 0.1 - b, 1e-12) << "white and black move apart alike";
+        EXPECT_GE(w, previous - 1e-12) << "more white asked, white further out (" << a << " deg, view " << view << ")";
+        previous = w;
+        EXPECT_LE(std::abs(w - 0.1), 0.5 * (2 * (0.1 * std::tan(80 * M_PI / 180) + 0.1) + 0.16) + 1e-12);
+        EXPECT_NEAR(seen_offset(1 - L, 0.1, n, Colour::white, s) - 0.1, 0.1 - w, 1e-12) << "L and 1 - L mirror";
+      }
+    }
+  }
+}
+
 TEST(HatchOffsets, CombinedIsVerticalPlusWeightedDiagonal) {
   HatchSettings s;
+  s.blend = Blend::sum;
   const Vec3 up45{std::sqrt(0.5), 0, std::sqrt(0.5)};
   // C + (dv - C) + k (dd - C) = 0.1 + 0.08 + 0.95 * 0.05 at L = 1 on a white layer.
   EXPECT_NEAR(hatch_offset(1.0, 0.1, up45, Colour::white, s), 0.1 + 0.08 + 0.95 * 0.05, 1e-15);

@@ -320,8 +320,12 @@ TEST(StudyHatchInvariants, AHoleOutsideItsOuterANaNAndAnOffsetBeyondTheBoundAreC
   b = study::check_hatch({far}, s);
   ASSERT_TRUE(b);
   EXPECT_EQ(b->invariant, "offset-bound");
-  // C + a + k h/2 tan(80 deg) with the defaults.
-  EXPECT_NEAR(study::offset_bound(s, 0.1), 0.1 + 0.08 + 0.95 * 0.05 * std::tan(80 * M_PI / 180), 1e-12);
+  // The defaults (hatch_blend seen): C + half of the search range, (2 (h tan 80 deg + h) + A h) / 2.
+  EXPECT_NEAR(study::offset_bound(s, 0.1), 0.1 + 0.5 * (2 * (0.1 * std::tan(80 * M_PI / 180) + 0.1) + 0.16), 1e-12);
+  // The paper's sum: C + a + k h/2 tan(80 deg).
+  hatch::HatchSettings sum = s;
+  sum.blend = hatch::Blend::sum;
+  EXPECT_NEAR(study::offset_bound(sum, 0.1), 0.1 + 0.08 + 0.95 * 0.05 * std::tan(80 * M_PI / 180), 1e-12);
 }
 
 TEST(StudyToolpathInvariants, ANaNInAPathIsCaught) {

@@ -42,7 +42,7 @@ ordered_json typed(const SettingInfo& info, const std::string& value) {
     case Type::boolean: return value == "true";
     case Type::choice: return value;
     case Type::text:
-      if (info.or_auto && value != "auto") return ordered_json::parse(value);
+      if (info.or_auto && value != info.auto_word) return ordered_json::parse(value);
       return value;
   }
   return value;
@@ -59,9 +59,10 @@ std::string kind(const SettingInfo& info) {
       return "one of " + list;
     }
     case Type::text:
-      if (info.or_auto) return "auto or a number, " + settings::range_text(info);
+      if (info.or_auto) return info.auto_word + " or a number, " + settings::range_text(info);
       if (info.pairs) return "z:overhang,... pairs (" + info.unit + "), z increasing; empty: none";
       if (info.colour) return "an sRGB colour #rrggbb";
+      if (info.direction) return "normal, an elevation EL or AZ,EL (degrees, EL in -90..90)";
       return "text";
   }
   return "text";
@@ -97,7 +98,7 @@ std::string shown(const SettingInfo& info, const std::string& value, std::size_t
     if (escaped.size() > max_length) escaped = escaped.substr(0, max_length - 4) + "...\"";
     return escaped;
   }
-  if (info.unit.empty() || value == "auto") return value;
+  if (info.unit.empty() || (info.or_auto && value == info.auto_word)) return value;
   return value + " " + info.unit;
 }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <initializer_list>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <system_error>
@@ -148,6 +149,11 @@ hatch::HatchSettings hatch_settings(const Settings& s) {
   h.even_layers_black = s.text("first_layer_colour") == "black";
   h.vertical = s.flag("vertical_hatching");
   h.diagonal = s.flag("diagonal_hatching");
+  h.blend = s.text("hatch_blend") == "sum" ? hatch::Blend::sum : hatch::Blend::seen;
+  if (const auto view = s.direction("view_direction")) {
+    h.view_azimuth_deg = (*view)[0];
+    h.view_elevation_deg = (*view)[1];
+  }
   if (!s.flag("hatching")) {
     // Without hatching the outlines stay where the slicer put them: no offset of any kind.
     h.static_offset_mm = 0;

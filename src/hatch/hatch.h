@@ -11,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,15 @@ using Vec3 = std::array<double, 3>;
 
 enum class Colour { black, white };
 
+// How the outline offsets of vertical and sloped surfaces are combined.
+//  sum:  the paper's figure-1 prints: C + (eq. 1 - C) + k (eq. 2 - C), each for its own view
+//        (eq. 1 from the side, eq. 2 from above), added.
+//  seen: one offset from what the eye sees of the layers' steps from the viewing direction: each
+//        layer shows its top band (the tread, widened by the offsets) and its side (the riser,
+//        partly hidden by the sag of an overhanging layer above or hanging over the one below);
+//        the offset is the one whose seen white share is L (seen_offset below).
+enum class Blend { seen, sum };
+
 struct HatchSettings {
   double sampling_mm = 0.1;      // distance between samples along outlines
   double static_offset_mm = 0.1;  // C
@@ -36,8 +46,14 @@ struct HatchSettings {
   double max_slope_deg = 80.0;    // theta_max: |nz / n_xy| is clamped at tan(theta_max)
   double bevel_ratio = 1.1;       // b > 1
   bool even_layers_black = true;  // layer parity decides the colour
-  bool vertical = true;           // use eq. 1 (vertical hatching)
-  bool diagonal = true;           // use eq. 2 (diagonal hatching), weighted by k
+  bool vertical = true;           // use eq. 1 (vertical hatching); seen: rely on the sag
+  bool diagonal = true;           // use eq. 2 (diagonal hatching), weighted by k; seen: rely on the top bands
+  Blend blend = Blend::seen;
+  // seen: the elevation (degrees, -90..90, positive from above) the print is made to be seen
+  // from, NaN: each surface from along its normal ("normal"); and the azimuth (degrees, the
+  // preview's camera convention: 0 looks along +y at the -y face), NaN: every surface faced.
+  double view_elevation_deg = std::numeric_limits<double>::quiet_NaN();
+  double view_azimuth_deg = std::numeric_limits<double>::quiet_NaN();
   // Inward corners: eq. 3's shortcut (the paper's rule, for hatching), or, for constant insets,
   // the two offset segments joined through the corner itself, so that the winding rule cuts
   // the loop exactly wherever the offset swallows short segments (offset_regions sets this).
@@ -62,7 +78,24 @@ double vertical_offset(double white_share, double layer_height, Colour colour, c
 // magnitude of nz, on surfaces facing down as up: see offsets.cpp.
 double diagonal_offset(double white_share, double layer_height, const Vec3& normal, Colour colour,
                        const HatchSettings& settings);
-// The combination used for the paper's prints: C + (dv - C) w_v + (dd - C) k.
+// Blend::seen. A surface whose unit normal rises at phi (|nz| = sin phi; clamped at theta_max)
+// has layer outlines s = h tan phi apart. Offsets +D/2 on white and -D/2 on black layers (about
+// C) widen the white top bands to s + D and narrow the black ones to s - D; where a layer
+// overhangs the one below by o, its outer side sags z(o) = min(o / A, h) (or the sag table's
+// inverse). Seen from elevation E above the surface's horizon in the plane of its profile (E =
+// phi for "normal"; surfaces facing down are mirrored), band widths project by sin E and side
+// heights by cos E, so the white share seen is
+//   1/2 + (D sin E + Z(D) cos E) / (2 (s sin E + h cos E))
+// (seen from across its horizon or from behind, the part that is hidden is taken off: see
+// offsets.cpp),
+// Z(D) = sgn(D) z(|D| - s) facing up (only a layer pushed out beyond the step overhangs),
+// Z(D) = z(s + D) - z(s - D) facing down (every layer overhangs the one below by s). This is
+// linear in D between the sag's kinks, so the D that shows L is found exactly. It is eq. 1 for a
+// vertical wall seen from the side (D = (2L - 1) A h) and eq. 2 with k = 1 seen from above
+// (D = (2L - 1) s).
+double seen_offset(double white_share, double layer_height, const Vec3& normal, Colour colour,
+                   const HatchSettings& settings);
+// The offset of the settings' blend: seen_offset, or the paper's sum C + (dv - C) w_v + (dd - C) k.
 double hatch_offset(double white_share, double layer_height, const Vec3& normal, Colour colour,
                     const HatchSettings& settings);
 

@@ -2,6 +2,7 @@
 // Eq. 1 and 2 of DESIGN.md and their combination; layer colours; settings checks.
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/error.h"
 #include "hatch/hatch.h"
@@ -26,6 +27,30 @@ double overhang_for_sag(double z, double layer_height, const HatchSettings& s) {
   return t.back()[1];
 }
 
+// The sag model inverted: how far (mm) the outer side of a bead that overhangs the layer below
+// by o (mm) hangs down, at most the layer's height.
+double sag_of_overhang(double o, double h, const HatchSettings& s) {
+  if (!(o > 0)) return 0;
+  double z = h;
+  if (s.sag_table.empty()) {
+    if (s.sag_ratio > 0) z = o / s.sag_ratio;
+  } else {
+    const auto& t = s.sag_table;  // (z, overhang) rows, z increasing
+    if (o <= t.front()[1]) {
+      z = t.front()[1] > 0 ? t.front()[0] * o / t.front()[1] : t.front()[0];
+    } else {
+      z = t.back()[0];
+      for (std::size_t i = 1; i < t.size(); ++i) {
+        if (o <= t[i][1]) {  // then t[i][1] > t[i - 1][1]: o lies beyond the previous row
+          z = t[i - 1][0] + (o - t[i - 1][1]) / (t[i][1] - t[i - 1][1]) * (t[i][0] - t[i - 1][0]);
+          break;
+        }
+      }
+    }
+  }
+  return std::min(z, h);
+}
+
 }  // namespace
 
 void validate(const HatchSettings& s) {
@@ -39,6 +64,8 @@ void validate(const HatchSettings& s) {
   require(std::isfinite(s.diagonal_weight) && s.diagonal_weight >= 0 && s.diagonal_weight <= 2, "diagonal_weight",
           "must lie in [0, 2]");
   require(s.max_slope_deg > 0 && s.max_slope_deg < 90, "max_slope_deg", "must lie in (0, 90) degrees");
+  require(std::isnan(s.view_elevation_deg) || (s.view_elevation_deg >= -90 && s.view_elevation_deg <= 90),
+          "view_elevation_deg", "must lie in [-90, 90] degrees (or be normal)");
   require(std::isfinite(s.bevel_ratio) && s.bevel_ratio > 1, "bevel_ratio", "must be greater than 1");
   for (std::size_t i = 0; i < s.sag_table.size(); ++i) {
     require(std::isfinite(s.sag_table[i][0]) && std::isfinite(s.sag_table[i][1]) && s.sag_table[i][0] >= 0 &&
@@ -74,7 +101,93 @@ double diagonal_offset(double L, double h, const Vec3& n, Colour colour, const H
   return s.static_offset_mm + 0.5 * (2 * L - 1) * h * slope * colour_sign(colour);
 }
 
+double seen_offset(double L, double h, const Vec3& n, Colour colour, const HatchSettings& s) {
+  if (!s.vertical && !s.diagonal) return s.static_offset_mm;
+  const double horizontal = std::hypot(n[0], n[1]);
+  const double rise = std::abs(n[2]);
+  const double max_slope = s.max_slope_deg * kPi / 180.0;
+  const double phi = std::min(horizontal > 0 || rise > 0 ? std::atan2(rise, horizontal) : 0.0, max_slope);
+  const bool facing_down = n[2] < 0;
+  const double step = h * std::tan(phi);  // s: between consecutive outlines
+  // The view in the plane of the surface's profile (its horizontal facing and z), mirrored when
+  // it faces down: beta = the angle from the horizontal facing out towards the eye.
+  double beta = phi;  // "normal": along the normal
+  if (!std::isnan(s.view_elevation_deg)) {
+    const double el = s.view_elevation_deg * kPi / 180.0;
+    double out = std::cos(el), up = std::sin(el);  // no azimuth: the eye faces the surface
+    if (!std::isnan(s.view_azimuth_deg) && horizontal > 0) {
+      const double az = s.view_azimuth_deg * kPi / 180.0;  // the preview's camera convention
+      out = (std::sin(az) * std::cos(el) * n[0] - std::cos(az) * std::cos(el) * n[1]) / horizontal;
+    }
+    beta = std::atan2(facing_down ? -up : up, out);
+  }
+  // What shows of one layer, projected (P), and what the design counts of the band (tread) and
+  // of the side: towards the surface (0 <= beta <= 90) the bands and the sides; from across its
+  // horizon (beta < 0: facing down seen from above) the sides only, their tops hidden behind the
+  // layer that overhangs them by s, P = h cos E - s sin E; from behind (beta > 90) the bands only,
+  // shadowed by the sides, P = s sin E - h cos E, the sag out of sight.
+  double elevation = std::abs(beta), seen_per_layer = 0;
+  bool sides_seen = true;
+  if (beta >= 0 && beta <= kPi / 2) {
+    seen_per_layer = step * std::sin(elevation) + h * std::cos(elevation);
+  } else if (beta < 0 && beta > -kPi / 2) {
+    seen_per_layer = h * std::cos(elevation) - step * std::sin(elevation);
+  } else if (beta > kPi / 2) {
+    elevation = kPi - beta;
+    seen_per_layer = step * std::sin(elevation) - h * std::cos(elevation);
+    sides_seen = false;
+  }
+  if (!(seen_per_layer > 1e-9 * h)) return s.static_offset_mm;  // not seen from there
+  const double sin_e = std::sin(elevation), cos_e = std::cos(elevation);
+  const double target = (2 * L - 1) * seen_per_layer;
+  const double tread = s.diagonal ? sin_e : 0.0;  // what the design relies on
+  const double side = s.vertical && sides_seen ? cos_e : 0.0;
+  const auto sag = [&](double o) { return sag_of_overhang(o, h, s); };
+  const auto seen = [&](double d) {  // 2 P (white share - 1/2) for a white-minus-black offset d
+    const double z = facing_down ? sag(step + d) - sag(step - d) : (d >= 0 ? sag(d - step) : -sag(-d - step));
+    return d * tread + z * side;
+  };
+  // Piecewise linear between the sag's kinks (overhangs 0, the table's rows, full sag), mapped to
+  // D; found exactly between the two kinks that bracket the target.
+  const double full_sag = std::max(overhang_for_sag(h, h, s), 0.0);
+  const double cap = 2 * (step + h) + full_sag;
+  thread_local std::vector<double> at;
+  at.assign({-cap, 0.0, cap});
+  const auto kink = [&](double o) {
+    for (const double d : {step + o, -(step + o), o - step, step - o})
+      if (std::abs(d) < cap) at.push_back(d);
+  };
+  kink(0.0);
+  kink(full_sag);
+  for (const auto& row : s.sag_table) kink(row[1]);
+  std::sort(at.begin(), at.end());
+  thread_local std::vector<double> g;
+  g.resize(at.size());
+  for (std::size_t i = 0; i < at.size(); ++i) g[i] = seen(at[i]);
+  // seen() does not decrease: the D that show the target form an interval [first, last] (more
+  // than a point where the sag or the bands do not change, e.g. a vertical wall seen from the
+  // side at L = 1/2); the offset nearest to none is taken.
+  double first = at.back(), last = at.front();
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    if (g[i] >= target) {
+      first = i == 0 || g[i] == g[i - 1] ? at[i] : at[i - 1] + (target - g[i - 1]) / (g[i] - g[i - 1]) * (at[i] - at[i - 1]);
+      break;
+    }
+  }
+  for (std::size_t i = at.size(); i-- > 0;) {
+    if (g[i] <= target) {
+      last = i + 1 == at.size() || g[i] == g[i + 1] ? at[i]
+                                                     : at[i] + (target - g[i]) / (g[i + 1] - g[i]) * (at[i + 1] - at[i]);
+      break;
+    }
+  }
+  // (Roundings can leave first a hair beyond last where the interval is one point.)
+  const double d = std::clamp(0.0, std::min(first, last), std::max(first, last));
+  return s.static_offset_mm + 0.5 * d * colour_sign(colour);
+}
+
 double hatch_offset(double L, double h, const Vec3& n, Colour colour, const HatchSettings& s) {
+  if (s.blend == Blend::seen) return seen_offset(L, h, n, colour, s);
   const double c = s.static_offset_mm;
   double d = c;
   if (s.vertical) d += vertical_offset(L, h, colour, s) - c;

@@ -99,6 +99,33 @@ std::vector<std::array<double, 2>> parse_pairs(const std::string& text) {
   return out;
 }
 
+// "normal", "EL" or "AZ,EL" (EL in [-90, 90], AZ any finite angle, taken modulo 360 into
+// [0, 360)): {AZ or NaN, EL}; nullopt for normal. Throws std::invalid_argument.
+std::optional<std::array<double, 2>> parse_direction(const std::string& text) {
+  const std::string s = trimmed(text);
+  if (s == "normal") return std::nullopt;
+  // preview --view's names, as their numbers
+  static const std::pair<const char*, std::array<double, 2>> named[] = {
+      {"front", {0, 0}}, {"right", {90, 0}}, {"back", {180, 0}}, {"left", {270, 0}}, {"top", {0, 90}},
+      {"iso", {45, 35.264}}};
+  for (const auto& [name, direction] : named)
+    if (s == name) return direction;
+  const auto comma = s.find(',');
+  const auto el = parse_number(comma == std::string::npos ? s : s.substr(comma + 1));
+  const auto az = comma == std::string::npos ? std::optional<double>(std::nan("")) : parse_number(s.substr(0, comma));
+  if (!el || !az) {
+    throw std::invalid_argument("expected normal, an elevation EL, AZ,EL in degrees or a view name (front, right, back, "
+                                "left, top, iso), got '" + text + "'");
+  }
+  if (*el < -90 || *el > 90) throw std::invalid_argument("the elevation " + format_number(*el) + " is outside -90..90 deg");
+  double a = *az;
+  if (!std::isnan(a)) {
+    a = std::fmod(a, 360.0);
+    if (a < 0) a += 360.0;
+  }
+  return std::array<double, 2>{a, *el};
+}
+
 // The canonical text of `value` for `info`, or throws std::invalid_argument with the reason
 // (without the key; the caller adds it).
 std::string canonical(const SettingInfo& info, const std::string& value) {
@@ -134,11 +161,16 @@ std::string canonical(const SettingInfo& info, const std::string& value) {
     }
     case Type::text:
       if (info.or_auto) {
-        if (trimmed(value) == "auto") return "auto";
+        if (trimmed(value) == info.auto_word) return info.auto_word;
         const auto v = parse_number(value);
-        if (!v) throw std::invalid_argument("expected auto or a finite number, got '" + value + "'");
+        if (!v) throw std::invalid_argument("expected " + info.auto_word + " or a finite number, got '" + value + "'");
         if (*v < info.min || *v > info.max) throw out_of_range(trimmed(value));
         return format_number(*v);
+      }
+      if (info.direction) {
+        const auto d = parse_direction(value);
+        if (!d) return "normal";
+        return std::isnan((*d)[0]) ? format_number((*d)[1]) : format_number((*d)[0]) + "," + format_number((*d)[1]);
       }
       if (info.colour) {
         const auto c = colour::parse_hex(trimmed(value));
@@ -203,7 +235,7 @@ std::string profile_value_text(const SettingInfo& info, const nlohmann::json& j)
     case Type::text:
       if (j.is_string()) return j.get<std::string>();
       // Long G-code reads better in a profile as an array of lines.
-      if (j.is_array() && !info.or_auto && !info.pairs && !info.colour) {
+      if (j.is_array() && !info.or_auto && !info.pairs && !info.colour && !info.direction) {
         std::string lines;
         for (std::size_t i = 0; i < j.size(); ++i) {
           if (!j[i].is_string()) throw std::invalid_argument("line " + std::to_string(i + 1) + " of the array is not a string");
@@ -211,8 +243,8 @@ std::string profile_value_text(const SettingInfo& info, const nlohmann::json& j)
         }
         return lines;
       }
-      throw wrong(info.or_auto ? "auto or a number"
-                               : (info.pairs || info.colour ? "a string" : "a string or an array of lines"));
+      throw wrong(info.or_auto ? info.auto_word + " or a number"
+                               : (info.pairs || info.colour || info.direction ? "a string" : "a string or an array of lines"));
   }
   throw wrong("a value");
 }
@@ -392,7 +424,7 @@ std::optional<double> Settings::number_or_auto(const std::string& key) const {
   const SettingInfo& info = info_of(key, {Type::text});
   if (!info.or_auto) throw std::logic_error("setting '" + key + "' is not a number or auto");
   const std::string& value = values_.at(key);
-  if (value == "auto") return std::nullopt;
+  if (value == info.auto_word) return std::nullopt;
   return parse_number(value);
 }
 
@@ -400,6 +432,12 @@ std::vector<std::array<double, 2>> Settings::pairs(const std::string& key) const
   const SettingInfo& info = info_of(key, {Type::text});
   if (!info.pairs) throw std::logic_error("setting '" + key + "' is not a list of pairs");
   return parse_pairs(values_.at(key));
+}
+
+std::optional<std::array<double, 2>> Settings::direction(const std::string& key) const {
+  const SettingInfo& info = info_of(key, {Type::text});
+  if (!info.direction) throw std::logic_error("setting '" + key + "' is not a direction");
+  return parse_direction(values_.at(key));  // canonical text: always parses
 }
 
 colour::Srgb Settings::colour(const std::string& key) const {

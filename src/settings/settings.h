@@ -31,9 +31,11 @@ struct SettingInfo {
   double min = 0, max = 0;    // valid range for number/integer (inclusive); for or_auto text too
   std::vector<std::string> choices;  // for Type::choice
   std::string section;    // the heading it is listed under, e.g. "mesh & slicing"
-  bool or_auto = false;   // text: "auto" or a number in [min, max] (read with number_or_auto)
+  bool or_auto = false;   // text: auto_word or a number in [min, max] (read with number_or_auto)
+  std::string auto_word = "auto";  // the word or_auto settings take instead of a number
   bool pairs = false;     // text: "a:b,c:d,..." pairs of numbers >= 0, a increasing (read with pairs)
   bool colour = false;    // text: an sRGB colour "#rrggbb", kept in lower case (read with colour)
+  bool direction = false; // text: "normal", an elevation EL or "AZ,EL" in degrees (read with direction)
 };
 
 // Every setting, in the order `hatch3d settings` lists them.
@@ -65,9 +67,12 @@ class Settings {
   int integer(const std::string& key) const;
   bool flag(const std::string& key) const;
   const std::string& text(const std::string& key) const;  // text or choice
-  std::optional<double> number_or_auto(const std::string& key) const;  // nullopt: "auto"
+  std::optional<double> number_or_auto(const std::string& key) const;  // nullopt: its auto_word
   std::vector<std::array<double, 2>> pairs(const std::string& key) const;  // empty text: none
   colour::Srgb colour(const std::string& key) const;
+  // A direction setting: nullopt for "normal"; else {azimuth, elevation} in degrees, the
+  // azimuth NaN when only an elevation was given.
+  std::optional<std::array<double, 2>> direction(const std::string& key) const;
   const std::string& value_text(const std::string& key) const;  // any type, in its canonical text
 
   // Every key with its value, in all_settings() order (for the report and G-code comments).

@@ -34,9 +34,16 @@ class Registry {
     list_.back().choices = std::move(choices);
   }
   // Text that is "auto" or a number in [min, max].
-  void number_or_auto(std::string key, std::string unit, double min, double max, std::string meaning) {
-    add(std::move(key), Type::text, std::move(unit), "auto", min, max, std::move(meaning));
+  void number_or_auto(std::string key, std::string unit, double min, double max, std::string meaning,
+                      std::string word = "auto") {
+    add(std::move(key), Type::text, std::move(unit), word, min, max, std::move(meaning));
     list_.back().or_auto = true;
+    list_.back().auto_word = std::move(word);
+  }
+  // Text holding "normal", an elevation or "AZ,EL".
+  void direction(std::string key, std::string def, std::string meaning) {
+    add(std::move(key), Type::text, "deg", std::move(def), 0, 0, std::move(meaning));
+    list_.back().direction = true;
   }
   // Text holding an sRGB colour "#rrggbb".
   void colour(std::string key, std::string def, std::string meaning) {
@@ -119,11 +126,18 @@ std::vector<SettingInfo> make_list() {
            "the material's sag model A: an overhang of A x s mm sags s mm; vertical hatching's largest offset is "
            "a = A h / 2 for a layer h thick (1.6: 0.08 mm at 0.1 mm)");
   r.pairs("sag_table", "mm", "measured sag model \"z:overhang,...\" with z increasing (empty: linear, from sag_ratio)");
-  r.number("diagonal_weight", "", "0.95", 0, 2, "weight of diagonal hatching (eq. 2) added to vertical hatching (k)");
+  r.number("diagonal_weight", "", "0.95", 0, 2, "hatch_blend sum: weight of diagonal hatching (eq. 2) added to vertical hatching (k)");
   r.number("max_slope", "deg", "80", 1, 89, "surfaces flatter than this from vertical get this slope's offset (theta_max)");
   r.number("bevel_ratio", "", "1.1", 1.01, 10, "outward corners moving more than this times their neighbours' offsets are bevelled (b)");
-  r.boolean("vertical_hatching", "true", "use eq. 1: offsets from the sag of overhanging beads (sides of layers)");
-  r.boolean("diagonal_hatching", "true", "use eq. 2: offsets scaled by the slope (sloped surfaces)");
+  r.choice("hatch_blend", {"seen", "sum"},
+           "seen: one offset from what the eye sees of each layer's top band and side from view_direction (sag "
+           "included); sum: the paper's eq. 1 + diagonal_weight x eq. 2");
+  r.direction("view_direction", "normal",
+              "hatch_blend seen: where the print is made to be seen from: normal (each surface square on), an "
+              "elevation EL (0 level with it, 90 from above, -90 from below; every side faced), or AZ,EL as preview "
+              "--view gives it, or one of its names (one view: iso is 45,35.264)");
+  r.boolean("vertical_hatching", "true", "use eq. 1: offsets from the sag of overhanging beads (sides of layers); seen: rely on the sag");
+  r.boolean("diagonal_hatching", "true", "use eq. 2: offsets scaled by the slope (sloped surfaces); seen: rely on the layers' top bands");
   r.choice("first_layer_colour", {"black", "white"}, "colour of the first layer; layers alternate from it");
 
   r.section("walls & skin");

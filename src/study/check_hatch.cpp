@@ -38,6 +38,17 @@ bool finite(const std::vector<hatch::Vec2>& ring) {
 
 double offset_bound(const hatch::HatchSettings& s, double h) {
   double bound = std::abs(s.static_offset_mm);
+  if (s.blend == hatch::Blend::seen) {
+    if (!s.vertical && !s.diagonal) return bound;
+    // seen_offset never moves a layer by more than half its search range, 2 (s + h) + the
+    // overhang of full sag, with s at the steepest step h tan(max slope).
+    double full_sag = s.sag_ratio * h;  // A h
+    if (!s.sag_table.empty()) {
+      full_sag = 0;
+      for (const auto& row : s.sag_table) full_sag = std::max(full_sag, row[1]);
+    }
+    return bound + 0.5 * (2 * (h * std::tan(s.max_slope_deg * kPi / 180.0) + h) + full_sag);
+  }
   if (s.vertical) {
     double vertical = 0.5 * s.sag_ratio * h;  // a = A h / 2
     if (!s.sag_table.empty()) {

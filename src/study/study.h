@@ -135,8 +135,9 @@ constexpr double kVolumeTolerance = 0.02;
 // bbox x·y area × the thickest layer of the mesh's volume.
 std::optional<Broken> check_slice(const slice::LayerStack& stack, const mesh::TexturedMesh& mesh);
 
-// The largest |offset| the hatching may give: |C| + the vertical term's amplitude (a = A h / 2, or half the
-// sag table's largest overhang) + k · h/2 · tan(max slope) for the diagonal term.
+// The largest |offset| the hatching may give: with hatch_blend sum, |C| + the vertical term's
+// amplitude (a = A h / 2, or half the sag table's largest overhang) + k · h/2 · tan(max slope) for
+// the diagonal term; with seen, |C| + half of seen_offset's search range.
 double offset_bound(const hatch::HatchSettings& settings, double layer_height);
 
 // Hatch: every point finite; each region's outer counter-clockwise, its holes clockwise, no two
