@@ -165,6 +165,15 @@ void check_tone_error(const std::string& dir) {
     }
     EXPECT_GT(row["time_hatched_s"].get<double>(), 0) << name;
     EXPECT_GT(row["time_plain_s"].get<double>(), 0) << name;
+    // Where the physics holds even at --quick's coarse layers and pixels: hatch3d's print made for
+    // the view (tone_model=luminance, hatch_blend=seen) at most halves the paper's tone error,
+    // seen from the side, from above, from below and from iso.
+    static const std::set<std::string> halved = {"fig5",       "fig5_above",     "fig6",       "fig6_below",
+                                                 "fig8_vertical", "sample_can", "sample_can_iso", "sample_plaque_iso",
+                                                 "sample_sphere", "sample_sphere_iso"};
+    if (halved.count(name)) {
+      EXPECT_LE(row["seen"]["mae"].get<double>(), 0.5 * row["paper"]["mae"].get<double>()) << name;
+    }
     if (name == "fig5") {  // vertical hatching of a gradient follows it, on the whole view and its face
       for (const char* which : {"paper", "luminance", "seen"}) {
         EXPECT_GT(row[which]["correlation"].get<double>(), 0) << which;
