@@ -25,13 +25,21 @@ inline std::string slurp(const std::string& path) {
   return s.str();
 }
 
+// "Suite_Name" of the running test, one path component: parametrised tests' names hold '/'
+// ("Slices/CliPreviewGcode.Each.../CanMarlin"), which would name folders that do not exist.
+inline std::string test_name() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = std::string(info->test_suite_name()) + "_" + info->name();
+  for (char& c : name)
+    if (c == '/') c = '_';
+  return name;
+}
+
 // `args` are appended to the binary's path as a shell command line.
 inline CliRun run_cli(const std::string& args) {
   // ctest runs tests in parallel: name the capture files after the test and the call.
   static int call = 0;
-  const std::string stem = ::testing::TempDir() + "cli_" +
-                           ::testing::UnitTest::GetInstance()->current_test_info()->test_suite_name() + "_" +
-                           ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + std::to_string(call++);
+  const std::string stem = ::testing::TempDir() + "cli_" + test_name() + "_" + std::to_string(call++);
   const std::string out = stem + ".out", err = stem + ".err";
   const std::string command = std::string(HATCH3D_CLI) + " " + args + " >" + out + " 2>" + err;
   const int status = std::system(command.c_str());
@@ -46,9 +54,7 @@ inline std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
 // A fresh output folder named after the test (it does not exist yet: the command creates it).
 inline std::string out_dir(const std::string& suffix = "") {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) /
-                                    ("hatch3d_" + std::string(info->test_suite_name()) + "_" + info->name() + suffix);
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("hatch3d_" + test_name() + suffix);
   std::filesystem::remove_all(dir);
   return dir.string();
 }
