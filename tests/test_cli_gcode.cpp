@@ -1050,6 +1050,54 @@ std::vector<std::array<double, 2>> hull_of(std::vector<std::array<double, 2>> p)
   return h;
 }
 
+// --tone-source and --default-grey are the settings tone_source and default_grey: the G-code and
+// the report record what the run used, and given, they win over the profile and --set.
+TEST(CliGcode, ToneOptionsAreWhatTheGcodeAndReportRecord) {
+  const std::string dir = test::out_dir();
+  fs::create_directories(dir);
+  const std::string profile = dir + "/blue.json";
+  std::ofstream(profile) << R"({"name": "blue", "settings": {"tone_source": "blue", "default_grey": 0.2}})";
+  const std::string mesh = test::quoted(test::project_data("samples/cube/cube.obj"));
+  // The G-code without its ;SETTING lines (what the printer does), and the recorded values.
+  struct Run {
+    std::string body, source, grey;
+  };
+  const auto slice = [&](const std::string& name, const std::string& options) {
+    const std::string stem = dir + "/" + name;
+    const CliResult r = run_hatch3d("slice -q " + mesh + " --set layer_height=0.2 --set first_layer_height=0.2 " + options +
+                                        " -o '" + stem + ".gcode' --report '" + stem + ".json'",
+                                    stem, false);
+    EXPECT_EQ(r.code, 0) << r.err;
+    Run run;
+    std::istringstream in(test::slurp(stem + ".gcode"));
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind(";SETTING ", 0) != 0) run.body += line + "\n";
+      if (line.rfind(";SETTING tone_source = ", 0) == 0) run.source = line.substr(23);
+      if (line.rfind(";SETTING default_grey = ", 0) == 0) run.grey = line.substr(24);
+    }
+    const json report = json::parse(test::slurp(stem + ".json"));
+    EXPECT_EQ(report["settings"]["tone_source"], run.source) << name;
+    EXPECT_EQ(report["settings"]["default_grey"], run.grey) << name;
+    return run;
+  };
+  const Run plain = slice("default", ""), red = slice("red", "--tone-source red --default-grey 0.7");
+  EXPECT_EQ(plain.source, "lightness");
+  EXPECT_EQ(red.source, "red");
+  EXPECT_EQ(red.grey, "0.7");
+  EXPECT_NE(red.body, plain.body) << "a grey texture's red value is not its lightness";
+  // The flag over --set and over the profile; without the flag the profile's value is used.
+  const Run over_set = slice("over_set", "--set tone_source=blue --tone-source red --default-grey 0.7");
+  EXPECT_EQ(over_set.source, "red");
+  EXPECT_EQ(over_set.body, red.body);
+  const Run over_profile = slice("over_profile", "--profile " + test::quoted(profile) + " --tone-source lightness --default-grey 0.5");
+  EXPECT_EQ(over_profile.source, "lightness");
+  EXPECT_EQ(over_profile.grey, "0.5");
+  EXPECT_EQ(over_profile.body, plain.body);
+  const Run from_profile = slice("from_profile", "--profile " + test::quoted(profile));
+  EXPECT_EQ(from_profile.source, "blue");
+  EXPECT_EQ(from_profile.grey, "0.2");
+}
+
 TEST(CliGcode, OozeShieldIsAWallAroundThePartOnEveryLayerByThatLayersTool) {
   const std::string dir = test::out_dir();
   fs::create_directories(dir);

@@ -72,8 +72,9 @@ hatch::HatchSettings hatch_settings(const HatchOutlinesOptions& o, const setting
 int run_hatch_outlines(const MeshOptions& mesh_options, const HatchOutlinesOptions& o) {
   // Every setting is checked before the (possibly long) load, and before DIR is touched.
   const mesh::LoadOptions load = mesh_options.load_options();
-  const settings::Settings values = read_settings(o.settings);
-  const texture::ToneOptions tone = resolved_tone_options(values, mesh_options);
+  settings::Settings values = read_settings(o.settings);
+  apply_tone_options(mesh_options, values);
+  const texture::ToneOptions tone = tone_options(values);
   const tone::ToneMap tone_map(tone_settings(values, tone.source));
   slice::SliceOptions settings = o.slicing.slice_options(slice_options(values));
   const hatch::HatchSettings hatching = hatch_settings(o, values);

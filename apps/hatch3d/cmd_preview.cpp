@@ -209,7 +209,7 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
   mesh_options.tone_options();  // its errors now, not after the work
   // Mesh-input settings (a G-code brings its own).
   std::optional<PrintSetup> setup;
-  if (!gcode_input) setup = print_setup(o.settings, o.no_hatching);
+  if (!gcode_input) setup = print_setup(o.settings, mesh_options, o.no_hatching);
   const std::string metrics = o.compare ? (o.metrics.empty() ? metrics_path(o.output) : o.metrics) : std::string();
   check_can_write(o.output);
   if (!metrics.empty()) {
@@ -247,6 +247,7 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
       clock.lap("read G-code");
       for (const auto& w : gcode->warnings) warnings.emplace_back(mesh_options.path, w);
       settings = settings_of(*gcode, mesh_options.path);
+      apply_tone_options(mesh_options, settings);  // how to read the mesh's tones, as given
       colours = render::tool_colours(*gcode);
       const auto said = [&](const char* key) {
         return std::any_of(gcode->settings.begin(), gcode->settings.end(), [&](const auto& kv) { return kv.first == key; });
@@ -280,7 +281,7 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
     if (want_mesh || !gcode_input) {
       MeshOptions mo = mesh_options;
       mo.path = mesh_path;
-      tone_source = resolved_tone_options(settings, mesh_options);
+      tone_source = tone_options(settings);
       LoadedMesh loaded = load_with_tones(mo, load, tone_source, bar.callback());
       m = std::move(loaded.mesh);
       tones = std::move(loaded.tones);

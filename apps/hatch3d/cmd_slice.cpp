@@ -56,12 +56,12 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
   // The report's folder is checked now: a report that cannot be written after the G-code was
   // renamed into place would leave a file behind an error.
   if (!o.report.empty()) check_can_write(o.report);
-  const PrintSetup setup = print_setup(o.settings, o.no_hatching);
+  const PrintSetup setup = print_setup(o.settings, mesh_options, o.no_hatching);
   const settings::Settings& settings = setup.settings;
   const toolpath::ToolpathSettings& planning = setup.planning;
   const bool hatched = setup.hatched;
   const mesh::LoadOptions load = mesh_options.load_options();
-  const texture::ToneOptions tone = resolved_tone_options(settings, mesh_options);
+  const texture::ToneOptions tone = tone_options(settings);
   const tone::ToneMap tone_map(tone_settings(settings, tone.source));
   const Filaments filament = filaments(settings);
 

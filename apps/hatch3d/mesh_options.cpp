@@ -26,10 +26,10 @@ void add_mesh_options(CLI::App& command, MeshOptions& o, bool self_intersection_
                      "Also run the whole-mesh self-intersection test (slow on big meshes; crossing outlines are found "
                      "and resolved exactly per layer anyway)");
   }
-  command.add_option("--tone-source", o.tone_source, "lightness (CIE L*), luminance, red, green, blue, alpha")
-      ->capture_default_str();
-  command.add_option("--default-grey", o.default_grey, "Lightness of faces with no texture, vertex colour or material")
-      ->capture_default_str();
+  command.add_option("--tone-source", o.tone_source,
+                     "lightness (CIE L*, the default), luminance, red, green, blue, alpha (the setting tone_source)");
+  command.add_option("--default-grey", o.default_grey,
+                     "Lightness of faces with no texture, vertex colour or material (the setting default_grey, 0.5)");
   command.add_flag("-q,--quiet", o.quiet, "Print no warnings or progress");
 }
 
@@ -48,10 +48,17 @@ mesh::LoadOptions MeshOptions::load_options() const {
 
 texture::ToneOptions MeshOptions::tone_options() const {
   texture::ToneOptions to;
-  to.source = texture::parse_tone_source(tone_source);
-  if (!(default_grey >= 0 && default_grey <= 1)) throw InputError("--default-grey", "must lie in [0, 1]");
-  to.default_grey = default_grey;
+  to.source = texture::parse_tone_source(tone_source.value_or("lightness"));
+  const double grey = default_grey.value_or(0.5);
+  if (!(grey >= 0 && grey <= 1)) throw InputError("--default-grey", "must lie in [0, 1]");
+  to.default_grey = grey;
   return to;
+}
+
+void apply_tone_options(const MeshOptions& options, settings::Settings& settings) {
+  options.tone_options();  // the options' own errors, named as the user typed them
+  if (options.tone_source) settings.set("tone_source", *options.tone_source, "--tone-source");
+  if (options.default_grey) settings.set("default_grey", settings::format_number(*options.default_grey), "--default-grey");
 }
 
 LoadedMesh load_with_tones(const MeshOptions& options, const mesh::LoadOptions& load, const texture::ToneOptions& tone,

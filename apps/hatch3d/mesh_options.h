@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Options every command that reads a mesh shares: units, axes, placement, repair, tones.
 #pragma once
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -8,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "mesh/mesh.h"
+#include "settings/settings.h"
 #include "texture/texture.h"
 
 namespace hatch3d::cli {
@@ -23,13 +25,20 @@ struct MeshOptions {
   bool no_self_intersections = false;  // the commands that test by default
   bool self_intersections = false;     // the commands that do not (slice)
   bool self_intersections_by_default = true;
-  std::string tone_source = "lightness";
-  double default_grey = 0.5;
+  // The settings tone_source and default_grey, when given on the command line.
+  std::optional<std::string> tone_source;
+  std::optional<double> default_grey;
   bool quiet = false;
 
   mesh::LoadOptions load_options() const;      // throws InputError for bad values
-  texture::ToneOptions tone_options() const;   // throws InputError for bad values
+  // For commands without settings: the options given, else lightness and 0.5. Throws InputError.
+  texture::ToneOptions tone_options() const;
 };
+
+// Puts --tone-source and --default-grey, where given, into `settings` (they win over the
+// profile and --set), so that what a run used is what its G-code and report record. Throws
+// InputError naming the option.
+void apply_tone_options(const MeshOptions& options, settings::Settings& settings);
 
 // `self_intersection_test`: whether the whole-mesh self-intersection test runs unless
 // --no-self-intersections says not (true), or only when --self-intersections asks (false).

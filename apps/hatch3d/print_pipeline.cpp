@@ -24,9 +24,10 @@ hatch::HatchSettings plain(hatch::HatchSettings s) {
 
 }  // namespace
 
-PrintSetup print_setup(const SettingsOptions& options, bool no_hatching) {
+PrintSetup print_setup(const SettingsOptions& options, const MeshOptions& mesh_options, bool no_hatching) {
   PrintSetup p;
   p.settings = read_settings(options);
+  apply_tone_options(mesh_options, p.settings);
   if (no_hatching) p.settings.set("hatching", "false", "--no-hatching");
   p.slicing = slice_options(p.settings);
   p.hatching = hatch_settings(p.settings);
@@ -35,15 +36,6 @@ PrintSetup print_setup(const SettingsOptions& options, bool no_hatching) {
   p.hatched = p.settings.flag("hatching");
   if (!p.hatched) p.planning.horizontal_hatching = false;
   return p;
-}
-
-texture::ToneOptions resolved_tone_options(const settings::Settings& settings, const MeshOptions& mesh_options) {
-  texture::ToneOptions tone = tone_options(settings);
-  const texture::ToneOptions cli = mesh_options.tone_options();
-  const MeshOptions defaults;
-  if (mesh_options.tone_source != defaults.tone_source) tone.source = cli.source;
-  if (mesh_options.default_grey != defaults.default_grey) tone.default_grey = cli.default_grey;
-  return tone;
 }
 
 void check_model_fits(const mesh::TexturedMesh& m, const gcode::Machine& printer, const std::string& path) {

@@ -29,12 +29,9 @@ struct PrintSetup {
   bool hatched = true;
 };
 
-// The defaults, the profile, the overrides and --no-hatching, read into each stage's settings.
-// Throws InputError naming the setting.
-PrintSetup print_setup(const SettingsOptions& options, bool no_hatching);
-
-// The tone settings, unless --tone-source / --default-grey were given on the command line.
-texture::ToneOptions resolved_tone_options(const settings::Settings& settings, const MeshOptions& mesh_options);
+// The defaults, the profile, the overrides, the mesh's tone options and --no-hatching, read into
+// each stage's settings. Throws InputError naming the setting.
+PrintSetup print_setup(const SettingsOptions& options, const MeshOptions& mesh_options, bool no_hatching);
 
 // A model larger than the machine is refused before the long part (the exact check of every bead
 // against the build volume, nozzle offsets and all, comes when the G-code is written). Throws
