@@ -1098,6 +1098,43 @@ TEST(CliGcode, ToneOptionsAreWhatTheGcodeAndReportRecord) {
   EXPECT_EQ(from_profile.grey, "0.2");
 }
 
+// Every command that slices takes the same slicing options with the same defaults: the first
+// layer follows the layer height unless told otherwise, so slice-outlines and slice cut the
+// 20 mm cube into the same 100 layers at 0.2 mm, given as a flag or as a setting.
+TEST(CliGcode, EveryCommandSlicesWithTheSameOptionsAndDefaults) {
+  const std::string dir = test::out_dir();
+  fs::create_directories(dir);
+  const std::string mesh = test::quoted(test::project_data("samples/cube/cube.obj"));
+  const auto outline_layers = [&](const std::string& name, const std::string& options) {
+    const CliResult r = run_hatch3d("slice-outlines -q " + mesh + " " + options + " -o '" + dir + "/" + name + "'",
+                                    dir + "/" + name, false);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return json::parse(test::slurp(dir + "/" + name + "/outlines.json"))["layers"].size();
+  };
+  const auto gcode_layers = [&](const std::string& name, const std::string& options) {
+    const std::string stem = dir + "/" + name;
+    const CliResult r =
+        run_hatch3d("slice -q " + mesh + " " + options + " -o '" + stem + ".gcode' --report '" + stem + ".json'", stem, false);
+    EXPECT_EQ(r.code, 0) << r.err;
+    const json report = json::parse(test::slurp(stem + ".json"));
+    EXPECT_EQ(report["settings"]["layer_height"], "0.2") << name << ": what the run used is recorded";
+    EXPECT_NE(test::slurp(stem + ".gcode").find(";SETTING layer_height = 0.2\n"), std::string::npos) << name;
+    return report["layers"].get<std::size_t>();
+  };
+  EXPECT_EQ(outline_layers("outlines_flag", "--layer-height 0.2"), 100u);
+  EXPECT_EQ(outline_layers("outlines_set", "--set layer_height=0.2"), 100u);
+  EXPECT_EQ(gcode_layers("slice_flag", "--layer-height 0.2"), 100u);
+  EXPECT_EQ(gcode_layers("slice_set", "--set layer_height=0.2"), 100u);
+  // A first layer of its own, either way.
+  EXPECT_EQ(gcode_layers("slice_first", "--layer-height 0.2 --first-layer-height 0.3"), 100u);
+  EXPECT_EQ(outline_layers("outlines_first", "--set layer_height=0.2 --set first_layer_height=0.3"), 100u);
+  // A G-code was sliced already: slicing options are refused for it, as --set is.
+  const CliResult g = run_hatch3d("preview -q '" + dir + "/slice_flag.gcode' --layer-height 0.1 -o '" + dir + "/p.png'",
+                                  dir + "/p", false);
+  EXPECT_EQ(g.code, 2);
+  EXPECT_EQ(g.err.rfind("error: --layer-height: applies to a mesh input", 0), 0u) << g.err;
+}
+
 TEST(CliGcode, OozeShieldIsAWallAroundThePartOnEveryLayerByThatLayersTool) {
   const std::string dir = test::out_dir();
   fs::create_directories(dir);

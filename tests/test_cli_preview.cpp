@@ -187,7 +187,8 @@ TEST_P(CliPreviewGcode, PartBoxIsTheMeshBoxWithinTheHatchingOffsets) {
   ASSERT_TRUE(g.transformed);
   const auto s = settings_of(g);
   const double c = std::stod(s.at("static_offset")), ratio = std::stod(s.at("sag_ratio"));
-  const double h = std::stod(s.at("layer_height")), h1 = std::stod(s.at("first_layer_height"));
+  const double h = std::stod(s.at("layer_height"));
+  const double h1 = s.at("first_layer_height") == "auto" ? h : std::stod(s.at("first_layer_height"));  // auto: h
   const mesh::TexturedMesh m = mesh::load_mesh(test::project_data(GetParam().mesh));
   const auto& [lo, hi] = m.report.bbox_mm;
   const render::Box part = render::bead_box(g.beads, false);
@@ -226,7 +227,9 @@ TEST_P(CliPreviewGcode, PrimeTowerAndSkirtKeepTheirRolesBesideThePart) {
   EXPECT_NEAR(t.max[0] - t.min[0], size, line) << "the tower is as wide as prime_tower_size";
   EXPECT_NEAR(t.max[1] - t.min[1], size, line);
   EXPECT_TRUE(t.min[0] > part.max[0] || t.min[1] > part.max[1]) << "the tower stands clear of the part";
-  for (const render::Bead& b : skirt) EXPECT_NEAR(b.to[2], std::stod(s.at("first_layer_height")), 1e-9);
+  const std::string first = s.at("first_layer_height");
+  const double h1 = first == "auto" ? std::stod(s.at("layer_height")) : std::stod(first);
+  for (const render::Bead& b : skirt) EXPECT_NEAR(b.to[2], h1, 1e-9);
 }
 
 INSTANTIATE_TEST_SUITE_P(Slices, CliPreviewGcode, ::testing::ValuesIn(kConfigs),

@@ -236,7 +236,8 @@ TEST(SettingsErrors, BadOverrideValuesNameTheAssignmentAndSayWhy) {
   EXPECT_EQ(e.reason(), "layer_height: -1 is outside 0.01..2 mm");
 
   for (const char* bad : {"layer_height=nan", "layer_height=NaN", "layer_height=inf", "layer_height=-inf",
-                          "layer_height=", "layer_height=0.1mm", "layer_height=0x1", "layer_height=1,5"}) {
+                          "layer_height=", "layer_height=0.1cm", "layer_height=0x1", "layer_height=1,5",
+                          "layer_height=mm"}) {
     e = error_of([&] { s.apply_override(bad); });
     EXPECT_EQ(e.path(), std::string("--set ") + bad);
     EXPECT_TRUE(contains(e.reason(), "layer_height: expected a finite number")) << e.reason();
@@ -528,6 +529,55 @@ TEST(SettingsCli, ErrorsAreOneLineWithExitCode2) {
   EXPECT_TRUE(contains(test::run_cli("settings --set white_extruder=0").err, "replaced by extruder0.colour and extruder1.colour"));
   EXPECT_TRUE(contains(test::run_cli("settings --set amplitude=0.1").err, "replaced by sag_ratio"));
   EXPECT_TRUE(contains(test::run_cli("settings --set extruder0.colour=black").err, "is not an sRGB colour #rrggbb"));
+}
+
+// --- values as people write them ---------------------------------------------------------
+
+TEST(SettingValues, MayCarryTheirUnitAndABareFractionIsNoPercentage) {
+  Settings s;
+  s.set("infill_density", "20%", "test");
+  EXPECT_EQ(s.number("infill_density"), 20);
+  s.set("infill_density", " 15 % ", "test");
+  EXPECT_EQ(s.number("infill_density"), 15);
+  s.set("layer_height", "0.2mm", "test");
+  EXPECT_EQ(s.number("layer_height"), 0.2);
+  s.set("skin_angle", "30 deg", "test");
+  EXPECT_EQ(s.number("skin_angle"), 30);
+  s.set("prime_tower_x", "150 mm", "test");
+  EXPECT_EQ(s.number_or_auto("prime_tower_x"), 150.0);
+  s.set("infill_density", "0.5%", "test");  // said so: half a percent
+  EXPECT_EQ(s.number("infill_density"), 0.5);
+  // Each value prints as `hatch3d settings` shows it, and reads back.
+  EXPECT_EQ(s.value_text("infill_density"), "0.5");
+  const InputError bare = error_of([&] { s.set("infill_density", "0.2", "--set infill_density=0.2"); });
+  EXPECT_EQ(bare.path(), "--set infill_density=0.2");
+  EXPECT_TRUE(contains(bare.reason(), "write 20% for that share")) << bare.reason();
+  const InputError other = error_of([&] { s.set("layer_height", "0.02cm", "--set layer_height=0.02cm"); });
+  EXPECT_TRUE(contains(other.reason(), "expected a finite number (in mm)")) << other.reason();
+  // Only the setting's own unit.
+  EXPECT_THROW(s.set("layer_height", "0.2%", "test"), InputError);
+  // And the same from a profile: 0.2 as a JSON number for a percentage is refused there too.
+  const std::string path = testing::TempDir() + "fraction_profile.json";
+  std::ofstream(path) << R"({"name": "x", "settings": {"infill_density": 0.2}})";
+  const InputError p = error_of([&] { Settings t; t.load_profile(path); });
+  EXPECT_EQ(p.path(), path);
+  EXPECT_TRUE(contains(p.reason(), "infill_density: 0.2 would be 0.2 %")) << p.reason();
+}
+
+TEST(SettingValues, ColorIsTakenForColour) {
+  Settings s;
+  s.set("extruder1.color", "#ffffff", "--set extruder1.color=#ffffff");
+  EXPECT_EQ(s.text("extruder1.colour"), "#ffffff");
+  EXPECT_EQ(s.origin("extruder1.colour"), "--set extruder1.color=#ffffff");
+  s.apply_override("first_layer_color=white");
+  EXPECT_EQ(s.text("first_layer_colour"), "white");
+  EXPECT_EQ(settings::key_of("extruder0.color"), "extruder0.colour");
+  EXPECT_EQ(settings::key_of("no_such_color"), "no_such_color");
+  const std::string path = testing::TempDir() + "color_profile.json";
+  std::ofstream(path) << R"({"name": "x", "settings": {"extruder0.color": "#202020"}})";
+  Settings t;
+  t.load_profile(path);
+  EXPECT_EQ(t.text("extruder0.colour"), "#202020");
 }
 
 // --- filament colours and the tone model --------------------------------------------------

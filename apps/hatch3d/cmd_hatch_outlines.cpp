@@ -74,9 +74,10 @@ int run_hatch_outlines(const MeshOptions& mesh_options, const HatchOutlinesOptio
   const mesh::LoadOptions load = mesh_options.load_options();
   settings::Settings values = read_settings(o.settings);
   apply_tone_options(mesh_options, values);
+  apply_slice_options(o.slicing, values);
   const texture::ToneOptions tone = tone_options(values);
   const tone::ToneMap tone_map(tone_settings(values, tone.source));
-  slice::SliceOptions settings = o.slicing.slice_options(slice_options(values));
+  slice::SliceOptions settings = slice_options(values);
   const hatch::HatchSettings hatching = hatch_settings(o, values);
   const RequestedLayers requested = parse_layers(o.slicing.layers);
   if (o.dir.empty()) throw InputError("-o", "an output folder is required");

@@ -45,6 +45,7 @@ struct PreviewOptions {
   std::optional<double> dpi;
   bool show_tower = false;
   SettingsOptions settings;
+  SliceCliOptions slicing;
   bool no_hatching = false;
   bool texture_only = false;
   bool compare = false;
@@ -177,6 +178,13 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
     throw InputError(o.no_hatching ? "--no-hatching" : !o.settings.profile.empty() ? "--profile" : "--set",
                      "applies to a mesh input: a G-code file was sliced already");
   }
+  if (gcode_input) {
+    for (const auto& [given, option] : {std::pair{o.slicing.layer_height.has_value(), "--layer-height"},
+                                        std::pair{o.slicing.first_layer_height.has_value(), "--first-layer-height"},
+                                        std::pair{o.slicing.plane_position.has_value(), "--plane-position"},
+                                        std::pair{o.slicing.max_gap.has_value(), "--max-gap"}})
+      if (given) throw InputError(option, "applies to a mesh input: a G-code file was sliced already");
+  }
   if (!gcode_input && !o.mesh.empty()) throw InputError("--mesh", "only for a G-code input (the input is the mesh)");
   if (o.px_per_mm && o.dpi) throw InputError("--dpi", "give --dpi or --px-per-mm, not both");
   double ppm = render::kDefaultPxPerMm;
@@ -209,7 +217,7 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
   mesh_options.tone_options();  // its errors now, not after the work
   // Mesh-input settings (a G-code brings its own).
   std::optional<PrintSetup> setup;
-  if (!gcode_input) setup = print_setup(o.settings, mesh_options, o.no_hatching);
+  if (!gcode_input) setup = print_setup(o.settings, mesh_options, o.slicing, o.no_hatching);
   const std::string metrics = o.compare ? (o.metrics.empty() ? metrics_path(o.output) : o.metrics) : std::string();
   check_can_write(o.output);
   if (!metrics.empty()) {
@@ -481,6 +489,7 @@ Command add_preview_command(CLI::App& app) {
   sub->add_option("--margin", o->margin, "Around the default frame, mm")->capture_default_str();
   sub->add_flag("--show-tower", o->show_tower, "Also draw the prime tower and skirt");
   add_settings_options(*sub, o->settings);
+  add_slice_options(*sub, o->slicing);
   sub->add_flag("--no-hatching", o->no_hatching, "Mesh input: the reference print without hatching (no eq. 1-5)");
   sub->add_flag("--texture-only", o->texture_only,
                 "Draw the textured mesh (the target) instead, in the grey the print should show for its tone");

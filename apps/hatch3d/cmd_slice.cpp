@@ -35,6 +35,7 @@ struct SliceCommandOptions {
   std::string output;
   std::string report;
   SettingsOptions settings;
+  SliceCliOptions slicing;
   bool no_hatching = false;
   bool timings = false;
 };
@@ -56,7 +57,7 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
   // The report's folder is checked now: a report that cannot be written after the G-code was
   // renamed into place would leave a file behind an error.
   if (!o.report.empty()) check_can_write(o.report);
-  const PrintSetup setup = print_setup(o.settings, mesh_options, o.no_hatching);
+  const PrintSetup setup = print_setup(o.settings, mesh_options, o.slicing, o.no_hatching);
   const settings::Settings& settings = setup.settings;
   const toolpath::ToolpathSettings& planning = setup.planning;
   const bool hatched = setup.hatched;
@@ -193,6 +194,7 @@ Command add_slice_command(CLI::App& app) {
   add_mesh_options(*sub, *mesh, /*self_intersection_test=*/false);
   sub->add_option("-o,--output", o->output, "Output G-code file")->required();
   add_settings_options(*sub, o->settings);
+  add_slice_options(*sub, o->slicing);
   sub->add_option("--report", o->report, "Also write a JSON report: filament, times (with and without hatching), settings");
   sub->add_flag("--no-hatching", o->no_hatching, "Plain outlines and skins (no eq. 1-5): a reference print");
   sub->add_flag("--timings", o->timings, "Print the wall time of each stage on stderr");

@@ -14,6 +14,7 @@
 #include "apps/hatch3d/mesh_options.h"
 #include "apps/hatch3d/progress_bar.h"
 #include "apps/hatch3d/slice_options.h"
+#include "apps/hatch3d/stage_settings.h"
 #include "core/error.h"
 #include "preview/outlines.h"
 #include "slice/slice.h"
@@ -24,6 +25,7 @@ namespace {
 struct SliceOutlinesOptions {
   std::string dir;
   SliceCliOptions slicing;
+  SettingsOptions settings;
   bool svg = false;
   bool timings = false;
 };
@@ -31,8 +33,11 @@ struct SliceOutlinesOptions {
 int run_slice_outlines(const MeshOptions& mesh_options, const SliceOutlinesOptions& o) {
   // Every setting is checked before the (possibly long) load, and before DIR is touched.
   const mesh::LoadOptions load = mesh_options.load_options();
-  const texture::ToneOptions tone = mesh_options.tone_options();
-  slice::SliceOptions settings = o.slicing.slice_options();
+  settings::Settings values = read_settings(o.settings);
+  apply_tone_options(mesh_options, values);
+  apply_slice_options(o.slicing, values);
+  const texture::ToneOptions tone = tone_options(values);
+  slice::SliceOptions settings = slice_options(values);
   const RequestedLayers requested = parse_layers(o.slicing.layers);
   if (o.dir.empty()) throw InputError("-o", "an output folder is required");
 
@@ -77,6 +82,7 @@ Command add_slice_outlines_command(CLI::App& app) {
   add_mesh_options(*sub, *mesh);
   sub->add_option("-o,--output", o->dir, "Output folder (created if missing)")->required();
   add_slice_options(*sub, o->slicing, "draw");
+  add_settings_options(*sub, o->settings);
   sub->add_flag("--svg", o->svg, "Also write DIR/layer_NNNN.svg for every layer drawn");
   sub->add_flag("--timings", o->timings, "Print the wall time of each loading and slicing step on stderr");
   return {sub, [mesh, o]() -> int {

@@ -176,7 +176,7 @@ int run_case(const CaseOptions& o) {
                                       static_cast<std::size_t>(std::max(1, o.threads)));
     const study::Stage last = parse_stages(o.stages);
     const study::Perturbation perturbation = study::parse_perturbation(o.perturbation);
-    PrintSetup setup = print_setup(o.settings, MeshOptions{}, false);
+    PrintSetup setup = print_setup(o.settings, MeshOptions{}, SliceCliOptions{}, false);
     // The slicer and the hatching (displacement corners, every resolution of their outlines, walls'
     // insets) follow the chosen arithmetic; the toolpath stage's own predicates stay exact.
     setup.slicing.arithmetic = setup.hatching.arithmetic = parse_arithmetic(o.arithmetic);
@@ -383,7 +383,7 @@ int run_study(const StudyOptions& o) {
   if (o.memory_mb != 0 && o.memory_mb < 64) throw InputError("--memory", "must be 0 (no limit) or at least 64 MB");
   if (o.inject_for_test != "" && o.inject_for_test != "crash" && o.inject_for_test != "hang")
     throw InputError("--inject-for-test", "must be crash or hang");
-  (void)print_setup(o.settings, MeshOptions{}, false);  // bad profiles and settings fail here, not in every child
+  (void)print_setup(o.settings, MeshOptions{}, SliceCliOptions{}, false);  // bad profiles and settings fail here, not in every child
 
   const std::vector<std::string> meshes = study::corpus_meshes(o.corpus);
   if (meshes.empty()) throw InputError(o.corpus, "holds no mesh file (of any extension hatch3d info reads)");

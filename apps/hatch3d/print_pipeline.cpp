@@ -24,10 +24,12 @@ hatch::HatchSettings plain(hatch::HatchSettings s) {
 
 }  // namespace
 
-PrintSetup print_setup(const SettingsOptions& options, const MeshOptions& mesh_options, bool no_hatching) {
+PrintSetup print_setup(const SettingsOptions& options, const MeshOptions& mesh_options, const SliceCliOptions& slicing,
+                       bool no_hatching) {
   PrintSetup p;
   p.settings = read_settings(options);
   apply_tone_options(mesh_options, p.settings);
+  apply_slice_options(slicing, p.settings);
   if (no_hatching) p.settings.set("hatching", "false", "--no-hatching");
   p.slicing = slice_options(p.settings);
   p.hatching = hatch_settings(p.settings);

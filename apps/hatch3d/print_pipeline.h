@@ -7,6 +7,7 @@
 #include <string>
 
 #include "apps/hatch3d/mesh_options.h"
+#include "apps/hatch3d/slice_options.h"
 #include "apps/hatch3d/stage_settings.h"
 #include "core/progress.h"
 #include "gcode/gcode.h"
@@ -31,7 +32,8 @@ struct PrintSetup {
 
 // The defaults, the profile, the overrides, the mesh's tone options and --no-hatching, read into
 // each stage's settings. Throws InputError naming the setting.
-PrintSetup print_setup(const SettingsOptions& options, const MeshOptions& mesh_options, bool no_hatching);
+PrintSetup print_setup(const SettingsOptions& options, const MeshOptions& mesh_options, const SliceCliOptions& slicing,
+                       bool no_hatching);
 
 // A model larger than the machine is refused before the long part (the exact check of every bead
 // against the build volume, nozzle offsets and all, comes when the G-code is written). Throws

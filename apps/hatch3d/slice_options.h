@@ -8,27 +8,25 @@
 #include <CLI/CLI.hpp>
 
 #include "preview/outlines.h"
+#include "settings/settings.h"
 #include "slice/slice.h"
 
 namespace hatch3d::cli {
 
+// The slicing options every command that slices takes: the settings layer_height,
+// first_layer_height, plane_position and max_gap, each only when given.
 struct SliceCliOptions {
-  // Each only when given on the command line.
-  std::optional<double> layer_height;        // default 0.1 mm
-  std::optional<double> first_layer_height;  // default: the layer height
-  std::optional<double> plane_position;      // default 0.5
-  std::optional<double> max_gap_mm;          // default 0.5 mm
-  std::string layers;  // "A:B", inclusive; empty: all
-
-  // The options given, over the defaults above. Throws InputError naming the option.
-  slice::SliceOptions slice_options() const;
-  // The options given, over `base` (e.g. a profile's); --layer-height alone also sets the first
-  // layer's height. Throws InputError naming the option.
-  slice::SliceOptions slice_options(const slice::SliceOptions& base) const;
+  std::optional<std::string> layer_height, first_layer_height, plane_position, max_gap;
+  std::string layers;  // "A:B", inclusive; empty: all (the outline commands)
 };
 
-// `what` completes "Layers to ...", e.g. "draw" or "hatch and draw".
-void add_slice_options(CLI::App& command, SliceCliOptions& options, const std::string& what);
+// --layer-height, --first-layer-height, --plane-position, --max-gap; with `what` also --layers
+// (`what` completes "Layers to ...", e.g. "draw" or "hatch and draw").
+void add_slice_options(CLI::App& command, SliceCliOptions& options, const std::string& what = "");
+
+// Puts the options given into `settings` (over the profile and --set), so that what a run used
+// is what it records. Throws InputError naming the option.
+void apply_slice_options(const SliceCliOptions& options, settings::Settings& settings);
 
 // "A:B" (both inclusive, 0-based), "A:" (A to the top), ":B", or "A" (one layer).
 struct RequestedLayers {

@@ -119,16 +119,17 @@ settings::Settings read_settings(const SettingsOptions& o) {
 slice::SliceOptions slice_options(const Settings& s) {
   slice::SliceOptions o;
   o.layer_height = s.number("layer_height");
-  o.first_layer_height = s.number("first_layer_height");
+  o.first_layer_height = s.number_or_auto("first_layer_height").value_or(o.layer_height);
   o.plane_position = s.number("plane_position");
   o.max_gap_mm = s.number("max_gap");
   // Both tools print layers: a layer thicker than a nozzle's opening cannot be pressed flat.
   for (int i = 0; i < 2; ++i) {
     const std::string nozzle_key = extruder_key(i, "nozzle_diameter");
     const double nozzle = s.number(nozzle_key);
-    for (const char* key : {"layer_height", "first_layer_height"}) {
-      if (s.number(key) > nozzle) {
-        throw InputError(blame(s, {key, nozzle_key.c_str()}), std::string(key) + " " + num(s.number(key)) +
+    for (const auto& [key, height] : {std::pair<const char*, double>{"layer_height", o.layer_height},
+                                      std::pair<const char*, double>{"first_layer_height", o.first_layer_height}}) {
+      if (height > nozzle) {
+        throw InputError(blame(s, {key, nozzle_key.c_str()}), std::string(key) + " " + num(height) +
                                                                    " mm is thicker than " + nozzle_key + " " +
                                                                    num(nozzle) + " mm");
       }

@@ -126,6 +126,29 @@ std::optional<std::array<double, 2>> parse_direction(const std::string& text) {
   return std::array<double, 2>{a, *el};
 }
 
+// A number as a person writes it for this setting: bare, or followed by the setting's own unit
+// ("20%", "0.2 mm", "45deg"), as `hatch3d settings` prints values. A bare fraction for a
+// percentage is refused: 0.2 would silently be 0.2 %.
+std::optional<double> parse_quantity(const SettingInfo& info, const std::string& value) {
+  std::string s = trimmed(value);
+  bool with_unit = false;
+  if (!info.unit.empty() && s.size() > info.unit.size() &&
+      s.compare(s.size() - info.unit.size(), info.unit.size(), info.unit) == 0) {
+    s = trimmed(s.substr(0, s.size() - info.unit.size()));
+    with_unit = true;
+  }
+  const auto v = parse_number(s);
+  if (v && info.unit == "%" && !with_unit && *v > 0 && *v < 1) {
+    throw std::invalid_argument(trimmed(value) + " would be " + trimmed(value) + " %: write " + format_number(*v * 100) +
+                                "% for that share (or " + trimmed(value) + "% if that is meant)");
+  }
+  return v;
+}
+
+std::string expected_number(const SettingInfo& info, const char* what, const std::string& value) {
+  return std::string("expected ") + what + (info.unit.empty() ? "" : " (in " + info.unit + ")") + ", got '" + value + "'";
+}
+
 // The canonical text of `value` for `info`, or throws std::invalid_argument with the reason
 // (without the key; the caller adds it).
 std::string canonical(const SettingInfo& info, const std::string& value) {
@@ -134,14 +157,14 @@ std::string canonical(const SettingInfo& info, const std::string& value) {
   };
   switch (info.type) {
     case Type::number: {
-      const auto v = parse_number(value);
-      if (!v) throw std::invalid_argument("expected a finite number, got '" + value + "'");
+      const auto v = parse_quantity(info, value);
+      if (!v) throw std::invalid_argument(expected_number(info, "a finite number", value));
       if (*v < info.min || *v > info.max) throw out_of_range(trimmed(value));
       return format_number(*v);
     }
     case Type::integer: {
-      const auto v = parse_number(value);
-      if (!v || *v != std::floor(*v)) throw std::invalid_argument("expected a whole number, got '" + value + "'");
+      const auto v = parse_quantity(info, value);
+      if (!v || *v != std::floor(*v)) throw std::invalid_argument(expected_number(info, "a whole number", value));
       if (*v < info.min || *v > info.max) throw out_of_range(trimmed(value));
       return format_number(*v);
     }
@@ -162,7 +185,7 @@ std::string canonical(const SettingInfo& info, const std::string& value) {
     case Type::text:
       if (info.or_auto) {
         if (trimmed(value) == info.auto_word) return info.auto_word;
-        const auto v = parse_number(value);
+        const auto v = parse_quantity(info, value);
         if (!v) throw std::invalid_argument("expected " + info.auto_word + " or a finite number, got '" + value + "'");
         if (*v < info.min || *v > info.max) throw out_of_range(trimmed(value));
         return format_number(*v);
@@ -277,6 +300,15 @@ std::string parse_error_text(const std::string& what) {
 
 }  // namespace
 
+std::string key_of(const std::string& key) {
+  if (find_setting(key)) return key;
+  // One spelling, colour (as PrusaSlicer's keys have it); color is taken for it.
+  std::string british = key;
+  for (std::size_t at = british.find("color"); at != std::string::npos; at = british.find("color", at + 6))
+    british.replace(at, 5, "colour");
+  return find_setting(british) ? british : key;
+}
+
 const SettingInfo* find_setting(const std::string& key) {
   static const std::unordered_map<std::string, const SettingInfo*> index = [] {
     std::unordered_map<std::string, const SettingInfo*> m;
@@ -337,7 +369,8 @@ Settings::Settings() {
   for (const auto& info : all_settings()) values_[info.key] = info.default_value;
 }
 
-void Settings::set(const std::string& key, const std::string& value, const std::string& origin) {
+void Settings::set(const std::string& given_key, const std::string& value, const std::string& origin) {
+  const std::string key = key_of(given_key);
   const SettingInfo* info = find_setting(key);
   if (!info) throw InputError(origin, unknown_setting_message(key));
   std::string text;
@@ -384,7 +417,8 @@ void Settings::load_profile(const std::string& path) {
   if (!settings->is_object()) throw InputError(path, "\"settings\" must be an object, not " + json_type(*settings));
   // Into a copy: a profile with an error leaves these settings as they were.
   Settings loaded = *this;
-  for (const auto& [key, value] : settings->items()) {
+  for (const auto& [given_key, value] : settings->items()) {
+    const std::string key = key_of(given_key);
     const SettingInfo* info = find_setting(key);
     if (!info) throw InputError(path, unknown_setting_message(key));
     std::string text;

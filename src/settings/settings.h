@@ -42,6 +42,9 @@ struct SettingInfo {
 const std::vector<SettingInfo>& all_settings();
 // nullptr if there is no such key.
 const SettingInfo* find_setting(const std::string& key);
+// The key a person may have meant by `key`: itself, or its "colour" spelling of a "color" key
+// (extruder0.color is extruder0.colour); unknown keys come back as they are.
+std::string key_of(const std::string& key);
 // "unknown setting 'KEY'" with the nearest known key suggested when one is close, or what
 // replaced a setting of earlier versions.
 std::string unknown_setting_message(const std::string& key);

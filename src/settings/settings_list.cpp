@@ -103,7 +103,7 @@ std::vector<SettingInfo> make_list() {
   Registry r;
   r.section("mesh & slicing");
   r.number("layer_height", "mm", "0.1", 0.01, 2, "thickness of every layer after the first (h)");
-  r.number("first_layer_height", "mm", "0.1", 0.01, 2, "thickness of the first layer");
+  r.number_or_auto("first_layer_height", "mm", 0.01, 2, "thickness of the first layer (auto: the layer height)");
   r.number("plane_position", "", "0.5", 0, 1, "where each layer is sliced: 0 its bottom, 1 its top");
   r.number("max_gap", "mm", "0.5", 0, 10, "open outlines whose ends lie closer than this are closed");
   r.choice("tone_source", {"lightness", "luminance", "red", "green", "blue", "alpha"},
