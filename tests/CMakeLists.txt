@@ -32,7 +32,7 @@ hatch3d_test(test_cli_hatch SOURCES test_cli_hatch.cpp LIBS nlohmann_json::nlohm
 add_dependencies(test_cli_hatch hatch3d)
 hatch3d_test(test_slice SOURCES test_slice.cpp slice_checks.h LIBS hatch3d_slice CGAL::CGAL)
 hatch3d_test(test_toolpath SOURCES test_toolpath.cpp LIBS hatch3d_toolpath)
-hatch3d_test(test_settings SOURCES test_settings.cpp ../apps/hatch3d/stage_settings.cpp LIBS hatch3d_settings hatch3d_hatch hatch3d_tone CLI11::CLI11 nlohmann_json::nlohmann_json)
+hatch3d_test(test_settings SOURCES test_settings.cpp ../apps/hatch3d/stage_settings.cpp LIBS hatch3d_settings hatch3d_hatch hatch3d_tone hatch3d_gcode CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(test_settings hatch3d)
 hatch3d_test(test_toolpath_lines SOURCES test_toolpath_lines.cpp LIBS hatch3d_toolpath hatch3d_polygon)
 # G-code: read back with printrun's gcoder (scripts/setup unpacks it into .deps/printrun).

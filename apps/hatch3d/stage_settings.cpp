@@ -224,8 +224,9 @@ gcode::Machine machine(const Settings& s) {
     throw InputError(blame(s, {"object_y", "machine_depth"}),
                      "object_y " + num(object_y) + " mm puts the object's centre off the " + num(m.depth) + " mm deep bed");
   }
-  m.origin_x = (centred ? 0 : m.width / 2) + object_x;
-  m.origin_y = (centred ? 0 : m.depth / 2) + object_y;
+  const std::array<double, 2> origin = gcode::model_origin_on_bed(m.width, m.depth, centred, object_x, object_y);
+  m.origin_x = origin[0];
+  m.origin_y = origin[1];
   m.origin_at_center = centred;
   m.acceleration = s.number("acceleration");
   m.jerk = s.number("jerk");

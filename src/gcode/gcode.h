@@ -61,6 +61,12 @@ struct Machine {
 // Throws InputError(setting, reason) for absurd machines (and for plans with a tool it lacks).
 void validate(const Machine& machine);
 
+// Where the layers' (0, 0) goes on the bed: the bed's centre (0 for a bed whose origin is its
+// centre) plus the object's offset from it. Written once: the writer applies it, the preview's
+// G-code reader undoes it.
+std::array<double, 2> model_origin_on_bed(double width, double depth, bool origin_at_center, double object_x,
+                                          double object_y);
+
 struct EmitSummary {
   std::size_t layers = 0;                      // written: up to the last layer that prints
   std::size_t tool_changes = 0;

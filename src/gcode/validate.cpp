@@ -9,6 +9,10 @@
 
 namespace hatch3d::gcode {
 
+std::array<double, 2> model_origin_on_bed(double width, double depth, bool centred, double object_x, double object_y) {
+  return {(centred ? 0 : width / 2) + object_x, (centred ? 0 : depth / 2) + object_y};
+}
+
 namespace {
 
 bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }

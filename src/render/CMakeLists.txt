@@ -35,4 +35,5 @@ add_library(hatch3d_render STATIC
   blur_several.h)
 target_link_libraries(hatch3d_render
   PUBLIC hatch3d_toolpath hatch3d_tone hatch3d_texture hatch3d_mesh hatch3d_core
+  PRIVATE hatch3d_gcode
   PRIVATE PNG::PNG TBB::tbb nlohmann_json::nlohmann_json hatch3d_warnings)

@@ -24,6 +24,7 @@
 
 #include "core/colour.h"
 #include "core/error.h"
+#include "gcode/gcode.h"
 #include "render/render.h"
 
 namespace hatch3d::render {
@@ -148,7 +149,7 @@ struct Parser {
     out.transformed = true;
     const double object_x = setting_number(settings, "object_x").value_or(0);
     const double object_y = setting_number(settings, "object_y").value_or(0);
-    out.origin = {(*centred ? 0 : *width / 2) + object_x, (*centred ? 0 : *depth / 2) + object_y};
+    out.origin = gcode::model_origin_on_bed(*width, *depth, *centred, object_x, object_y);
     const bool offsets = setting_flag(settings, "apply_nozzle_offsets").value_or(true);
     for (int t = 0; t < kMaxTools; ++t) {
       const std::string k = "extruder" + std::to_string(t) + ".";
