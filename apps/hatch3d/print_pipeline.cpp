@@ -12,18 +12,6 @@
 #include "preview/outlines.h"
 
 namespace hatch3d::cli {
-namespace {
-
-// The outlines as they are, for a print without hatching: the same engine with no offset.
-hatch::HatchSettings plain(hatch::HatchSettings s) {
-  s.vertical = false;
-  s.diagonal = false;
-  s.static_offset_mm = 0;
-  return s;
-}
-
-}  // namespace
-
 PrintSetup print_setup(const SettingsOptions& options, const MeshOptions& mesh_options, const SliceCliOptions& slicing,
                        bool no_hatching) {
   PrintSetup p;
@@ -84,7 +72,7 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
     std::vector<hatch::HatchedLayer> layers;
   };
   Rolling rolling, plain_rolling;
-  const hatch::HatchSettings hatch_with = setup.hatched ? setup.hatching : plain(setup.hatching);
+  const hatch::HatchSettings hatch_with = setup.hatched ? setup.hatching : hatch::without_hatching(setup.hatching);
   // Slices and hatches layers up to `hi` (both ways when the print without hatching is wanted),
   // and forgets those below `lo`.
   auto advance = [&](std::size_t lo, std::size_t hi) {
@@ -96,7 +84,7 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
       const std::size_t count = chunk.layers.size();
       for (auto& layer : hatch::hatch_layers(chunk, lightness, hatch_with, 0, count)) rolling.layers.push_back(std::move(layer));
       if (plain_sink) {
-        for (auto& layer : hatch::hatch_layers(chunk, lightness, plain(setup.hatching), 0, count))
+        for (auto& layer : hatch::hatch_layers(chunk, lightness, hatch::without_hatching(setup.hatching), 0, count))
           plain_rolling.layers.push_back(std::move(layer));
       }
     }

@@ -155,15 +155,7 @@ hatch::HatchSettings hatch_settings(const Settings& s) {
     h.view_azimuth_deg = (*view)[0];
     h.view_elevation_deg = (*view)[1];
   }
-  if (!s.flag("hatching")) {
-    // Without hatching the outlines stay where the slicer put them: no offset of any kind.
-    h.static_offset_mm = 0;
-    h.sag_ratio = 0;
-    h.sag_table.clear();
-    h.vertical = false;
-    h.diagonal = false;
-  }
-  return h;
+  return s.flag("hatching") ? h : hatch::without_hatching(h);
 }
 
 texture::ToneOptions tone_options(const Settings& s) {

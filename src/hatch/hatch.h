@@ -66,6 +66,10 @@ struct HatchSettings {
 // Throws InputError(setting, reason) for absurd settings.
 void validate(const HatchSettings& settings);
 
+// The same settings without hatching: the outlines stay where the slicer put them (no static,
+// vertical or diagonal offset of any kind). What "no hatching" means, written once.
+HatchSettings without_hatching(HatchSettings settings);
+
 Colour layer_colour(std::size_t layer_index, const HatchSettings& settings);
 inline double colour_sign(Colour c) { return c == Colour::white ? 1.0 : -1.0; }
 

@@ -74,6 +74,15 @@ void validate(const HatchSettings& s) {
   }
 }
 
+HatchSettings without_hatching(HatchSettings s) {
+  s.static_offset_mm = 0;
+  s.sag_ratio = 0;
+  s.sag_table.clear();
+  s.vertical = false;
+  s.diagonal = false;
+  return s;
+}
+
 Colour layer_colour(std::size_t layer_index, const HatchSettings& s) {
   const bool even = layer_index % 2 == 0;
   return even == s.even_layers_black ? Colour::black : Colour::white;
