@@ -13,8 +13,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 // The sag model f: the overhang (mm) that makes a bead sag by z (mm).
-double overhang_for_sag(double z, double layer_height, const HatchSettings& s) {
-  (void)layer_height;
+double overhang_for_sag(double z, const HatchSettings& s) {
   if (s.sag_table.empty()) return s.sag_ratio * z;  // f(z) = A z: a = A h / 2 follows from each layer's h
   const auto& t = s.sag_table;
   if (z <= t.front()[0]) return t.front()[0] > 0 ? t.front()[1] * z / t.front()[0] : t.front()[1];
@@ -91,7 +90,7 @@ Colour layer_colour(std::size_t layer_index, const HatchSettings& s) {
 double vertical_offset(double L, double h, Colour colour, const HatchSettings& s) {
   const double x = 2 * L - 1;
   const double sign = x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0);
-  return s.static_offset_mm + 0.5 * sign * overhang_for_sag(h * std::abs(x), h, s) * colour_sign(colour);
+  return s.static_offset_mm + 0.5 * sign * overhang_for_sag(h * std::abs(x), s) * colour_sign(colour);
 }
 
 // Why |nz|. Layer i and i + 1 of a sloped surface have outlines a horizontal distance
@@ -158,7 +157,7 @@ double seen_offset(double L, double h, const Vec3& n, Colour colour, const Hatch
   };
   // Piecewise linear between the sag's kinks (overhangs 0, the table's rows, full sag), mapped to
   // D; found exactly between the two kinks that bracket the target.
-  const double full_sag = std::max(overhang_for_sag(h, h, s), 0.0);
+  const double full_sag = std::max(overhang_for_sag(h, s), 0.0);
   const double cap = 2 * (step + h) + full_sag;
   thread_local std::vector<double> at;
   at.assign({-cap, 0.0, cap});

@@ -70,8 +70,6 @@ class ToneMap {
   double luminance_of_share(double f) const { return y_dark_ + f * (y_light_ - y_dark_); }
 
   const ToneSettings& settings() const { return settings_; }
-  double dark_luminance() const { return y_dark_; }
-  double light_luminance() const { return y_light_; }
   double dark_lightness() const { return l_dark_; }
   double light_lightness() const { return l_light_; }
 
