@@ -12,7 +12,7 @@
 // --profile ultimaker3 --set layer_height=0.1 --set first_layer_height=0.2 --set wall_count=2
 // --set infill_density=10 --set skirt_loops=1` (scripts/bench-pipeline's), then each --set
 // (e.g. --set layer_height=0.05); --no-hatching as `hatch3d slice --no-hatching`. The settings
-// are read by apps/hatch3d/stage_settings.cpp, compiled in here as tests/ do.
+// are read by the pipeline library (pipeline::print_setup), as `hatch3d slice` reads them.
 //
 // Benchmarks (each at threads:1 and threads:N, N = TBB's default concurrency; the cap is a
 // tbb::global_control, as in bench_slice):
@@ -30,7 +30,7 @@
 //                insets, infill, tower, skirt, travel; the skin probe is built before timing)
 //   BM_ToolpathWindowed  the same plans as the pipeline makes them: plan_toolpaths on windows of
 //                32 layers, each call given its window plus skin_context_layers() on each side
-//                (apps/hatch3d/print_pipeline.cpp's plan_layers; the windows' copies of the
+//                (pipeline::plan_layers; the windows' copies of the
 //                hatched layers are made before timing)
 //   BM_Emit      gcode::GcodeWriter: every layer plan added, then finish(), to a file in $TMPDIR
 //                (or /tmp), removed after each iteration; copying the plans is not timed
@@ -57,13 +57,12 @@
 #include <utility>
 #include <vector>
 
-#include "../apps/hatch3d/stage_settings.h"
 #include "core/error.h"
 #include "gcode/gcode.h"
 #include "hatch/hatch.h"
 #include "mesh/mesh.h"
+#include "pipeline/pipeline.h"
 #include "polygon/polygon.h"
-#include "preview/outlines.h"
 #include "settings/settings.h"
 #include "slice/slice.h"
 #include "texture/texture.h"
@@ -101,7 +100,7 @@ struct Prepared {
   slice::LayerStack stack;
   std::vector<std::vector<hatch::DisplacedLoop>> displaced;  // per layer
   std::vector<hatch::HatchedLayer> hatched;
-  std::unique_ptr<slice::VerticalProbe> probe;
+  std::unique_ptr<texture::VerticalProbe> probe;
   toolpath::SkinLightness skin;
   std::vector<toolpath::LayerPlan> plans;
 };
@@ -282,14 +281,14 @@ void BM_Toolpath(benchmark::State& state) {
   state.counters["hatched_skin_segments"] = static_cast<double>(skin_segments);
 }
 
-// print_pipeline.cpp's windows: layers [a, b) planned from the hatched layers [lo, hi) around them.
+// pipeline::plan_layers's windows: layers [a, b) planned from the hatched layers [lo, hi) around them.
 struct Window {
   std::vector<hatch::HatchedLayer> layers;  // [lo, hi)
   std::size_t begin = 0, end = 0;            // a - lo, b - lo
 };
 
 std::vector<Window> pipeline_windows(const std::vector<hatch::HatchedLayer>& all, const toolpath::ToolpathSettings& planning) {
-  const std::size_t n = all.size(), window = 32;
+  const std::size_t n = all.size(), window = hatch3d::pipeline::kLayerWindow;
   double thinnest = 1e300;
   for (const auto& l : all) thinnest = std::min(thinnest, l.z_top - l.z_bottom);
   const std::size_t context = n == 0 ? 0 : toolpath::skin_context_layers(planning, thinnest);
@@ -396,20 +395,19 @@ void prepare() {
   g = std::make_unique<Prepared>();
   g->mesh = mesh::load_mesh(g_setup.path, g_setup.load);
   g->tones = texture::prepare_tones(g->mesh, g_setup.tone);
-  // The white share as the pipeline asks it of the tones (apps/hatch3d/print_pipeline.cpp).
+  // The white share as the pipeline asks it of the tones.
   g->tone_map = std::make_unique<hatch3d::tone::ToneMap>(g_setup.toning);
-  g->lightness = [tone_of = hatch3d::preview::mesh_segment_tone(g->mesh, g->tones),
-                  map = g->tone_map.get()](const slice::OutlineSegment& s, double t) { return map->white_share(tone_of(s, t)); };
+  g->lightness = hatch3d::pipeline::white_share_on_outlines(g->mesh, g->tones, *g->tone_map);
   g->stack = slice::slice_mesh(g->mesh, g_setup.slicing);
   std::size_t samples = 0;
   g->displaced = displace_all(g->stack, g->lightness, g_setup.hatching, samples);
   g->hatched = hatch::hatch_layers(g->stack, g->lightness, g_setup.hatching);
-  g->probe = std::make_unique<slice::VerticalProbe>(g->mesh);
-  const slice::VerticalProbe* probe = g->probe.get();
+  g->probe = std::make_unique<texture::VerticalProbe>(g->mesh);
+  const texture::VerticalProbe* probe = g->probe.get();
   const Prepared* p = g.get();
   g->skin = [probe, p](double x, double y, double z, bool upward) -> std::optional<double> {
-    const slice::SurfaceHit hit = probe->first_hit(x, y, z, upward);
-    if (hit.triangle == slice::kNone) return std::nullopt;
+    const texture::SurfaceHit hit = probe->first_hit(x, y, z, upward);
+    if (hit.triangle == texture::kNoTriangle) return std::nullopt;
     return texture::tone_at(p->tones, p->mesh, hit.triangle, hit.barycentric);
   };
   toolpath::ToolpathSettings quiet = g_setup.planning;
@@ -443,29 +441,22 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
 
   try {
-    hatch3d::cli::SettingsOptions options;
-    options.profile = "ultimaker3";
-    options.overrides = {"layer_height=0.1", "first_layer_height=0.2", "wall_count=2", "infill_density=10",
-                         "skirt_loops=1"};
-    for (const auto& s : sets) options.overrides.push_back(s);
-    hatch3d::settings::Settings settings = hatch3d::cli::read_settings(options);
+    std::vector<std::string> overrides = {"layer_height=0.1", "first_layer_height=0.2", "wall_count=2",
+                                          "infill_density=10", "skirt_loops=1"};
+    for (const auto& s : sets) overrides.push_back(s);
+    hatch3d::settings::Settings settings = hatch3d::pipeline::read_settings("ultimaker3", overrides);
     if (no_hatching) settings.set("hatching", "false", "--no-hatching");
+    const hatch3d::pipeline::PrintSetup setup = hatch3d::pipeline::print_setup(std::move(settings));
     g_setup.path = path;
     g_setup.load.check_self_intersections = false;  // as `hatch3d slice` loads
     g_setup.load.scale = std::stod(scale);
-    g_setup.tone = hatch3d::cli::tone_options(settings);
-    g_setup.toning = hatch3d::cli::tone_settings(settings, g_setup.tone.source);
-    g_setup.slicing = hatch3d::cli::slice_options(settings);
-    g_setup.hatching = hatch3d::cli::hatch_settings(settings);
-    g_setup.printer = hatch3d::cli::machine(settings);
-    g_setup.planning = hatch3d::cli::toolpath_settings(settings, g_setup.printer);
-    g_setup.hatched = settings.flag("hatching");
-    if (!g_setup.hatched) {  // print_pipeline's plain(): the outlines as they are, no skin hatching
-      g_setup.hatching.vertical = false;
-      g_setup.hatching.diagonal = false;
-      g_setup.hatching.static_offset_mm = 0;
-      g_setup.planning.horizontal_hatching = false;
-    }
+    g_setup.tone = hatch3d::pipeline::tone_options(setup.settings);
+    g_setup.toning = hatch3d::pipeline::tone_settings(setup.settings, g_setup.tone.source);
+    g_setup.slicing = setup.slicing;
+    g_setup.hatching = setup.hatching;  // without hatching when --no-hatching, as plan_layers has it
+    g_setup.printer = setup.printer;
+    g_setup.planning = setup.planning;
+    g_setup.hatched = setup.hatched;
     prepare();
   } catch (const hatch3d::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -562,7 +562,7 @@ std::vector<Config> configs_where(bool (*keep)(const Config&)) {
   return v;
 }
 
-// The machine as the run used it (from the report's settings, as stage_settings.cpp builds it).
+// The machine as the run used it (from the report's settings, as pipeline::machine builds it).
 struct Bed {
   double lo[3], hi[3];       // build volume, bed coordinates
   double origin[2];          // where the model's (0, 0) goes

@@ -14,6 +14,7 @@
 #include "hatch/hatch.h"
 #include "polygon/polygon.h"
 #include "mesh/mesh.h"
+#include "pipeline/pipeline.h"
 #include "preview/outlines.h"
 #include "slice/slice.h"
 #include "test_paths.h"
@@ -380,7 +381,7 @@ TEST(HatchLayers, PlaqueOffsetsStayInTheirBounds) {
   slice::SliceOptions so;
   const auto stack = slice::slice_mesh(m, so);
   HatchSettings s;
-  const auto layers = hatch_layers(stack, preview::mesh_segment_tone(m, tones), s);
+  const auto layers = hatch_layers(stack, pipeline::outline_tone(m, tones), s);
   ASSERT_EQ(layers.size(), stack.layers.size());
   double lo = 1, hi = -1;
   for (const auto& layer : layers) {
@@ -492,7 +493,7 @@ TEST(HatchLayers, EverySharedModelHatchesCleanly) {
     const auto tones = texture::prepare_tones(m);
     const auto stack = slice::slice_mesh(m);
     HatchSettings s;
-    const auto layers = hatch_layers(stack, preview::mesh_segment_tone(m, tones), s);
+    const auto layers = hatch_layers(stack, pipeline::outline_tone(m, tones), s);
     const bool broken_file = path.find("/degenerate/") != std::string::npos;
     for (const auto& layer : layers) {
       if (layer.regions.empty()) continue;

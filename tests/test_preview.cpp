@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "mesh/mesh.h"
+#include "pipeline/pipeline.h"
 #include "preview/outlines.h"
 #include "slice/slice.h"
 #include "test_paths.h"
@@ -212,7 +213,7 @@ TEST(Preview, StrokesTakeTheSampledTone) {
   const auto stack = hand_built_stack();
   const BlackTexture black;
   const auto frame = preview::picture_frame(stack, {0, 2});
-  const std::string dark = preview::layer_svg(stack.layers[0], frame, preview::mesh_segment_tone(black.mesh, black.tones));
+  const std::string dark = preview::layer_svg(stack.layers[0], frame, pipeline::outline_tone(black.mesh, black.tones));
   EXPECT_EQ(count(dark, "stroke=\"rgb(0,0,0)\""), 2u);  // one polyline per loop: one grey all round
   EXPECT_EQ(count(dark, "<polyline"), 2u);
   EXPECT_EQ(count(preview::layer_svg(stack.layers[0], frame, white), "stroke=\"rgb(255,255,255)\""), 2u);
@@ -312,13 +313,13 @@ TEST(Preview, SlicedCube) {
   EXPECT_EQ(j["report"]["points"].get<std::size_t>(), stack.report.points);
   EXPECT_NEAR(j["totals"]["volume_from_layers_mm3"].get<double>(), 8000.0, 1e-6);
   EXPECT_NEAR(j["totals"]["mesh_volume_mm3"].get<double>(), 8000.0, 1e-6);
-  const std::string html = preview::outlines_html(stack, {0, 40}, preview::mesh_segment_tone(m, tones), path);
+  const std::string html = preview::outlines_html(stack, {0, 40}, pipeline::outline_tone(m, tones), path);
   EXPECT_EQ(count(html, "<svg"), 40u);
   EXPECT_EQ(count(html, "</svg>"), 40u);
   // The black digits 1, 2 and the white digit 5 cross the middle layers: long face-wide
   // segments are sampled along their length, not once at their middle.
   const std::string middle = preview::layer_svg(stack.layers[20], preview::picture_frame(stack, {0, 40}),
-                                                preview::mesh_segment_tone(m, tones));
+                                                pipeline::outline_tone(m, tones));
   EXPECT_NE(middle.find("stroke=\"rgb(0,0,0)\""), std::string::npos) << middle;
   EXPECT_NE(middle.find("stroke=\"rgb(255,255,255)\""), std::string::npos) << middle;
   EXPECT_EQ(count(html, "stroke=\"rgb(255,0,0)\""), 0u);  // a closed cube has no gaps

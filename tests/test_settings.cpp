@@ -13,9 +13,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "../apps/hatch3d/stage_settings.h"
 #include "cli_run.h"
 #include "core/error.h"
+#include "pipeline/pipeline.h"
 #include "settings/settings.h"
 
 namespace hatch3d {
@@ -49,12 +49,13 @@ std::string write_temp(const std::string& name, const std::string& content) {
 
 std::string profile_file(const std::string& name) { return std::string(HATCH3D_DATA_DIR) + "/profiles/" + name + ".json"; }
 
-cli::SettingsOptions options(const std::string& profile, std::vector<std::string> overrides = {}) {
-  cli::SettingsOptions o;
-  o.profile = profile;
-  o.overrides = std::move(overrides);
-  return o;
-}
+// A profile and overrides, as --profile and --set give them.
+struct Source {
+  std::string profile;
+  std::vector<std::string> overrides;
+};
+Source options(const std::string& profile, std::vector<std::string> overrides = {}) { return {profile, std::move(overrides)}; }
+Settings read_settings(const Source& o) { return pipeline::read_settings(o.profile, o.overrides); }
 
 // --- the registry -----------------------------------------------------------------------
 
@@ -123,13 +124,13 @@ TEST(SettingsRegistry, ValuesAreInRegistryOrderAndDeterministic) {
 // --- profiles and overrides --------------------------------------------------------------
 
 TEST(SettingsProfiles, Ultimaker3IsThePapersMachine) {
-  const Settings s = cli::read_settings(options("ultimaker3"));
+  const Settings s = read_settings(options("ultimaker3"));
   EXPECT_EQ(s.profile_name(), "Ultimaker 3");
   EXPECT_EQ(s.text("gcode_flavour"), "griffin");
   EXPECT_EQ(s.number("machine_width"), 233);
   EXPECT_EQ(s.number("machine_depth"), 215);
   EXPECT_EQ(s.number("machine_height"), 200);
-  const gcode::Machine m = cli::machine(s);
+  const gcode::Machine m = pipeline::machine(s);
   EXPECT_EQ(m.flavour, gcode::Flavour::griffin);
   ASSERT_EQ(m.extruders.size(), 2u);
   for (const auto& e : m.extruders) {
@@ -150,15 +151,15 @@ TEST(SettingsProfiles, Ultimaker3IsThePapersMachine) {
   // The origin is the front-left corner: the object goes to the bed's centre.
   EXPECT_EQ(m.origin_x, 233 / 2.0);
   EXPECT_EQ(m.origin_y, 215 / 2.0);
-  const auto t = cli::toolpath_settings(s, m);
+  const auto t = pipeline::toolpath_settings(s, m);
   EXPECT_EQ(t.outer_wall_speed, 15);
   EXPECT_EQ(t.line_width, 0.35);
-  EXPECT_EQ(cli::slice_options(s).layer_height, 0.1);
+  EXPECT_EQ(pipeline::slice_options(s).layer_height, 0.1);
 }
 
 TEST(SettingsProfiles, GenericDualMarlinIsA175mmMarlinPrinter) {
-  const Settings s = cli::read_settings(options("generic-dual-marlin"));
-  const gcode::Machine m = cli::machine(s);
+  const Settings s = read_settings(options("generic-dual-marlin"));
+  const gcode::Machine m = pipeline::machine(s);
   EXPECT_EQ(m.flavour, gcode::Flavour::marlin);
   EXPECT_EQ(m.width, 220);
   EXPECT_EQ(m.depth, 220);
@@ -179,17 +180,17 @@ TEST(SettingsProfiles, GenericDualMarlinIsA175mmMarlinPrinter) {
 }
 
 TEST(SettingsProfiles, EveryShippedProfileMapsIntoEveryStageWithTheTowerOnTheBed) {
-  const auto names = cli::shipped_profiles();
+  const auto names = pipeline::shipped_profiles();
   EXPECT_NE(std::find(names.begin(), names.end(), "ultimaker3"), names.end());
   EXPECT_NE(std::find(names.begin(), names.end(), "generic-dual-marlin"), names.end());
   for (const auto& name : names) {
     SCOPED_TRACE(name);
-    const Settings s = cli::read_settings(options(name));
+    const Settings s = read_settings(options(name));
     EXPECT_FALSE(s.profile_name().empty());
-    const gcode::Machine m = cli::machine(s);
-    const auto t = cli::toolpath_settings(s, m);
-    EXPECT_NO_THROW(cli::slice_options(s));
-    EXPECT_NO_THROW(cli::hatch_settings(s));
+    const gcode::Machine m = pipeline::machine(s);
+    const auto t = pipeline::toolpath_settings(s, m);
+    EXPECT_NO_THROW(pipeline::slice_options(s));
+    EXPECT_NO_THROW(pipeline::hatch_settings(s));
     // Back in bed coordinates, the whole tower lies on the plate.
     const double x = t.prime_tower_x + m.origin_x, y = t.prime_tower_y + m.origin_y, half = t.prime_tower_size / 2;
     EXPECT_GE(x - half, 0);
@@ -204,7 +205,7 @@ TEST(SettingsProfiles, EveryShippedProfileMapsIntoEveryStageWithTheTowerOnTheBed
 }
 
 TEST(SettingsProfiles, OverridesWinOverTheProfileAndRecordWhereTheyCameFrom) {
-  const Settings s = cli::read_settings(
+  const Settings s = read_settings(
       options("ultimaker3", {"extruder1.offset_x=20", "outer_wall_speed=12", "outer_wall_speed=13"}));
   EXPECT_EQ(s.number("extruder1.offset_x"), 20);
   EXPECT_EQ(s.number("outer_wall_speed"), 13);  // the last --set wins
@@ -293,7 +294,7 @@ TEST(SettingsErrors, SagTableMustListIncreasingPairs) {
   Settings s;
   s.apply_override("sag_table=0:0, 0.05:0.1,0.1:0.3");
   EXPECT_EQ(s.text("sag_table"), "0:0,0.05:0.1,0.1:0.3");
-  const auto table = cli::hatch_settings(s).sag_table;
+  const auto table = pipeline::hatch_settings(s).sag_table;
   ASSERT_EQ(table.size(), 3u);
   EXPECT_EQ(table[2][0], 0.1);
   EXPECT_EQ(table[2][1], 0.3);
@@ -334,12 +335,12 @@ TEST(SettingsErrors, BadProfilesNameTheFile) {
 }
 
 TEST(SettingsErrors, UnknownProfileNamesListTheShippedOnes) {
-  const InputError e = error_of([] { cli::read_settings(options("ultimaker4")); });
+  const InputError e = error_of([] { read_settings(options("ultimaker4")); });
   EXPECT_EQ(e.path(), "ultimaker4");
   EXPECT_TRUE(contains(e.reason(), "ultimaker3")) << e.reason();
   EXPECT_TRUE(contains(e.reason(), "generic-dual-marlin")) << e.reason();
   // With a '/' or ".json" it is a path, taken as given.
-  const InputError f = error_of([] { cli::read_settings(options("nowhere/ultimaker3")); });
+  const InputError f = error_of([] { read_settings(options("nowhere/ultimaker3")); });
   EXPECT_EQ(f.path(), "nowhere/ultimaker3");
 }
 
@@ -347,7 +348,7 @@ TEST(SettingsErrors, UnknownProfileNamesListTheShippedOnes) {
 
 TEST(StageSettings, DefaultsAreThePapersValues) {
   const Settings s;
-  const hatch::HatchSettings h = cli::hatch_settings(s);
+  const hatch::HatchSettings h = pipeline::hatch_settings(s);
   EXPECT_EQ(h.sampling_mm, 0.1);
   EXPECT_EQ(h.static_offset_mm, 0.1);  // C
   EXPECT_EQ(h.sag_ratio, 1.6);         // A: a = A h / 2 = 0.08 mm at 0.1 mm
@@ -359,8 +360,8 @@ TEST(StageSettings, DefaultsAreThePapersValues) {
   EXPECT_TRUE(h.diagonal);
   EXPECT_TRUE(h.even_layers_black);
 
-  const gcode::Machine m = cli::machine(s);
-  const toolpath::ToolpathSettings t = cli::toolpath_settings(s, m);
+  const gcode::Machine m = pipeline::machine(s);
+  const toolpath::ToolpathSettings t = pipeline::toolpath_settings(s, m);
   EXPECT_EQ(t.hatch_line_distance, 0.7);  // d
   EXPECT_EQ(t.hatch_sampling, 0.4);       // s_h
   EXPECT_EQ(t.hatch_flow, 0.875);         // c
@@ -371,7 +372,7 @@ TEST(StageSettings, DefaultsAreThePapersValues) {
   EXPECT_EQ(t.black_extruder, 0);
   EXPECT_EQ(t.white_extruder, 1);
 
-  const slice::SliceOptions o = cli::slice_options(s);
+  const slice::SliceOptions o = pipeline::slice_options(s);
   EXPECT_EQ(o.layer_height, 0.1);
   EXPECT_EQ(o.first_layer_height, 0.1);
   EXPECT_EQ(o.plane_position, 0.5);
@@ -383,8 +384,8 @@ TEST(StageSettings, PercentagesBecomeFractions) {
   s.apply_override("infill_density=25");
   s.apply_override("prime_tower_density=40");
   s.apply_override("fan_speed=50");
-  const gcode::Machine m = cli::machine(s);
-  const auto t = cli::toolpath_settings(s, m);
+  const gcode::Machine m = pipeline::machine(s);
+  const auto t = pipeline::toolpath_settings(s, m);
   EXPECT_DOUBLE_EQ(t.infill_density, 0.25);
   EXPECT_DOUBLE_EQ(t.prime_tower_density, 0.40);
   EXPECT_DOUBLE_EQ(m.fan_speed, 0.5);
@@ -395,7 +396,7 @@ TEST(StageSettings, PercentagesBecomeFractions) {
 TEST(StageSettings, WithoutHatchingTheOutlinesStayAtTheSliceOutline) {
   Settings s;
   s.set("hatching", "false", "--no-hatching");
-  const hatch::HatchSettings h = cli::hatch_settings(s);
+  const hatch::HatchSettings h = pipeline::hatch_settings(s);
   EXPECT_EQ(h.static_offset_mm, 0);
   EXPECT_FALSE(h.vertical);
   EXPECT_FALSE(h.diagonal);
@@ -404,10 +405,10 @@ TEST(StageSettings, WithoutHatchingTheOutlinesStayAtTheSliceOutline) {
 
 TEST(StageSettings, ThePrimeTowerMovesFromBedToLayerCoordinates) {
   Settings s;  // 220 x 220 bed, origin front-left: the object's centre at (110, 110)
-  gcode::Machine m = cli::machine(s);
+  gcode::Machine m = pipeline::machine(s);
   EXPECT_EQ(m.origin_x, 110);
   EXPECT_EQ(m.origin_y, 110);
-  auto t = cli::toolpath_settings(s, m);
+  auto t = pipeline::toolpath_settings(s, m);
   EXPECT_EQ(t.prime_tower_x, 220 - 25 - 110.0);  // auto: 25 mm inside the back-right corner
   EXPECT_EQ(t.prime_tower_y, 220 - 25 - 110.0);
 
@@ -415,28 +416,28 @@ TEST(StageSettings, ThePrimeTowerMovesFromBedToLayerCoordinates) {
   s.apply_override("object_y=5");
   s.apply_override("prime_tower_x=30");
   s.apply_override("prime_tower_y=40");
-  m = cli::machine(s);
+  m = pipeline::machine(s);
   EXPECT_EQ(m.origin_x, 90);
   EXPECT_EQ(m.origin_y, 115);
-  t = cli::toolpath_settings(s, m);
+  t = pipeline::toolpath_settings(s, m);
   EXPECT_EQ(t.prime_tower_x, 30 - 90.0);
   EXPECT_EQ(t.prime_tower_y, 40 - 115.0);
 
   Settings centred;  // a bed whose (0, 0) is its centre
   centred.apply_override("machine_origin_at_center=true");
-  m = cli::machine(centred);
+  m = pipeline::machine(centred);
   EXPECT_EQ(m.origin_x, 0);
-  t = cli::toolpath_settings(centred, m);
+  t = pipeline::toolpath_settings(centred, m);
   EXPECT_EQ(t.prime_tower_x, 110 - 25.0);
   EXPECT_EQ(t.prime_tower_y, 110 - 25.0);
 }
 
 TEST(StageSettings, SettingsThatDoNotFitTogetherAreRefused) {
   const auto refused = [](std::vector<std::string> overrides, const std::string& path, const std::string& part) {
-    const Settings s = cli::read_settings(options("", overrides));
+    const Settings s = read_settings(options("", overrides));
     const InputError e = error_of([&] {
-      cli::slice_options(s);
-      cli::toolpath_settings(s, cli::machine(s));
+      pipeline::slice_options(s);
+      pipeline::toolpath_settings(s, pipeline::machine(s));
     });
     EXPECT_EQ(e.path(), path);
     EXPECT_TRUE(contains(e.reason(), part)) << e.reason();
@@ -449,8 +450,8 @@ TEST(StageSettings, SettingsThatDoNotFitTogetherAreRefused) {
   refused({"layer_height=0.5"}, "--set layer_height=0.5", "thicker than extruder0.nozzle_diameter");
   refused({"object_x=120"}, "--set object_x=120", "off the 220 mm wide bed");
   // The same tower position is fine without a tower.
-  EXPECT_NO_THROW(cli::toolpath_settings(cli::read_settings(options("", {"prime_tower_x=215", "prime_tower=false"})),
-                                         cli::machine(Settings())));
+  EXPECT_NO_THROW(pipeline::toolpath_settings(read_settings(options("", {"prime_tower_x=215", "prime_tower=false"})),
+                                         pipeline::machine(Settings())));
 }
 
 // --- hatch3d settings ------------------------------------------------------------------
@@ -606,27 +607,27 @@ TEST(FilamentColours, AreCanonicalAndMalformedOnesAreRefusedWhereTheyWereSet) {
 
 TEST(FilamentColours, TheDarkerOnePrintsTheBlackLayers) {
   const Settings defaults;
-  const cli::Filaments d = cli::filaments(defaults);
+  const pipeline::Filaments d = pipeline::filaments(defaults);
   EXPECT_EQ(d.dark_extruder, 0);
   EXPECT_EQ(d.light_extruder, 1);
-  const toolpath::ToolpathSettings t0 = cli::toolpath_settings(defaults, cli::machine(defaults));
+  const toolpath::ToolpathSettings t0 = pipeline::toolpath_settings(defaults, pipeline::machine(defaults));
   EXPECT_EQ(t0.black_extruder, 0);
   EXPECT_EQ(t0.white_extruder, 1);
   // White loaded in extruder 0: the tools swap roles, and the tone model gets the colours.
-  const Settings swapped = cli::read_settings(options("", {"extruder0.colour=#ffffff", "extruder1.colour=#102030"}));
-  const cli::Filaments f = cli::filaments(swapped);
+  const Settings swapped = read_settings(options("", {"extruder0.colour=#ffffff", "extruder1.colour=#102030"}));
+  const pipeline::Filaments f = pipeline::filaments(swapped);
   EXPECT_EQ(f.dark_extruder, 1);
   EXPECT_EQ(f.light_extruder, 0);
-  const toolpath::ToolpathSettings t1 = cli::toolpath_settings(swapped, cli::machine(swapped));
+  const toolpath::ToolpathSettings t1 = pipeline::toolpath_settings(swapped, pipeline::machine(swapped));
   EXPECT_EQ(t1.black_extruder, 1);
   EXPECT_EQ(t1.white_extruder, 0);
-  const tone::ToneSettings tone = cli::tone_settings(swapped, texture::ToneSource::lightness);
+  const tone::ToneSettings tone = pipeline::tone_settings(swapped, texture::ToneSource::lightness);
   EXPECT_EQ(tone.light, (colour::Srgb{1, 1, 1}));
   EXPECT_EQ(colour::to_hex(tone.dark), "#102030");
   EXPECT_EQ(tone.model, tone::ToneModel::luminance);  // the default
   EXPECT_EQ(tone.range, tone::ToneRange::filaments);
   const tone::ToneSettings paper =
-      cli::tone_settings(cli::read_settings(options("", {"tone_model=paper", "tone_range=clip"})), texture::ToneSource::red);
+      pipeline::tone_settings(read_settings(options("", {"tone_model=paper", "tone_range=clip"})), texture::ToneSource::red);
   EXPECT_EQ(paper.model, tone::ToneModel::paper);
   EXPECT_EQ(paper.range, tone::ToneRange::clip);
   EXPECT_EQ(paper.source, texture::ToneSource::red);

@@ -1318,42 +1318,6 @@ TEST(SliceRealModels, EverySharedModel) {
   std::printf("  %zu models sliced, %zu checked against their volume\n", sliced, volume_checked);
 }
 
-TEST(VerticalProbe, FacesAtTheRayStartAndSharedEdgesAreAlwaysMet) {
-  // A flat top at a height made by sums (as layer tops are), split along its diagonal and
-  // around a centre vertex; rays start exactly at that height, many exactly on shared edges.
-  // Each must meet the top at distance 0 (it used to miss where the interpolated height rounded
-  // a hair below, or where both faces' barycentrics rounded below 0 on their shared edge).
-  double top = 0;
-  for (int k = 0; k < 3; ++k) top += 0.1;  // 0.30000000000000004
-  mesh::TexturedMesh m;
-  m.positions = {{0, 0, top}, {7.3, 0, top}, {7.3, 7.3, top}, {0, 7.3, top}, {3.1, 4.7, top}, {0, 0, 0}};
-  m.triangles = {{0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}};
-  m.corner_uv.assign(4, {});
-  m.has_uv.assign(4, 0);
-  m.triangle_material.assign(4, -1);
-  const slice::VerticalProbe probe(m);
-  std::size_t rays = 0, missed = 0;
-  auto ray = [&](double x, double y, bool upward) {
-    ++rays;
-    const slice::SurfaceHit hit = probe.first_hit(x, y, top, upward);
-    if (hit.triangle == slice::kNone || hit.z != top) ++missed;
-  };
-  for (int i = 0; i <= 200; ++i) {
-    const double t = i / 200.0;
-    for (bool up : {true, false}) {
-      ray(3.1 * t, 4.7 * t, up);                          // on the edge 0-4
-      ray(7.3 + (3.1 - 7.3) * t, 4.7 * t, up);            // on the edge 1-4
-      ray(7.3 * t, 7.3 * (1 - t) + 0.0 * t, up);          // across the square
-      ray(0.1 + 7.1 * t, 0.1 + 7.1 * std::fmod(t * 7.77, 1.0), up);
-    }
-  }
-  EXPECT_EQ(missed, 0u) << "of " << rays << " rays";
-  // A ray starting above the top looking up, or below it looking down, meets nothing.
-  EXPECT_EQ(probe.first_hit(1, 1, top + 1e-9, true).triangle, slice::kNone);
-  EXPECT_EQ(probe.first_hit(1, 1, top - 1e-9, false).triangle, slice::kNone);
-  EXPECT_EQ(probe.first_hit(1, 1, top - 1e-9, true).triangle != slice::kNone, true);
-}
-
 // The floating-point baseline of the robustness studies (SliceOptions::arithmetic): each
 // triangle cut on its own with a tolerance, segments joined by their ends' proximity, every
 // layer resolved in floating point. On meshes with no vertex near a plane it gives the face

@@ -16,9 +16,8 @@
 #include "apps/hatch3d/commands.h"
 #include "apps/hatch3d/mesh_options.h"
 #include "apps/hatch3d/progress_bar.h"
-#include "apps/hatch3d/print_pipeline.h"
 #include "apps/hatch3d/slice_options.h"
-#include "apps/hatch3d/stage_settings.h"
+#include "apps/hatch3d/settings_options.h"
 #include "core/error.h"
 #include "hatch/hatch.h"
 #include "preview/hatched.h"
@@ -32,8 +31,8 @@ struct HatchOutlinesOptions {
   std::string dir;
   SliceCliOptions slicing;
   SettingsOptions settings;
-  // Hatching, each only when given.
-  std::optional<double> sampling, static_offset, sag_ratio, diagonal_weight, max_slope, bevel_ratio;
+  // Hatching settings, each only when given: applied as --set would be, named as typed.
+  std::optional<std::string> sampling, static_offset, sag_ratio, diagonal_weight, max_slope, bevel_ratio;
   bool no_vertical = false;
   bool no_diagonal = false;
   bool white_first = false;
@@ -41,32 +40,22 @@ struct HatchOutlinesOptions {
   bool timings = false;
 };
 
-// The settings' hatching with the options given on top. hatch::validate names the settings'
-// fields; the user typed the options.
-hatch::HatchSettings hatch_settings(const HatchOutlinesOptions& o, const settings::Settings& settings) {
-  hatch::HatchSettings s = cli::hatch_settings(settings);
-  if (o.sampling) s.sampling_mm = *o.sampling;
-  if (o.static_offset) s.static_offset_mm = *o.static_offset;
-  if (o.sag_ratio) s.sag_ratio = *o.sag_ratio;
-  if (o.diagonal_weight) s.diagonal_weight = *o.diagonal_weight;
-  if (o.max_slope) s.max_slope_deg = *o.max_slope;
-  if (o.bevel_ratio) s.bevel_ratio = *o.bevel_ratio;
-  if (o.no_vertical) s.vertical = false;
-  if (o.no_diagonal) s.diagonal = false;
-  if (o.white_first) s.even_layers_black = false;
-  try {
-    hatch::validate(s);
-  } catch (const InputError& e) {
-    static const std::pair<const char*, const char*> names[] = {
-        {"sampling_mm", "--sampling"},         {"static_offset_mm", "--static-offset"},
-        {"sag_ratio", "--sag-ratio"},          {"diagonal_weight", "--diagonal-weight"},
-        {"max_slope_deg", "--max-slope"},      {"bevel_ratio", "--bevel-ratio"}};
-    for (const auto& [field, option] : names) {
-      if (e.path() == field) throw InputError(option, e.reason());
-    }
-    throw;
+// The hatching options are settings: given, they win over the profile and --set, and an error
+// names the option as it was typed.
+void apply_hatch_options(const HatchOutlinesOptions& o, settings::Settings& s) {
+  const std::pair<const std::optional<std::string>*, std::pair<const char*, const char*>> values[] = {
+      {&o.sampling, {"sampling", "--sampling"}},
+      {&o.static_offset, {"static_offset", "--static-offset"}},
+      {&o.sag_ratio, {"sag_ratio", "--sag-ratio"}},
+      {&o.diagonal_weight, {"diagonal_weight", "--diagonal-weight"}},
+      {&o.max_slope, {"max_slope", "--max-slope"}},
+      {&o.bevel_ratio, {"bevel_ratio", "--bevel-ratio"}}};
+  for (const auto& [value, names] : values) {
+    if (*value) s.set(names.first, **value, names.second);
   }
-  return s;
+  if (o.no_vertical) s.set("vertical_hatching", "false", "--no-vertical");
+  if (o.no_diagonal) s.set("diagonal_hatching", "false", "--no-diagonal");
+  if (o.white_first) s.set("first_layer_colour", "white", "--white-first");
 }
 
 int run_hatch_outlines(const MeshOptions& mesh_options, const HatchOutlinesOptions& o) {
@@ -74,11 +63,12 @@ int run_hatch_outlines(const MeshOptions& mesh_options, const HatchOutlinesOptio
   const mesh::LoadOptions load = mesh_options.load_options();
   settings::Settings values = read_settings(o.settings);
   apply_tone_options(mesh_options, values);
+  apply_hatch_options(o, values);
   apply_slice_options(o.slicing, values);
-  const texture::ToneOptions tone = tone_options(values);
-  const tone::ToneMap tone_map(tone_settings(values, tone.source));
-  slice::SliceOptions settings = slice_options(values);
-  const hatch::HatchSettings hatching = hatch_settings(o, values);
+  const texture::ToneOptions tone = pipeline::tone_options(values);
+  const tone::ToneMap tone_map(pipeline::tone_settings(values, tone.source));
+  slice::SliceOptions settings = pipeline::slice_options(values);
+  const hatch::HatchSettings hatching = pipeline::hatch_settings(values);
   const RequestedLayers requested = parse_layers(o.slicing.layers);
   if (o.dir.empty()) throw InputError("-o", "an output folder is required");
 
@@ -102,7 +92,7 @@ int run_hatch_outlines(const MeshOptions& mesh_options, const HatchOutlinesOptio
     slice::LayerStack shown;
     shown.layers.assign(stack.layers.begin() + static_cast<std::ptrdiff_t>(range.begin),
                         stack.layers.begin() + static_cast<std::ptrdiff_t>(range.end));
-    const hatch::LightnessAt lightness = white_share_on_outlines(m, tones, tone_map);
+    const hatch::LightnessAt lightness = pipeline::white_share_on_outlines(m, tones, tone_map);
     if (load.progress) load.progress("hatching", 0.0);
     const auto t0 = std::chrono::steady_clock::now();
     hatched = hatch::hatch_layers(shown, lightness, hatching);

@@ -24,9 +24,8 @@
 #include "apps/hatch3d/commands.h"
 #include "apps/hatch3d/stage_clock.h"
 #include "apps/hatch3d/mesh_options.h"
-#include "apps/hatch3d/print_pipeline.h"
 #include "apps/hatch3d/progress_bar.h"
-#include "apps/hatch3d/stage_settings.h"
+#include "apps/hatch3d/settings_options.h"
 #include "core/atomic_file.h"
 #include "core/colour.h"
 #include "core/error.h"
@@ -216,7 +215,7 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
   const mesh::LoadOptions load = mesh_options.load_options();
   mesh_options.tone_options();  // its errors now, not after the work
   // Mesh-input settings (a G-code brings its own).
-  std::optional<PrintSetup> setup;
+  std::optional<pipeline::PrintSetup> setup;
   if (!gcode_input) setup = print_setup(o.settings, mesh_options, o.slicing, o.no_hatching);
   const std::string metrics = o.compare ? (o.metrics.empty() ? metrics_path(o.output) : o.metrics) : std::string();
   check_can_write(o.output);
@@ -289,7 +288,7 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
     if (want_mesh || !gcode_input) {
       MeshOptions mo = mesh_options;
       mo.path = mesh_path;
-      tone_source = tone_options(settings);
+      tone_source = pipeline::tone_options(settings);
       LoadedMesh loaded = load_with_tones(mo, load, tone_source, bar.callback());
       m = std::move(loaded.mesh);
       tones = std::move(loaded.tones);
@@ -303,8 +302,8 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
       const slice::Slicer slicer(m, s);
       if (slicer.layer_count() == 0) throw InputError(mesh_options.path, "the mesh has no layers to print (is it flat?)");
       slice::SliceReport report;
-      const tone::ToneMap tone_map(tone_settings(settings, tone_source.source));
-      plan_layers(m, tones, tone_map, slicer, *setup, [&](toolpath::LayerPlan&& plan) { render::append_plan_beads(plan, beads); },
+      const tone::ToneMap tone_map(pipeline::tone_settings(settings, tone_source.source));
+      pipeline::plan_layers(m, tones, tone_map, slicer, *setup, [&](toolpath::LayerPlan&& plan) { render::append_plan_beads(plan, beads); },
                   {}, report, bar.callback());
       for (const auto& w : report.diagnostics) warnings.emplace_back(mesh_path, w);
       clock.lap("slice, hatch and toolpaths");

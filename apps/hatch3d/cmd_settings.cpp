@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/hatch3d/commands.h"
-#include "apps/hatch3d/stage_settings.h"
+#include "apps/hatch3d/settings_options.h"
 #include "core/error.h"
 #include "settings/settings.h"
 
@@ -149,9 +149,9 @@ struct SettingsCommandOptions {
 int run_settings(const SettingsCommandOptions& o) {
   const settings::Settings s = read_settings(o.settings);
   // The checks a print makes, so `hatch3d settings` tells whether these settings would print.
-  slice_options(s);
-  hatch_settings(s);
-  toolpath_settings(s, machine(s));
+  pipeline::slice_options(s);
+  pipeline::hatch_settings(s);
+  pipeline::toolpath_settings(s, pipeline::machine(s));
   if (!o.key.empty()) {
     const SettingInfo* info = settings::find_setting(o.key);
     if (!info) throw InputError(o.key, settings::unknown_setting_message(o.key));

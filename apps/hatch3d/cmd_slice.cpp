@@ -17,9 +17,8 @@
 #include "apps/hatch3d/commands.h"
 #include "apps/hatch3d/stage_clock.h"
 #include "apps/hatch3d/mesh_options.h"
-#include "apps/hatch3d/print_pipeline.h"
 #include "apps/hatch3d/progress_bar.h"
-#include "apps/hatch3d/stage_settings.h"
+#include "apps/hatch3d/settings_options.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "gcode/gcode.h"
@@ -57,20 +56,20 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
   // The report's folder is checked now: a report that cannot be written after the G-code was
   // renamed into place would leave a file behind an error.
   if (!o.report.empty()) check_can_write(o.report);
-  const PrintSetup setup = print_setup(o.settings, mesh_options, o.slicing, o.no_hatching);
+  const pipeline::PrintSetup setup = print_setup(o.settings, mesh_options, o.slicing, o.no_hatching);
   const settings::Settings& settings = setup.settings;
   const toolpath::ToolpathSettings& planning = setup.planning;
   const bool hatched = setup.hatched;
   const mesh::LoadOptions load = mesh_options.load_options();
-  const texture::ToneOptions tone = tone_options(settings);
-  const tone::ToneMap tone_map(tone_settings(settings, tone.source));
-  const Filaments filament = filaments(settings);
+  const texture::ToneOptions tone = pipeline::tone_options(settings);
+  const tone::ToneMap tone_map(pipeline::tone_settings(settings, tone.source));
+  const pipeline::Filaments filament = pipeline::filaments(settings);
 
   StageClock clock;
   mesh::TexturedMesh m;
   texture::MeshTones tones;
   slice::SliceReport slice_report;
-  PlanTotals totals;
+  pipeline::PlanTotals totals;
   gcode::EmitSummary summary;
   std::optional<gcode::EmitSummary> plain_summary;
   {
@@ -79,7 +78,7 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
     m = std::move(loaded.mesh);
     tones = std::move(loaded.tones);
     clock.lap("load");
-    check_model_fits(m, setup.printer, mesh_options.path);
+    pipeline::check_model_fits(m, setup.printer, mesh_options.path);
     slice::SliceOptions s = setup.slicing;
     s.progress = bar.callback();
     // The shared part of slicing (planes, normals, faces per layer); the layers come a window at
@@ -100,9 +99,9 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
     // The same print without hatching, for the time it costs (only for the report).
     std::optional<gcode::GcodeWriter> plain_writer;
     if (!o.report.empty() && hatched) plain_writer.emplace("", setup.printer, gcode::JobInfo{}, n);
-    PlanSink plain_sink;
+    pipeline::PlanSink plain_sink;
     if (plain_writer) plain_sink = [&](toolpath::LayerPlan&& plan) { plain_writer->add(std::move(plan)); };
-    totals = plan_layers(m, tones, tone_map, slicer, setup, [&](toolpath::LayerPlan&& plan) { writer.add(std::move(plan)); },
+    totals = pipeline::plan_layers(m, tones, tone_map, slicer, setup, [&](toolpath::LayerPlan&& plan) { writer.add(std::move(plan)); },
                          plain_sink, slice_report, s.progress);
     clock.lap(plain_writer ? "slice, hatch, toolpaths and estimate without hatching" : "slice, hatch and toolpaths");
     summary = writer.finish();

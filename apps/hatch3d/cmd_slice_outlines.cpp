@@ -14,7 +14,7 @@
 #include "apps/hatch3d/mesh_options.h"
 #include "apps/hatch3d/progress_bar.h"
 #include "apps/hatch3d/slice_options.h"
-#include "apps/hatch3d/stage_settings.h"
+#include "apps/hatch3d/settings_options.h"
 #include "core/error.h"
 #include "preview/outlines.h"
 #include "slice/slice.h"
@@ -36,8 +36,8 @@ int run_slice_outlines(const MeshOptions& mesh_options, const SliceOutlinesOptio
   settings::Settings values = read_settings(o.settings);
   apply_tone_options(mesh_options, values);
   apply_slice_options(o.slicing, values);
-  const texture::ToneOptions tone = tone_options(values);
-  slice::SliceOptions settings = slice_options(values);
+  const texture::ToneOptions tone = pipeline::tone_options(values);
+  slice::SliceOptions settings = pipeline::slice_options(values);
   const RequestedLayers requested = parse_layers(o.slicing.layers);
   if (o.dir.empty()) throw InputError("-o", "an output folder is required");
 
@@ -60,7 +60,7 @@ int run_slice_outlines(const MeshOptions& mesh_options, const SliceOutlinesOptio
     preview::WriteOptions write;
     write.svg_per_layer = o.svg;
     write.progress = bar.callback();
-    preview::write_outlines(o.dir, stack, range, preview::mesh_segment_tone(m, tones), info, write);
+    preview::write_outlines(o.dir, stack, range, pipeline::outline_tone(m, tones), info, write);
   }
   print_warnings(mesh_options, m.report.warnings);
   print_warnings(mesh_options, tones.warnings);

@@ -25,9 +25,8 @@
 #include <tbb/global_control.h>
 
 #include "apps/hatch3d/commands.h"
-#include "apps/hatch3d/print_pipeline.h"
 #include "apps/hatch3d/progress_bar.h"
-#include "apps/hatch3d/stage_settings.h"
+#include "apps/hatch3d/settings_options.h"
 #include "core/arithmetic.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -176,7 +175,7 @@ int run_case(const CaseOptions& o) {
                                       static_cast<std::size_t>(std::max(1, o.threads)));
     const study::Stage last = parse_stages(o.stages);
     const study::Perturbation perturbation = study::parse_perturbation(o.perturbation);
-    PrintSetup setup = print_setup(o.settings, MeshOptions{}, SliceCliOptions{}, false);
+    pipeline::PrintSetup setup = print_setup(o.settings, MeshOptions{}, SliceCliOptions{}, false);
     // The slicer and the hatching (displacement corners, every resolution of their outlines, walls'
     // insets) follow the chosen arithmetic; the toolpath stage's own predicates stay exact.
     setup.slicing.arithmetic = setup.hatching.arithmetic = parse_arithmetic(o.arithmetic);
@@ -204,18 +203,17 @@ int run_case(const CaseOptions& o) {
 
     // Hatching, toolpaths and G-code a window of layers at a time, as `hatch3d slice` does, so a
     // tall print needs the memory of a few windows, not of the whole hatched stack.
-    constexpr std::size_t kWindow = 32;
     t0 = start(study::Stage::hatch);
     // As `hatch3d slice` does before it hatches: a model larger than the machine is refused (a
     // metre-scale file read as millimetres has ~10,000 layers of metre-long outlines: minutes of
     // hatching for a print that cannot be made). The slice stage above still studies it.
-    check_model_fits(m, setup.printer, o.name);
-    const texture::ToneOptions tone = tone_options(setup.settings);
+    pipeline::check_model_fits(m, setup.printer, o.name);
+    const texture::ToneOptions tone = pipeline::tone_options(setup.settings);
     const texture::MeshTones tones = texture::prepare_tones(m, tone);
-    const tone::ToneMap tone_map(tone_settings(setup.settings, tone.source));
-    const hatch::LightnessAt lightness = white_share_on_outlines(m, tones, tone_map);
-    for (std::size_t a = 0; a < stack.layers.size(); a += kWindow) {
-      const std::size_t b = std::min(stack.layers.size(), a + kWindow);
+    const tone::ToneMap tone_map(pipeline::tone_settings(setup.settings, tone.source));
+    const hatch::LightnessAt lightness = pipeline::white_share_on_outlines(m, tones, tone_map);
+    for (std::size_t a = 0; a < stack.layers.size(); a += pipeline::kLayerWindow) {
+      const std::size_t b = std::min(stack.layers.size(), a + pipeline::kLayerWindow);
       if (broken(study::check_hatch(hatch::hatch_layers(stack, lightness, setup.hatching, a, b), setup.hatching))) return 3;
     }
     done(study::Stage::hatch, t0);
@@ -234,7 +232,7 @@ int run_case(const CaseOptions& o) {
     slice::SliceReport report;
     struct Stop {};
     try {
-      plan_layers(m, tones, tone_map, slicer, setup,
+      pipeline::plan_layers(m, tones, tone_map, slicer, setup,
                   [&](toolpath::LayerPlan&& plan) {
                     plan_broken = study::check_toolpaths({plan});
                     if (plan_broken) throw Stop{};

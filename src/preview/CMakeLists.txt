@@ -3,7 +3,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 add_library(hatch3d_preview STATIC
   page.cpp
-  mesh_segment_tone.cpp
   picture_frame.cpp
   layer_svg.cpp
   outlines_html.cpp
@@ -15,5 +14,5 @@ add_library(hatch3d_preview STATIC
   hatched.h
   page.h)
 target_link_libraries(hatch3d_preview
-  PUBLIC hatch3d_hatch hatch3d_slice hatch3d_texture hatch3d_core
+  PUBLIC hatch3d_hatch hatch3d_slice hatch3d_core
   PRIVATE nlohmann_json::nlohmann_json hatch3d_warnings)

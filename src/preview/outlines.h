@@ -12,9 +12,7 @@
 #include <string>
 
 #include "core/progress.h"
-#include "mesh/mesh.h"
 #include "slice/slice.h"
-#include "texture/texture.h"
 
 namespace hatch3d::preview {
 
@@ -22,10 +20,6 @@ namespace hatch3d::preview {
 // a face; never asked for gap segments (triangle == slice::kNone), which are drawn dashed red.
 // Short segments are asked once at t = 0.5; long ones at the middle of each of their pieces.
 using SegmentTone = std::function<double(const slice::OutlineSegment&, double t)>;
-
-// texture::tone_at_uv at the UV interpolated at t between the segment's end UVs: the grey later
-// stages will read there.
-SegmentTone mesh_segment_tone(const mesh::TexturedMesh& mesh, const texture::MeshTones& tones);
 
 // The layers to show: indices begin .. end - 1 of LayerStack::layers.
 struct LayerRange {

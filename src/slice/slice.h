@@ -3,7 +3,8 @@
 // lies on and each segment the face it lies in, with that face's UVs and normal.
 //
 // Input: a TexturedMesh from load_mesh (welded, oriented, a valid polygon mesh) and
-// SliceOptions. Output: a LayerStack of plain values; later stages never look at the mesh again.
+// SliceOptions. Output: a LayerStack of plain values; hatching and toolpaths never look at the mesh
+// again (skins read the texture through texture::VerticalProbe).
 // Exact where topology is decided: a vertex is above a plane when z >= plane (a comparison of
 // doubles, an infinitesimal downward shift of the plane), so every crossing lies inside an
 // edge or at a vertex on the plane, and loops are chained by mesh adjacency, never by
@@ -134,29 +135,5 @@ void add_to_report(const Layer& layer, SliceReport& report);
 
 // The layers' planes and extents for a mesh top at `z_max` (the same rule slice_mesh uses).
 std::vector<Layer> layer_planes(double z_max, const SliceOptions& options);
-
-// Where a vertical ray meets the surface: for skins, which see the surface straight above or
-// below them (horizontal hatching reads the texture there).
-struct SurfaceHit {
-  std::uint32_t triangle = kNone;
-  std::array<double, 3> barycentric{};  // of the triangle's corners, at the hit
-  double z = 0;
-};
-
-// Vertical rays against a mesh: triangles bucketed by their xy bounding boxes on a uniform grid.
-// Thread-safe after construction; keeps a reference to `mesh`, which must outlive it.
-class VerticalProbe {
- public:
-  explicit VerticalProbe(const mesh::TexturedMesh& mesh);
-  // The nearest triangle met by the ray from (x, y, z) upward (or downward), at or beyond z;
-  // triangles seen edge-on (vertical) are not hit. kNone triangle if nothing is met.
-  SurfaceHit first_hit(double x, double y, double z, bool upward) const;
-
- private:
-  const mesh::TexturedMesh* mesh_;
-  double x0_ = 0, y0_ = 0, cell_ = 1;
-  std::size_t nx_ = 0, ny_ = 0;
-  std::vector<std::uint32_t> cell_begin_, cell_triangles_;
-};
 
 }  // namespace hatch3d::slice

@@ -20,11 +20,12 @@ add_library(hatch3d_texture STATIC
   sample_bilinear.cpp
   prepare_tones.cpp
   tone_at.cpp
+  vertical_probe.cpp
   image_decoders.h
   oiio_plugin_abi.h
   texture.h)
 target_link_libraries(hatch3d_texture
   PUBLIC hatch3d_mesh hatch3d_core
-  PRIVATE PNG::PNG JPEG::JPEG ${CMAKE_DL_LIBS} hatch3d_warnings)
+  PRIVATE PNG::PNG JPEG::JPEG CGAL::CGAL ${CMAKE_DL_LIBS} hatch3d_warnings)
 target_compile_definitions(hatch3d_texture PRIVATE HATCH3D_OIIO_PLUGIN_PATH="$<TARGET_FILE:hatch3d_oiio>")
 add_dependencies(hatch3d_texture hatch3d_oiio)

@@ -92,4 +92,30 @@ double tone_at(const MeshTones& tones, const mesh::TexturedMesh& mesh, std::uint
 double tone_at_uv(const MeshTones& tones, const mesh::TexturedMesh& mesh, std::uint32_t t,
                   const mesh::Vec2& uv);
 
+constexpr std::uint32_t kNoTriangle = 0xffffffffu;
+
+// Where a vertical ray meets the surface: for skins, which see the surface straight above or
+// below them (horizontal hatching reads the texture there, with tone_at at the hit).
+struct SurfaceHit {
+  std::uint32_t triangle = kNoTriangle;
+  std::array<double, 3> barycentric{};  // of the triangle's corners, at the hit
+  double z = 0;
+};
+
+// Vertical rays against a mesh: triangles bucketed by their xy bounding boxes on a uniform grid.
+// Thread-safe after construction; keeps a reference to `mesh`, which must outlive it.
+class VerticalProbe {
+ public:
+  explicit VerticalProbe(const mesh::TexturedMesh& mesh);
+  // The nearest triangle met by the ray from (x, y, z) upward (or downward), at or beyond z;
+  // triangles seen edge-on (vertical) are not hit. kNoTriangle triangle if nothing is met.
+  SurfaceHit first_hit(double x, double y, double z, bool upward) const;
+
+ private:
+  const mesh::TexturedMesh* mesh_;
+  double x0_ = 0, y0_ = 0, cell_ = 1;
+  std::size_t nx_ = 0, ny_ = 0;
+  std::vector<std::uint32_t> cell_begin_, cell_triangles_;
+};
+
 }  // namespace hatch3d::texture

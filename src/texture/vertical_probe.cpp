@@ -11,9 +11,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "slice/slice.h"
+#include "texture/texture.h"
 
-namespace hatch3d::slice {
+namespace hatch3d::texture {
 
 VerticalProbe::VerticalProbe(const mesh::TexturedMesh& mesh) : mesh_(&mesh) {
   const auto& p = mesh.positions;
@@ -106,4 +106,4 @@ SurfaceHit VerticalProbe::first_hit(double x, double y, double z, bool upward) c
   return best;
 }
 
-}  // namespace hatch3d::slice
+}  // namespace hatch3d::texture

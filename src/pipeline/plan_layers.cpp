@@ -1,6 +1,4 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "apps/hatch3d/print_pipeline.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -8,52 +6,18 @@
 #include <utility>
 #include <vector>
 
-#include "core/error.h"
-#include "preview/outlines.h"
+#include "pipeline/pipeline.h"
 
-namespace hatch3d::cli {
-PrintSetup print_setup(const SettingsOptions& options, const MeshOptions& mesh_options, const SliceCliOptions& slicing,
-                       bool no_hatching) {
-  PrintSetup p;
-  p.settings = read_settings(options);
-  apply_tone_options(mesh_options, p.settings);
-  apply_slice_options(slicing, p.settings);
-  if (no_hatching) p.settings.set("hatching", "false", "--no-hatching");
-  p.slicing = slice_options(p.settings);
-  p.hatching = hatch_settings(p.settings);
-  p.printer = machine(p.settings);
-  p.planning = toolpath_settings(p.settings, p.printer);
-  p.hatched = p.settings.flag("hatching");
-  if (!p.hatched) p.planning.horizontal_hatching = false;
-  return p;
-}
-
-void check_model_fits(const mesh::TexturedMesh& m, const gcode::Machine& printer, const std::string& path) {
-  const auto& [lo, hi] = m.report.bbox_mm;
-  const double size[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
-  if (size[0] > printer.width || size[1] > printer.depth || size[2] > printer.height) {
-    auto mm = [](double v) { return std::to_string(static_cast<long>(std::lround(v))); };
-    throw InputError(path, "the model (" + mm(size[0]) + " x " + mm(size[1]) + " x " + mm(size[2]) +
-                               " mm) is larger than the build volume (" + mm(printer.width) + " x " + mm(printer.depth) +
-                               " x " + mm(printer.height) + " mm); try --scale or --unit");
-  }
-}
-
-hatch::LightnessAt white_share_on_outlines(const mesh::TexturedMesh& m, const texture::MeshTones& tones,
-                                           const tone::ToneMap& tone_map) {
-  return [tone_of = preview::mesh_segment_tone(m, tones), &tone_map](const slice::OutlineSegment& s, double t) {
-    return tone_map.white_share(tone_of(s, t));
-  };
-}
+namespace hatch3d::pipeline {
 
 PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& tones, const tone::ToneMap& tone_map,
                        const slice::Slicer& slicer, const PrintSetup& setup, const PlanSink& sink,
                        const PlanSink& plain_sink, slice::SliceReport& slice_report, const ProgressCallback& progress) {
   const hatch::LightnessAt lightness = white_share_on_outlines(m, tones, tone_map);
-  const slice::VerticalProbe probe(m);
+  const texture::VerticalProbe probe(m);
   const toolpath::SkinLightness skin = [&](double x, double y, double z, bool upward) -> std::optional<double> {
-    const slice::SurfaceHit hit = probe.first_hit(x, y, z, upward);
-    if (hit.triangle == slice::kNone) return std::nullopt;
+    const texture::SurfaceHit hit = probe.first_hit(x, y, z, upward);
+    if (hit.triangle == texture::kNoTriangle) return std::nullopt;
     return tone_map.white_share(texture::tone_at(tones, m, hit.triangle, hit.barycentric));
   };
   const toolpath::ToolpathSettings& planning = setup.planning;
@@ -66,7 +30,7 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
   for (const auto& layer : slicer.planes()) thinnest = std::min(thinnest, layer.z_top - layer.z_bottom);
   const std::size_t context =
       std::max(toolpath::skin_context_layers(planning, thinnest), toolpath::skin_context_layers(plain_planning, thinnest));
-  const std::size_t window = 32;
+  const std::size_t window = kLayerWindow;
   struct Rolling {  // hatched layers [first, first + layers.size()) of the stack
     std::size_t first = 0;
     std::vector<hatch::HatchedLayer> layers;
@@ -137,4 +101,4 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
   return totals;
 }
 
-}  // namespace hatch3d::cli
+}  // namespace hatch3d::pipeline

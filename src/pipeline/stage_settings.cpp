@@ -1,24 +1,19 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Included by path relative to this file: tests compile it without the app's include folder.
-#include "stage_settings.h"
+// From settings::Settings to each stage's own settings struct, with the checks that involve
+// more than one setting.
+#include "pipeline/pipeline.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <filesystem>
 #include <initializer_list>
 #include <limits>
 #include <optional>
 #include <sstream>
-#include <system_error>
 
 #include "core/error.h"
 
-#ifndef HATCH3D_DATA_DIR
-#error "HATCH3D_DATA_DIR (the repository's data/ folder) must be defined by the build"
-#endif
-
-namespace hatch3d::cli {
+namespace hatch3d::pipeline {
 namespace {
 
 using settings::Settings;
@@ -68,53 +63,6 @@ gcode::Extruder extruder(const Settings& s, int index) {
 }
 
 }  // namespace
-
-void add_settings_options(CLI::App& command, SettingsOptions& o) {
-  command.add_option("--profile", o.profile,
-                     "Printer profile: a JSON file, or the name of a shipped one (" +
-                         [] {
-                           std::string names;
-                           for (const auto& n : shipped_profiles()) names += (names.empty() ? "" : ", ") + n;
-                           return names;
-                         }() +
-                         ")");
-  // One value per --set, so a positional argument after it is not taken as a second value.
-  command.add_option("--set", o.overrides, "Set one setting, key=value (repeatable; after the profile)")
-      ->allow_extra_args(false);
-}
-
-std::vector<std::string> shipped_profiles() {
-  std::vector<std::string> names;
-  std::error_code ec;
-  for (std::filesystem::directory_iterator it(std::string(HATCH3D_DATA_DIR) + "/profiles", ec), end; !ec && it != end;
-       it.increment(ec)) {
-    if (it->path().extension() == ".json") names.push_back(it->path().stem().string());
-  }
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
-std::string profile_path(const std::string& profile) {
-  const bool is_path = profile.find('/') != std::string::npos ||
-                       (profile.size() >= 5 && profile.compare(profile.size() - 5, 5, ".json") == 0);
-  if (is_path) return profile;
-  const std::string path = std::string(HATCH3D_DATA_DIR) + "/profiles/" + profile + ".json";
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    std::string names;
-    for (const auto& n : shipped_profiles()) names += (names.empty() ? "" : ", ") + n;
-    throw InputError(profile, "no shipped profile of that name (there are: " + names +
-                                  "; give a path to use another file)");
-  }
-  return path;
-}
-
-settings::Settings read_settings(const SettingsOptions& o) {
-  Settings s;
-  if (!o.profile.empty()) s.load_profile(profile_path(o.profile));
-  for (const auto& assignment : o.overrides) s.apply_override(assignment);
-  return s;
-}
 
 slice::SliceOptions slice_options(const Settings& s) {
   slice::SliceOptions o;
@@ -320,4 +268,4 @@ toolpath::ToolpathSettings toolpath_settings(const Settings& s, const gcode::Mac
   return t;
 }
 
-}  // namespace hatch3d::cli
+}  // namespace hatch3d::pipeline

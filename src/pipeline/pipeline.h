@@ -1,0 +1,113 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Stage 7, the print job: everything `slice`, `preview` and `study` share between reading a mesh
+// and handing on layer plans. The settings read into each stage's own struct (with the checks
+// that involve several settings), the tone of an outline point, and the windowed loop that
+// slices, hatches and plans the layers in order, with the plain reference print and the ooze
+// shield's pass beside it.
+//
+// Input: settings::Settings (defaults, a profile, overrides), a TexturedMesh and its MeshTones.
+// Output: plain stage structs, and each layer's toolpath::LayerPlan handed to a sink in order.
+// It knows every stage before it and none after (render, the CLI).
+#pragma once
+#include <array>
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/colour.h"
+#include "core/progress.h"
+#include "gcode/gcode.h"
+#include "hatch/hatch.h"
+#include "mesh/mesh.h"
+#include "settings/settings.h"
+#include "slice/slice.h"
+#include "texture/texture.h"
+#include "tone/tone.h"
+#include "toolpath/toolpath.h"
+
+namespace hatch3d::pipeline {
+
+// ---- Profiles -----------------------------------------------------------------------------
+
+// A profile argument as a file path: NAME (no '/', no ".json") is the shipped data/profiles/NAME.json.
+// Throws InputError(name, ...) listing the shipped profiles when there is no such one.
+std::string profile_path(const std::string& profile);
+// The names of the shipped profiles, sorted.
+std::vector<std::string> shipped_profiles();
+// The defaults, then the profile (if not empty), then each "key=value" override in order.
+// Throws InputError naming the file or the override.
+settings::Settings read_settings(const std::string& profile, const std::vector<std::string>& overrides);
+
+// ---- Each stage's settings ----------------------------------------------------------------
+// Each throws InputError(where the offending setting was set, reason) for settings that do not
+// fit together (e.g. a layer thicker than the nozzle).
+
+slice::SliceOptions slice_options(const settings::Settings& s);
+hatch::HatchSettings hatch_settings(const settings::Settings& s);
+texture::ToneOptions tone_options(const settings::Settings& s);
+
+// Which extruder holds the darker filament (it prints the black layers) and which the lighter,
+// from extruder0.colour and extruder1.colour. Throws InputError when they are equally light.
+struct Filaments {
+  int dark_extruder = 0, light_extruder = 1;
+  colour::Srgb dark = tone::kDefaultDark, light = tone::kDefaultLight;
+};
+Filaments filaments(const settings::Settings& s);
+// The tone model (tone_model, tone_range, the filaments' colours) for tones of `source`.
+tone::ToneSettings tone_settings(const settings::Settings& s, texture::ToneSource source);
+gcode::Machine machine(const settings::Settings& s);
+// The prime tower's position is a bed position in the settings; here it is moved into the
+// layers' frame (minus the machine's origin).
+toolpath::ToolpathSettings toolpath_settings(const settings::Settings& s, const gcode::Machine& machine);
+// Where the prime tower's centre goes on the bed ("auto" resolved), bed coordinates.
+std::array<double, 2> prime_tower_on_bed(const settings::Settings& s);
+
+// All of a print's stage settings, read once.
+struct PrintSetup {
+  settings::Settings settings;
+  slice::SliceOptions slicing;
+  hatch::HatchSettings hatching;  // already without_hatching when `hatched` is false
+  gcode::Machine printer;
+  toolpath::ToolpathSettings planning;
+  bool hatched = true;  // the setting hatching
+};
+PrintSetup print_setup(settings::Settings s);
+
+// A model larger than the machine is refused before the long part (the exact check of every bead
+// against the build volume, nozzle offsets and all, comes when the G-code is written). Throws
+// InputError(path, reason).
+void check_model_fits(const mesh::TexturedMesh& mesh, const gcode::Machine& printer, const std::string& path);
+
+// ---- Tones on outlines --------------------------------------------------------------------
+
+// The texture's tone at fraction t along an outline segment (its UV interpolated between the
+// segment's end UVs, in the segment's own face); 0.5 on a segment that closes a gap (no face).
+hatch::LightnessAt outline_tone(const mesh::TexturedMesh& mesh, const texture::MeshTones& tones);
+// The white share wanted there: that tone through the tone model.
+hatch::LightnessAt white_share_on_outlines(const mesh::TexturedMesh& mesh, const texture::MeshTones& tones,
+                                           const tone::ToneMap& tone_map);
+
+// ---- The windowed print job ---------------------------------------------------------------
+
+struct PlanTotals {
+  std::size_t hatched_skin_segments = 0;
+  std::size_t clamped_segments = 0;
+};
+
+using PlanSink = std::function<void(toolpath::LayerPlan&&)>;
+
+// The layers per window of plan_layers.
+constexpr std::size_t kLayerWindow = 32;
+
+// Slices, hatches and plans every layer of `slicer` and gives each plan to `sink`, in order; with
+// `plain_sink`, also the same print without hatching (for the report's estimate). Layers are
+// independent once sliced, except that a layer's skins look at its neighbours: a window of
+// kLayerWindow layers at a time (each stage parallel over the window), with its neighbours as
+// context, keeps the memory of a few windows however tall the print. Slice diagnostics go to
+// `report`.
+PlanTotals plan_layers(const mesh::TexturedMesh& mesh, const texture::MeshTones& tones, const tone::ToneMap& tone_map,
+                       const slice::Slicer& slicer, const PrintSetup& setup, const PlanSink& sink, const PlanSink& plain_sink,
+                       slice::SliceReport& report, const ProgressCallback& progress);
+
+}  // namespace hatch3d::pipeline

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Printer profiles: the shipped ones by name, others by path; read on top of the defaults.
+#include <algorithm>
+#include <filesystem>
+#include <system_error>
+
+#include "core/error.h"
+#include "pipeline/pipeline.h"
+
+#ifndef HATCH3D_DATA_DIR
+#error "HATCH3D_DATA_DIR (the repository's data/ folder) must be defined by the build"
+#endif
+
+namespace hatch3d::pipeline {
+
+std::vector<std::string> shipped_profiles() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(std::string(HATCH3D_DATA_DIR) + "/profiles", ec), end; !ec && it != end;
+       it.increment(ec)) {
+    if (it->path().extension() == ".json") names.push_back(it->path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string profile_path(const std::string& profile) {
+  const bool is_path = profile.find('/') != std::string::npos ||
+                       (profile.size() >= 5 && profile.compare(profile.size() - 5, 5, ".json") == 0);
+  if (is_path) return profile;
+  const std::string path = std::string(HATCH3D_DATA_DIR) + "/profiles/" + profile + ".json";
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    std::string names;
+    for (const auto& n : shipped_profiles()) names += (names.empty() ? "" : ", ") + n;
+    throw InputError(profile, "no shipped profile of that name (there are: " + names +
+                                  "; give a path to use another file)");
+  }
+  return path;
+}
+
+settings::Settings read_settings(const std::string& profile, const std::vector<std::string>& overrides) {
+  settings::Settings s;
+  if (!profile.empty()) s.load_profile(profile_path(profile));
+  for (const auto& assignment : overrides) s.apply_override(assignment);
+  return s;
+}
+
+}  // namespace hatch3d::pipeline
