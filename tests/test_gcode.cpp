@@ -595,15 +595,15 @@ void expect_nothing_written(const std::string& file) {
 
 TEST(Gcode, AbsurdMachinesAreRefusedAndLeaveNoFile) {
   std::vector<std::pair<std::string, void (*)(Machine&)>> cases = {
-      {"machine.width", [](Machine& m) { m.width = 0; }},
-      {"machine.acceleration", [](Machine& m) { m.acceleration = -1; }},
-      {"machine.travel_speed", [](Machine& m) { m.travel_speed = std::numeric_limits<double>::quiet_NaN(); }},
-      {"machine.max_speed_e", [](Machine& m) { m.max_speed_e = 0; }},
-      {"machine.bed_temperature", [](Machine& m) { m.bed_temperature = 450; }},
+      {"machine_width", [](Machine& m) { m.width = 0; }},
+      {"acceleration", [](Machine& m) { m.acceleration = -1; }},
+      {"travel_speed", [](Machine& m) { m.travel_speed = std::numeric_limits<double>::quiet_NaN(); }},
+      {"max_speed_e", [](Machine& m) { m.max_speed_e = 0; }},
+      {"bed_temperature", [](Machine& m) { m.bed_temperature = 450; }},
       {"machine.extruders", [](Machine& m) { m.extruders.clear(); }},
       {"extruder1.nozzle_diameter", [](Machine& m) { m.extruders[1].nozzle_diameter = 0; }},
       {"extruder0.filament_diameter", [](Machine& m) { m.extruders[0].filament_diameter = -1.75; }},
-      {"extruder1.print_temperature", [](Machine& m) { m.extruders[1].print_temperature = 401; }},
+      {"extruder1.print_temperature", [](Machine& m) { m.extruders[1].print_temperature = 451; }},
       {"extruder0.standby_temperature", [](Machine& m) { m.extruders[0].standby_temperature = -5; }},
       {"extruder0.heat_up_rate", [](Machine& m) { m.extruders[0].heat_up_rate = 0; }},
       {"extruder1.retraction_speed", [](Machine& m) { m.extruders[1].retraction_speed = 0; }},
@@ -664,8 +664,8 @@ TEST(Gcode, PlansTheMachineCannotPrintAreRefusedAndLeaveNoFile) {
   EXPECT_EQ(refusal(tower(alternating(2)), centred, file).rfind("the print does not fit the build volume: x", 0), 0u);
 
   Machine low = m;
-  low.height = 1;
-  EXPECT_EQ(refusal(tower(alternating(6)), low, file).rfind("the print does not fit the build volume: z", 0), 0u);
+  low.height = 10;  // the lowest build volume a setting allows; the tower reaches 12 mm
+  EXPECT_EQ(refusal(tower(alternating(60)), low, file).rfind("the print does not fit the build volume: z", 0), 0u);
 
   auto stopped = tower(alternating(2));
   stopped[1].paths[2].speed[1] = 0;
@@ -699,17 +699,16 @@ TEST(Gcode, APrintLeavingTheBuildVolumeIsRefusedAtTheFirstLayerOutside) {
   // so the layer that leaves the volume ends the print; nothing is written.
   const std::string file = temp_file("outside.gcode");
   Machine low = dual_machine();
-  low.height = 0.5;  // layers at z = 0.2, 0.4 fit; 0.6 does not
-  auto layers = tower(alternating(5));
+  low.height = 10.1;  // layers at z = 0.2 .. 10 fit; 10.2 (layer 50) does not
+  auto layers = tower(alternating(60));
   gcode::GcodeWriter writer(file, low, {}, layers.size());
-  writer.add(layers[0]);
-  writer.add(layers[1]);
+  for (std::size_t i = 0; i < 50; ++i) writer.add(layers[i]);
   try {
-    writer.add(layers[2]);
-    ADD_FAILURE() << "layer 2 above the machine accepted";
+    writer.add(layers[50]);
+    ADD_FAILURE() << "layer 50 above the machine accepted";
   } catch (const InputError& e) {
     EXPECT_EQ(e.reason().rfind("the print does not fit the build volume: z", 0), 0u) << e.what();
-    EXPECT_NE(e.reason().find("(by layer 2)"), std::string::npos) << e.what();
+    EXPECT_NE(e.reason().find("(by layer 50)"), std::string::npos) << e.what();
   }
   expect_nothing_written(file);
 

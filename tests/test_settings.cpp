@@ -121,6 +121,137 @@ TEST(SettingsRegistry, ValuesAreInRegistryOrderAndDeterministic) {
   EXPECT_EQ(a.value_text("layer_height"), "0.2");
 }
 
+// --- the stages' tables: one declaration per setting -------------------------------------
+
+// A value of `info`'s setting other than its default, inside its range, as a person types it.
+std::string other_value(const SettingInfo& info) {
+  if (info.pairs) return "0.05:0.07,0.1:0.17";
+  if (info.direction) return "30,20";
+  if (info.colour) return "#204060";
+  if (info.type == Type::boolean) return info.default_value == "true" ? "false" : "true";
+  if (info.type == Type::choice) return info.default_value == info.choices[0] ? info.choices[1] : info.choices[0];
+  if (info.type == Type::text && !info.or_auto) return "some text";
+  // A number a little inside the range, away from the default: 37 % of the way, rounded.
+  const double lo = info.min, hi = info.max;
+  double v = lo + 0.37 * (hi - lo);
+  v = info.type == Type::integer ? std::round(v) : std::round(v * 1000) / 1000;
+  if (settings::format_number(v) == info.default_value) v = info.type == Type::integer ? v + 1 : v + 0.001;
+  if (info.key == "first_layer_height") v = 0.15;  // within every nozzle, whatever the range
+  return settings::format_number(v);
+}
+
+// The defaults, with one number set to anything (even outside its range, as a hand-made
+// stage struct may hold it).
+class OneNumberSet : public settings::Values {
+ public:
+  OneNumberSet(std::string key, double value) : key_(std::move(key)), value_(value) {}
+  double number(const std::string& key) const override { return key == key_ ? value_ : base_.number(key); }
+  int integer(const std::string& key) const override { return key == key_ ? static_cast<int>(value_) : base_.integer(key); }
+  bool flag(const std::string& key) const override { return base_.flag(key); }
+  const std::string& text(const std::string& key) const override { return base_.text(key); }
+  std::optional<double> number_or_auto(const std::string& key) const override { return base_.number_or_auto(key); }
+  std::vector<std::array<double, 2>> pairs(const std::string& key) const override { return base_.pairs(key); }
+  std::optional<std::array<double, 2>> direction(const std::string& key) const override { return base_.direction(key); }
+
+ private:
+  Settings base_;
+  std::string key_;
+  double value_;
+};
+
+// Walks one stage's table: every default lies in its range and is what the stage struct holds;
+// every setting given another value (by --set and by a profile) comes back from the struct as
+// that value, and the struct passes the stage's own range check; a value outside the range is
+// refused by --set and, put into the struct, by the stage's check, naming the key.
+template <class S>
+void check_table(const settings::Table<S>& table, std::size_t& walked) {
+  const S defaults = table.read(Settings());
+  for (const auto& e : table.entries()) {
+    const SettingInfo& info = e.info;
+    SCOPED_TRACE(info.key);
+    ++walked;
+    const SettingInfo* registered = settings::find_setting(info.key);
+    ASSERT_NE(registered, nullptr) << "a table's setting is missing from the registry";
+    EXPECT_EQ(registered->default_value, info.default_value);
+    if (!e.read) continue;  // derived: the pipeline reads it (tested in StageSettings below)
+    ASSERT_TRUE(e.text);
+    if (info.default_value != "auto") {
+      EXPECT_EQ(e.text(defaults), info.default_value) << "the struct's default";
+    }
+    if (e.number) {
+      EXPECT_GE(e.number(defaults), info.min);
+      EXPECT_LE(e.number(defaults), info.max);
+    }
+    const std::string value = other_value(info);
+    Settings by_set;
+    by_set.apply_override(info.key + "=" + value);
+    const std::string stored = by_set.value_text(info.key);
+    ASSERT_NE(stored, info.default_value);
+    const S read = table.read(by_set);
+    if (e.number && info.unit == "%") {
+      EXPECT_NEAR(e.number(read), by_set.number(info.key), 1e-12);  // kept as a share
+    } else {
+      EXPECT_EQ(e.text(read), stored) << "from --set " << value;
+    }
+    EXPECT_NO_THROW(table.check(read));
+    // The same through a profile file.
+    const std::string path = ::testing::TempDir() + "/table_" + info.key + ".json";
+    {
+      nlohmann::json profile = {{"name", "t"}, {"settings", nlohmann::json::object()}};
+      if (info.type == Type::boolean) profile["settings"][info.key] = value == "true";
+      else if (info.type == Type::number || info.type == Type::integer) profile["settings"][info.key] = std::stod(value);
+      else profile["settings"][info.key] = value;
+      std::ofstream(path) << profile.dump();
+    }
+    Settings by_profile;
+    by_profile.load_profile(path);
+    EXPECT_EQ(by_profile.value_text(info.key), stored) << "from a profile";
+    // Outside the range: refused where it is given, and by the stage's own check.
+    if (e.number && info.max > info.min) {
+      const std::string above = settings::format_number(info.max + (info.type == Type::integer ? 1 : 0.01 * (info.max - info.min)));
+      Settings refused;
+      EXPECT_THROW(refused.apply_override(info.key + "=" + above), InputError);
+      Settings at_max;
+      at_max.apply_override(info.key + "=" + settings::format_number(info.max));
+      S out = table.read(at_max);
+      EXPECT_NO_THROW(table.check(out)) << "the range's end is inside";
+      const S outside = table.read(OneNumberSet(info.key, std::stod(above)));
+      const InputError error = error_of([&] { table.check(outside); });
+      EXPECT_EQ(error.path(), info.key);
+    }
+  }
+}
+
+TEST(SettingTables, EveryStageDeclaresEachOfItsSettingsOnceAndTheRegistryIsTheirSum) {
+  std::size_t walked = 0;
+  check_table(slice::settings_table(), walked);
+  check_table(texture::settings_table(), walked);
+  check_table(tone::settings_table(), walked);
+  check_table(hatch::settings_table(), walked);
+  check_table(toolpath::settings_table(), walked);
+  check_table(gcode::settings_table(), walked);
+  check_table(gcode::extruder_settings_table(0), walked);
+  check_table(gcode::extruder_settings_table(1), walked);
+  EXPECT_EQ(walked, settings::all_settings().size()) << "every registered setting belongs to one stage's table";
+}
+
+TEST(SettingTables, AStageStructOutsideItsRangesIsRefusedNamingTheSetting) {
+  hatch::HatchSettings h;
+  h.static_offset_mm = 3;  // the registry's range is -2..2 mm: validate() says the same now
+  const InputError e = error_of([&] { hatch::validate(h); });
+  EXPECT_EQ(e.path(), "static_offset");
+  EXPECT_NE(e.reason().find("-2..2 mm"), std::string::npos) << e.reason();
+  toolpath::ToolpathSettings t;
+  t.infill_density = 1.5;  // 150 %
+  const InputError f = error_of([&] { toolpath::validate(t); });
+  EXPECT_EQ(f.path(), "infill_density");
+  EXPECT_NE(f.reason().find("150 is outside 0..100 %"), std::string::npos) << f.reason();
+  gcode::Machine m;
+  m.extruders[1].nozzle_diameter = 5;
+  const InputError g = error_of([&] { gcode::validate(m); });
+  EXPECT_EQ(g.path(), "extruder1.nozzle_diameter");
+}
+
 // --- profiles and overrides --------------------------------------------------------------
 
 TEST(SettingsProfiles, Ultimaker3IsThePapersMachine) {

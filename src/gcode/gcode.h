@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/progress.h"
+#include "core/setting_table.h"
 #include "toolpath/toolpath.h"
 
 namespace hatch3d::gcode {
@@ -114,5 +115,10 @@ EmitSummary write_gcode(const std::string& path, const std::vector<toolpath::Lay
 
 // The same numbers without writing anything.
 EmitSummary estimate_print(const std::vector<toolpath::LayerPlan>& layers, const Machine& machine);
+
+// The machine's settings and extruder `index`'s (keys extruderN.*), declared once
+// (settings_table.cpp): keys, ranges, meanings.
+const settings::Table<Machine>& settings_table();
+settings::Table<Extruder> extruder_settings_table(int index);
 
 }  // namespace hatch3d::gcode

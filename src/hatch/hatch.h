@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/arithmetic.h"
+#include "core/setting_table.h"
 #include "slice/slice.h"
 
 namespace hatch3d::hatch {
@@ -184,5 +185,8 @@ std::vector<Region> unite_regions(const std::vector<Region>& a, const std::vecto
 
 // The same engine with one constant offset everywhere (negative: an inset).
 std::vector<Region> offset_regions(const std::vector<Region>& regions, double offset, const HatchSettings& settings);
+
+// The hatching settings, declared once (settings_table.cpp): keys, ranges, meanings.
+const settings::Table<HatchSettings>& settings_table();
 
 }  // namespace hatch3d::hatch

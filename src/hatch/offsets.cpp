@@ -53,23 +53,16 @@ double sag_of_overhang(double o, double h, const HatchSettings& s) {
 }  // namespace
 
 void validate(const HatchSettings& s) {
+  settings_table().check(s);  // every number within its setting's range
   auto require = [](bool ok, const char* name, const char* reason) {
     if (!ok) throw InputError(name, reason);
   };
-  require(std::isfinite(s.sampling_mm) && s.sampling_mm >= 0.001 && s.sampling_mm <= 10, "sampling_mm", "must lie in [0.001, 10] mm");
-  require(std::isfinite(s.static_offset_mm) && std::abs(s.static_offset_mm) <= 5, "static_offset_mm", "must lie in [-5, 5] mm");
-  require(std::isfinite(s.sag_ratio) && s.sag_ratio >= 0 && s.sag_ratio <= 20, "sag_ratio",
-          "must lie in [0, 20] (mm of overhang per mm of sag)");
-  require(std::isfinite(s.diagonal_weight) && s.diagonal_weight >= 0 && s.diagonal_weight <= 2, "diagonal_weight",
-          "must lie in [0, 2]");
-  require(s.max_slope_deg > 0 && s.max_slope_deg < 90, "max_slope_deg", "must lie in (0, 90) degrees");
   require(std::isnan(s.view_elevation_deg) || (s.view_elevation_deg >= -90 && s.view_elevation_deg <= 90),
-          "view_elevation_deg", "must lie in [-90, 90] degrees (or be normal)");
-  require(std::isfinite(s.bevel_ratio) && s.bevel_ratio > 1, "bevel_ratio", "must be greater than 1");
+          "view_direction", "the elevation must lie in -90..90 deg (or be normal)");
   for (std::size_t i = 0; i < s.sag_table.size(); ++i) {
     require(std::isfinite(s.sag_table[i][0]) && std::isfinite(s.sag_table[i][1]) && s.sag_table[i][0] >= 0 &&
-                (i == 0 || s.sag_table[i][0] > s.sag_table[i - 1][0]),
-            "sag_table", "must list (sag, overhang) pairs with increasing sag >= 0");
+                s.sag_table[i][1] >= 0 && (i == 0 || s.sag_table[i][0] > s.sag_table[i - 1][0]),
+            "sag_table", "must list (sag, overhang) pairs >= 0 with increasing sag");
   }
 }
 

@@ -352,19 +352,6 @@ std::string unknown_setting_message(const std::string& key) {
   return message;
 }
 
-std::string format_number(double value) {
-  if (value == 0) return "0";  // also for -0
-  char buffer[400];  // fixed notation of the largest double is 309 digits
-  // Fixed notation: "100000", not the shorter "1e+05", for a value a person typed.
-  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed);
-  if (error != std::errc()) throw std::logic_error("cannot format a number");
-  return std::string(buffer, end);
-}
-
-std::string range_text(const SettingInfo& info) {
-  return format_number(info.min) + ".." + format_number(info.max) + (info.unit.empty() ? "" : " " + info.unit);
-}
-
 Settings::Settings() {
   for (const auto& info : all_settings()) values_[info.key] = info.default_value;
 }

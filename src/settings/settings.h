@@ -3,8 +3,9 @@
 // files) and command-line overrides on top of the defaults.
 //
 // Input: a profile file (optional) and "key=value" overrides. Output: a Settings value of
-// plain text-keyed values, read by apps/ into each stage's own settings struct. Stage-neutral:
-// it knows the names, not the stages.
+// plain text-keyed values, read into each stage's own settings struct through that stage's
+// table (core/setting_table.h). The registry is the stages' tables put together: a setting is
+// declared once, by the stage that uses it.
 //
 // Values are kept in one canonical text form (numbers in their shortest round-trip form,
 // booleans as true/false), so equal settings always print the same.
@@ -17,26 +18,9 @@
 #include <vector>
 
 #include "core/colour.h"
+#include "core/setting_table.h"
 
 namespace hatch3d::settings {
-
-enum class Type { number, integer, boolean, text, choice };
-
-struct SettingInfo {
-  std::string key;        // e.g. "layer_height", "extruder1.offset_x"
-  Type type = Type::number;
-  std::string unit;       // "mm", "mm/s", "C", "%", "" ...
-  std::string default_value;  // as it would be written after --set key=
-  std::string meaning;    // one line
-  double min = 0, max = 0;    // valid range for number/integer (inclusive); for or_auto text too
-  std::vector<std::string> choices;  // for Type::choice
-  std::string section;    // the heading it is listed under, e.g. "mesh & slicing"
-  bool or_auto = false;   // text: auto_word or a number in [min, max] (read with number_or_auto)
-  std::string auto_word = "auto";  // the word or_auto settings take instead of a number
-  bool pairs = false;     // text: "a:b,c:d,..." pairs of numbers >= 0, a increasing (read with pairs)
-  bool colour = false;    // text: an sRGB colour "#rrggbb", kept in lower case (read with colour)
-  bool direction = false; // text: "normal", an elevation EL or "AZ,EL" in degrees (read with direction)
-};
 
 // Every setting, in the order `hatch3d settings` lists them.
 const std::vector<SettingInfo>& all_settings();
@@ -48,12 +32,7 @@ std::string key_of(const std::string& key);
 // "unknown setting 'KEY'" with the nearest known key suggested when one is close, or what
 // replaced a setting of earlier versions.
 std::string unknown_setting_message(const std::string& key);
-// The shortest text that reads back as exactly `value` ("0.1", "2", "100000", "0.00001").
-std::string format_number(double value);
-// "min..max unit" as error messages and listings show a range.
-std::string range_text(const SettingInfo& info);
-
-class Settings {
+class Settings : public Values {
  public:
   Settings();  // every setting at its default
 
@@ -66,16 +45,16 @@ class Settings {
   // Sets one value from its text form; `origin` names where it came from, for errors.
   void set(const std::string& key, const std::string& value, const std::string& origin);
 
-  double number(const std::string& key) const;  // number or integer
-  int integer(const std::string& key) const;
-  bool flag(const std::string& key) const;
-  const std::string& text(const std::string& key) const;  // text or choice
-  std::optional<double> number_or_auto(const std::string& key) const;  // nullopt: its auto_word
-  std::vector<std::array<double, 2>> pairs(const std::string& key) const;  // empty text: none
+  double number(const std::string& key) const override;  // number or integer
+  int integer(const std::string& key) const override;
+  bool flag(const std::string& key) const override;
+  const std::string& text(const std::string& key) const override;  // text or choice
+  std::optional<double> number_or_auto(const std::string& key) const override;  // nullopt: its auto_word
+  std::vector<std::array<double, 2>> pairs(const std::string& key) const override;  // empty text: none
   colour::Srgb colour(const std::string& key) const;
   // A direction setting: nullopt for "normal"; else {azimuth, elevation} in degrees, the
   // azimuth NaN when only an elevation was given.
-  std::optional<std::array<double, 2>> direction(const std::string& key) const;
+  std::optional<std::array<double, 2>> direction(const std::string& key) const override;
   const std::string& value_text(const std::string& key) const;  // any type, in its canonical text
 
   // Every key with its value, in all_settings() order (for the report and G-code comments).

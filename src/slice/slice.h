@@ -19,6 +19,7 @@
 
 #include "core/arithmetic.h"
 #include "core/progress.h"
+#include "core/setting_table.h"
 #include "mesh/mesh.h"
 
 namespace hatch3d::slice {
@@ -135,5 +136,8 @@ void add_to_report(const Layer& layer, SliceReport& report);
 
 // The layers' planes and extents for a mesh top at `z_max` (the same rule slice_mesh uses).
 std::vector<Layer> layer_planes(double z_max, const SliceOptions& options);
+
+// The slicing settings, declared once (settings_table.cpp): keys, ranges, meanings.
+const settings::Table<SliceOptions>& settings_table();
 
 }  // namespace hatch3d::slice

@@ -9,7 +9,7 @@ set_target_properties(hatch3d_oiio PROPERTIES PREFIX "" OUTPUT_NAME hatch3d_oiio
 target_include_directories(hatch3d_oiio PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hatch3d_oiio PRIVATE PkgConfig::OIIO hatch3d_warnings)
 
-add_library(hatch3d_texture STATIC
+add_library(hatch3d_texture STATIC settings_table.cpp
   tone_source.cpp
   tone_of_color.cpp
   load_tone_image.cpp

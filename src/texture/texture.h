@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/setting_table.h"
 #include "mesh/mesh.h"
 
 namespace hatch3d::texture {
@@ -117,5 +118,8 @@ class VerticalProbe {
   std::size_t nx_ = 0, ny_ = 0;
   std::vector<std::uint32_t> cell_begin_, cell_triangles_;
 };
+
+// The texture stage's settings, declared once (settings_table.cpp).
+const settings::Table<ToneOptions>& settings_table();
 
 }  // namespace hatch3d::texture

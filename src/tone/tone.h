@@ -21,6 +21,7 @@
 #include <string>
 
 #include "core/colour.h"
+#include "core/setting_table.h"
 #include "texture/texture.h"
 
 namespace hatch3d::tone {
@@ -77,5 +78,8 @@ class ToneMap {
   ToneSettings settings_;
   double y_dark_ = 0, y_light_ = 1, l_dark_ = 0, l_light_ = 1;
 };
+
+// The tone model's settings, declared once (settings_table.cpp).
+const settings::Table<ToneSettings>& settings_table();
 
 }  // namespace hatch3d::tone

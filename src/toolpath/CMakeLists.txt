@@ -1,4 +1,4 @@
-add_library(hatch3d_toolpath STATIC toolpath.cpp plan_toolpaths.cpp skin_areas.cpp clip_lines.cpp
+add_library(hatch3d_toolpath STATIC settings_table.cpp toolpath.cpp plan_toolpaths.cpp skin_areas.cpp clip_lines.cpp
   connect_lines.cpp order_paths.cpp crosses_boundary.cpp ooze_shield.cpp
   geometry_predicates.cpp geometry_boundary_index.cpp geometry_comb.cpp)
 target_link_libraries(hatch3d_toolpath

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/progress.h"
+#include "core/setting_table.h"
 #include "hatch/hatch.h"
 
 namespace hatch3d::toolpath {
@@ -153,5 +154,8 @@ std::vector<std::array<Vec2, 2>> clip_lines(const std::vector<hatch::Region>& re
 
 // Whether the straight travel a -> b crosses any boundary of the regions.
 bool crosses_boundary(const std::vector<hatch::Region>& regions, const Vec2& a, const Vec2& b);
+
+// The toolpath settings, declared once (settings_table.cpp): keys, ranges, meanings.
+const settings::Table<ToolpathSettings>& settings_table();
 
 }  // namespace hatch3d::toolpath
