@@ -20,6 +20,8 @@ hatch3d_test(test_mesh SOURCES test_mesh_load.cpp test_mesh_validate.cpp test_me
 hatch3d_test(test_surface_mesh SOURCES test_surface_mesh.cpp LIBS hatch3d_mesh)
 pkg_check_modules(CLIPPER REQUIRED IMPORTED_TARGET polyclipping)  # an independent oracle, tests only
 hatch3d_test(test_polygon SOURCES test_polygon.cpp LIBS hatch3d_polygon PkgConfig::CLIPPER)
+# The geometry kernel against CGAL's exact kernel, GMP rationals and Boost.Geometry.
+hatch3d_test(test_geometry SOURCES test_geometry.cpp LIBS hatch3d_polygon CGAL::CGAL Boost::boost)
 hatch3d_test(test_hatch SOURCES test_hatch.cpp LIBS hatch3d_hatch hatch3d_preview hatch3d_tone CGAL::CGAL)
 hatch3d_test(test_texture SOURCES test_texture.cpp LIBS hatch3d_texture PkgConfig::OIIO PNG::PNG)
 hatch3d_test(test_tone SOURCES test_tone.cpp LIBS hatch3d_tone)
@@ -55,3 +57,4 @@ add_dependencies(test_figures hatch3d hatch3d_figure_offsets)
 # hatch3d study: perturbations, invariants, child processes (crash, timeout), shards and merge, a small real run.
 hatch3d_test(test_study SOURCES test_study.cpp cli_run.h LIBS hatch3d_study)
 add_dependencies(test_study hatch3d)
+target_compile_options(test_geometry PRIVATE -Wno-maybe-uninitialized)  # inside Boost.Geometry

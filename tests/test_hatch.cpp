@@ -10,7 +10,6 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "hatch/displace.h"
 #include "hatch/hatch.h"
 #include "polygon/polygon.h"
 #include "mesh/mesh.h"
@@ -86,12 +85,6 @@ slice::Loop square_loop(double side) {
   }
   loop.area = side * side;
   return loop;
-}
-
-Region square_region(double side) {
-  Region r;
-  r.outer = {{0, 0}, {side, 0}, {side, side}, {0, side}};
-  return r;
 }
 
 // Eq. 1, linear sag: C + a (2L - 1) s with C = 0.1, a = A h / 2 = 0.08 at h = 0.1 (A = 1.6).
@@ -339,37 +332,14 @@ TEST(CornerRules, SamplingCarriesLeftoverAcrossVertices) {
   EXPECT_NEAR(double(stats.samples), 40.2 / 0.1 - 1, 1.0);
 }
 
-// Constant offsets with the same engine: insets of a square with a hole.
-TEST(ConstantOffset, InsetOfASquareWithAHole) {
-  Region r = square_region(10);
-  r.holes.push_back({{4, 4}, {4, 6}, {6, 6}, {6, 4}});  // clockwise
+// An inset deeper than the outline is wide turns the loop inside out: it is dropped, and counted.
+// (Constant offsets of regions are polygon::offset: tests/test_geometry.cpp.)
+TEST(CornerRules, CollapsedInsetIsDropped) {
   HatchSettings s;
-  const auto inset = offset_regions({r}, -0.5, s);
-  ASSERT_EQ(inset.size(), 1u);
-  ASSERT_EQ(inset[0].holes.size(), 1u);
-  // 9 x 9 outer (its convex corners shortcut), 3 x 3 hole whose corners, sharp towards the solid,
-  // are bevelled at b = 1.1: four cut triangles of legs 0.5 (1 - sqrt 0.21) give back area.
-  const double leg = 0.5 * (1 - std::sqrt(0.21));
-  EXPECT_NEAR(region_area(inset), 81.0 - (9.0 - 4 * 0.5 * leg * leg), 1e-9);
-  EXPECT_TRUE(rings_simple(inset));
-  // Insetting further than the ring is wide makes it vanish, cleanly.
-  EXPECT_TRUE(offset_regions({square_region(1)}, -0.6, s).empty());
   DisplaceStats stats;
   slice::Loop small = square_loop(1);
   EXPECT_TRUE(displace_loop(small, [](std::size_t, double) { return -0.6; }, s, stats).points.empty());
   EXPECT_EQ(stats.collapsed_loops, 1u);
-}
-
-// Two squares 0.1 mm apart offset outward by 0.2 overlap: the resolution unites them.
-TEST(ConstantOffset, OverlapsAreResolved) {
-  Region a = square_region(5), b = square_region(5);
-  for (auto& p : b.outer) p[0] += 5.1;
-  HatchSettings s;
-  s.bevel_ratio = 2;  // keep the miters: areas by hand
-  const auto grown = offset_regions({a, b}, 0.2, s);
-  ASSERT_EQ(grown.size(), 1u);
-  EXPECT_NEAR(region_area(grown), 5.4 * 10.5, 1e-9);
-  EXPECT_TRUE(rings_simple(grown));
 }
 
 // The plaque sample: its front face carries the camera image. Vertical faces get only eq. 1
@@ -583,35 +553,6 @@ TEST(CornerShift, NearlyEqualNormalsGiveTheNormalOffset) {
   const CornerShift t = corner_shift({1, 0}, r, 0.18, 0.02);
   EXPECT_NEAR(std::hypot(t.slide[0], t.slide[1]), 2 * 0.08 / angle, 1e-3 * 2 * 0.08 / angle);
   EXPECT_NEAR(std::hypot(t.miter[0], t.miter[1]), 0.1, 1e-6);
-}
-
-// Insets of a 96-gon whose sides carry an extra vertex at 37 %: turns there are straight up to
-// rounding. Eq. 3 with cancellation threw such corners along the outline and the next inset
-// bulged out of the part (spikes to 3.41 mm on a 3.3 mm polygon).
-TEST(CornerRules, InsetsOfAPolygonWithStraightExtraVerticesStayInside) {
-  const double R = 3.3;
-  const int N = 96;
-  Region polygon;
-  for (int i = 0; i < N; ++i) {
-    const double a0 = 2 * kTestPi * i / N, a1 = 2 * kTestPi * (i + 1) / N;
-    const Vec2 p{R * std::cos(a0), R * std::sin(a0)}, q{R * std::cos(a1), R * std::sin(a1)};
-    polygon.outer.push_back(p);
-    polygon.outer.push_back({p[0] + 0.37 * (q[0] - p[0]), p[1] + 0.37 * (q[1] - p[1])});
-  }
-  HatchSettings inset;
-  inset.sampling_mm = 10;
-  const double apothem = R * std::cos(kTestPi / N);
-  const std::vector<Region> wall0 = offset_regions({polygon}, -0.175, inset);
-  const std::vector<Region> wall1 = offset_regions(wall0, -0.35, inset);
-  for (const auto& [regions, depth] : {std::pair{&wall0, 0.175}, std::pair{&wall1, 0.525}}) {
-    ASSERT_EQ(regions->size(), 1u) << depth;
-    for (const Vec2& p : (*regions)[0].outer) {
-      const double r = std::hypot(p[0], p[1]);
-      EXPECT_GE(r, apothem - depth - 1e-9) << depth;
-      EXPECT_LE(r, (apothem - depth) / std::cos(kTestPi / N) + 1e-9) << depth;
-    }
-    EXPECT_TRUE(subtract_regions(*regions, {polygon}).empty()) << "an inset reaches outside the polygon";
-  }
 }
 
 // A fine circle (0.13 mm segments) whose offsets jump between 0.18 and 0.02 mm in blocks, as at

@@ -1,4 +1,4 @@
-add_library(hatch3d_hatch STATIC offsets.cpp displace_loop.cpp hatch_layers.cpp region_ops.cpp)
+add_library(hatch3d_hatch STATIC offsets.cpp displace_loop.cpp hatch_layers.cpp)
 target_link_libraries(hatch3d_hatch
-  PUBLIC hatch3d_slice hatch3d_core
-  PRIVATE hatch3d_polygon CGAL::CGAL TBB::tbb hatch3d_warnings)
+  PUBLIC hatch3d_slice hatch3d_polygon hatch3d_core
+  PRIVATE TBB::tbb hatch3d_warnings)

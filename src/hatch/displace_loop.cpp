@@ -1,20 +1,18 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The variable offset of one outline (DESIGN.md, "Sample points along outline segments every
 // 0.1 mm, displaced along the outward normal of their segment", and the corner rules of eq. 3).
-// Collinearity of a corner is decided exactly (CGAL's orientation predicate; with the
+// Collinearity of a corner is decided exactly (the geometry kernel's orientation; with the
 // floating-point baseline of studies, in double with a tolerance); everything else is a
-// construction in double.
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-
+// construction in double. (Constant offsets are polygon::offset, with the same corner rules
+// but for inward corners that swallow a segment, which it joins through the corner.)
 #include <algorithm>
 #include <cmath>
 
-#include "hatch/displace.h"
+#include "polygon/polygon.h"
+#include "hatch/hatch.h"
 
 namespace hatch3d::hatch {
 namespace {
-
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
 // A miter longer than this many times the larger offset is a nearly straight corner (an angle
 // within about 6 degrees of straight for equal offsets).
@@ -35,8 +33,7 @@ void note_offset(DisplaceStats& stats, double d) {
   ++stats.offsets_seen;
 }
 
-}  // namespace
-
+// The engine on a plain ring: segment i runs from points[i] to points[i + 1].
 DisplacedLoop displace_ring(const std::vector<Vec2>& input, const OffsetAt& offset_of_input, const HatchSettings& settings,
                             DisplaceStats& stats) {
   DisplacedLoop out;
@@ -85,7 +82,7 @@ DisplacedLoop displace_ring(const std::vector<Vec2>& input, const OffsetAt& offs
     note_offset(stats, d_out);
     const bool collinear = seg[p].length == 0 || seg[i].length == 0 ||
                            (settings.arithmetic == Arithmetic::exact
-                                ? CGAL::collinear(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]), K::Point_2(c[0], c[1]))
+                                ? polygon::orientation(a, b, c) == 0
                                 : floating_orientation(a, b, c) == 0);
     const CornerShift parts = collinear ? CornerShift{} : corner_shift(seg[p].normal, seg[i].normal, d_in, d_out);
     const double largest = std::max(std::abs(d_in), std::abs(d_out));
@@ -119,15 +116,7 @@ DisplacedLoop displace_ring(const std::vector<Vec2>& input, const OffsetAt& offs
     // Along BA and BC (unit vectors -direction_in and direction_out).
     const double back = -(shift[0] * seg[p].direction[0] + shift[1] * seg[p].direction[1]);
     const double ahead = shift[0] * seg[i].direction[0] + shift[1] * seg[i].direction[1];
-    if ((back > seg[p].length || ahead > seg[i].length) && settings.inward_corners_through_vertex) {
-      // An inward corner of a constant offset that swallows a whole segment: end of one offset
-      // segment, the corner, start of the next. The loop this makes winds the other way, and
-      // the resolution cuts it exactly, however many short segments the offset swallows.
-      corner[i].push_back({b[0] + d_in * seg[p].normal[0], b[1] + d_in * seg[p].normal[1]});
-      corner[i].push_back(b);
-      corner[i].push_back({b[0] + d_out * seg[i].normal[0], b[1] + d_out * seg[i].normal[1]});
-      ++stats.shortcut_corners;
-    } else if (back > 0 || ahead > 0) {
+    if (back > 0 || ahead > 0) {
       // Inward (shortcut) corner: samples that the moved corner passes are dropped, not moved.
       seg[p].drop_end = std::max(seg[p].drop_end, back);
       seg[i].drop_start = std::max(seg[i].drop_start, ahead);
@@ -189,6 +178,8 @@ DisplacedLoop displace_ring(const std::vector<Vec2>& input, const OffsetAt& offs
   }
   return out;
 }
+
+}  // namespace
 
 DisplacedLoop displace_loop(const slice::Loop& loop, const OffsetAt& offset, const HatchSettings& settings,
                             DisplaceStats& stats) {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/arithmetic.h"
+#include "polygon/polygon.h"
 #include "slice/slice.h"
 
 namespace hatch3d::hatch {
@@ -54,10 +55,6 @@ struct HatchSettings {
   // preview's camera convention: 0 looks along +y at the -y face), NaN: every surface faced.
   double view_elevation_deg = std::numeric_limits<double>::quiet_NaN();
   double view_azimuth_deg = std::numeric_limits<double>::quiet_NaN();
-  // Inward corners: eq. 3's shortcut (the paper's rule, for hatching), or, for constant insets,
-  // the two offset segments joined through the corner itself, so that the winding rule cuts
-  // the loop exactly wherever the offset swallows short segments (offset_regions sets this).
-  bool inward_corners_through_vertex = false;
   // How corners' collinearity and the resolution's decisions are made: exact, or the
   // floating-point baseline of robustness studies (core/arithmetic.h).
   Arithmetic arithmetic = Arithmetic::exact;
@@ -147,11 +144,9 @@ using OffsetAt = std::function<double(std::size_t segment, double t)>;
 DisplacedLoop displace_loop(const slice::Loop& loop, const OffsetAt& offset, const HatchSettings& settings,
                             DisplaceStats& stats);
 
-// A polygon with holes after resolution: outer counter-clockwise, holes clockwise.
-struct Region {
-  std::vector<Vec2> outer;
-  std::vector<std::vector<Vec2>> holes;
-};
+// A polygon with holes after resolution: outer counter-clockwise, holes clockwise. The
+// geometry kernel's region type (src/polygon), under the name the hatched layers use.
+using Region = polygon::Region;
 
 struct HatchedLayer {
   std::size_t index = 0;
@@ -167,22 +162,12 @@ struct HatchedLayer {
 // The white share L in [0, 1] wanted at parameter t of a slice segment.
 using LightnessAt = std::function<double(const slice::OutlineSegment& segment, double t)>;
 
-// Hatches every layer (in parallel). Constant offsets (insets for walls and skins) use
-// offset_layer below with the same engine.
+// Hatches every layer (in parallel). Constant offsets (walls, skins, skirts) are the polygon
+// stage's polygon::offset.
 std::vector<HatchedLayer> hatch_layers(const slice::LayerStack& stack, const LightnessAt& lightness,
                                        const HatchSettings& settings);
 // Only layers [begin, end) of the stack (each layer is hatched on its own).
 std::vector<HatchedLayer> hatch_layers(const slice::LayerStack& stack, const LightnessAt& lightness,
                                        const HatchSettings& settings, std::size_t begin, std::size_t end);
-
-// Region arithmetic, exact (the polygon stage's winding-number resolution), for skins and
-// infill areas. Each input set must be resolved regions (as produced here).
-// The part covered by every set (empty if `sets` is).
-std::vector<Region> covered_by_all(const std::vector<const std::vector<Region>*>& sets);
-std::vector<Region> subtract_regions(const std::vector<Region>& a, const std::vector<Region>& b);
-std::vector<Region> unite_regions(const std::vector<Region>& a, const std::vector<Region>& b);
-
-// The same engine with one constant offset everywhere (negative: an inset).
-std::vector<Region> offset_regions(const std::vector<Region>& regions, double offset, const HatchSettings& settings);
 
 }  // namespace hatch3d::hatch

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hatch/displace.h"
+#include "hatch/hatch.h"
 #include "polygon/polygon.h"
 
 namespace hatch3d::hatch {
@@ -26,7 +26,7 @@ std::vector<Region> resolve(const std::vector<DisplacedLoop>& loops, Arithmetic 
   const std::vector<polygon::Ring> resolved = polygon::resolve_positive_winding(rings, &stats, arithmetic);
   ring_count = resolved.size();
   crossings = stats.crossings;
-  return nest_rings(resolved);
+  return polygon::to_regions(resolved);
 }
 
 }  // namespace
@@ -76,21 +76,6 @@ std::vector<HatchedLayer> hatch_layers(const slice::LayerStack& stack, const Lig
     h.regions = resolve(h.displaced, settings.arithmetic, h.resolved_rings, h.crossings);
   });
   return out;
-}
-
-std::vector<Region> offset_regions(const std::vector<Region>& regions, double offset, const HatchSettings& given) {
-  validate(given);
-  HatchSettings settings = given;
-  settings.inward_corners_through_vertex = true;
-  std::vector<DisplacedLoop> loops;
-  DisplaceStats stats;
-  const OffsetAt constant = [offset](std::size_t, double) { return offset; };
-  for (const Region& r : regions) {
-    loops.push_back(displace_ring(r.outer, constant, settings, stats));
-    for (const auto& hole : r.holes) loops.push_back(displace_ring(hole, constant, settings, stats));
-  }
-  std::size_t rings = 0, crossings = 0;
-  return resolve(loops, settings.arithmetic, rings, crossings);
 }
 
 }  // namespace hatch3d::hatch

@@ -6,8 +6,8 @@
 //  1. Boxes: per ring a tree over runs of 8 consecutive edges (a ring's edges follow each other
 //     in space, so the runs' boxes are small), traversed against itself and against the trees
 //     of the rings whose boxes overlap its own (CGAL's box_intersection_d on ring boxes). Each
-//     pair of edges whose boxes overlap is decided with exact orientation predicates (Epick:
-//     filtered, exact for predicates): no meeting, a proper crossing (a new vertex), a ring
+//     pair of edges whose boxes overlap is decided with the kernel's exact orientation
+//     (polygon.h: one filter with a proven bound, exact arithmetic behind it): no meeting, a proper crossing (a new vertex), a ring
 //     vertex lying on the other edge, or a collinear overlap. Consecutive edges meet beyond
 //     their shared vertex only when the ring folds back.
 //  2. Rings are grouped into clusters connected by meetings. A ring that meets nothing (not even
@@ -28,7 +28,6 @@
 //     counter-clockwise, holes clockwise), and split where it passes a vertex twice, so every
 //     ring is simple. Crossing points are rounded once, to the nearest double (long double with
 //     an error bound; GMP rationals when the bound cannot tell).
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Gmpq.h>
 #include <CGAL/Interval_nt.h>
 #include <CGAL/box_intersection_d.h>
@@ -45,45 +44,12 @@
 namespace hatch3d::polygon {
 namespace {
 
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Exact = CGAL::Gmpq;
 using Interval = CGAL::Interval_nt_advanced;
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 constexpr int kUnset = std::numeric_limits<int>::min();
 
-int orient_exact(const Vec2& p, const Vec2& q, const Vec2& r) {
-  return static_cast<int>(CGAL::orientation(K::Point_2(p[0], p[1]), K::Point_2(q[0], q[1]), K::Point_2(r[0], r[1])));
-}
-
-int lex_compare(const Vec2& p, const Vec2& q) {
-  if (p[0] != q[0]) return p[0] < q[0] ? -1 : 1;
-  if (p[1] != q[1]) return p[1] < q[1] ? -1 : 1;
-  return 0;
-}
-
-// q strictly between p and r, for collinear p, q, r.
-bool strictly_between(const Vec2& p, const Vec2& q, const Vec2& r) {
-  const int s = lex_compare(p, q);
-  return s != 0 && s == lex_compare(q, r);
-}
-
 int sign(const Exact& x) { return CGAL::sign(x); }
-
-// Sign of (b1 - a1) x (b2 - a2): a semi-static filter (the bound covers the rounding of the
-// differences, products and difference in double), exact rationals when it fails.
-int sign_cross_exact(const Vec2& a1, const Vec2& b1, const Vec2& a2, const Vec2& b2) {
-  const double ux = b1[0] - a1[0], uy = b1[1] - a1[1], vx = b2[0] - a2[0], vy = b2[1] - a2[1];
-  const double l = ux * vy, r = uy * vx, det = l - r;
-  const double magnitude = std::abs(l) + std::abs(r);
-  if (magnitude > 1e-280) {
-    const double bound = magnitude * 1e-15;
-    if (det > bound) return 1;
-    if (det < -bound) return -1;
-  }
-  const Exact eux = Exact(b1[0]) - Exact(a1[0]), euy = Exact(b1[1]) - Exact(a1[1]);
-  const Exact evx = Exact(b2[0]) - Exact(a2[0]), evy = Exact(b2[1]) - Exact(a2[1]);
-  return sign(eux * evy - euy * evx);
-}
 
 // The floating-point baseline (Arithmetic::floating_point): orientations by
 // floating_orientation (core/arithmetic.h), and the same tolerance for directions.
@@ -176,10 +142,14 @@ class Resolver {
   Arithmetic arithmetic_ = Arithmetic::exact;
   bool floating() const { return arithmetic_ == Arithmetic::floating_point; }
   int orient(const Vec2& p, const Vec2& q, const Vec2& r) const {
-    return floating() ? floating_orientation(p, q, r) : orient_exact(p, q, r);
+    return floating() ? floating_orientation(p, q, r) : orientation(p, q, r);
+  }
+  // orient() as a function object, for the kernel's winding_step.
+  auto orienter() const {
+    return [this](const Vec2& p, const Vec2& q, const Vec2& r) { return orient(p, q, r); };
   }
   int sign_cross(const Vec2& a1, const Vec2& b1, const Vec2& a2, const Vec2& b2) const {
-    return floating() ? sign_cross_floating(a1, b1, a2, b2) : sign_cross_exact(a1, b1, a2, b2);
+    return floating() ? sign_cross_floating(a1, b1, a2, b2) : cross_sign(a1, b1, a2, b2);
   }
   // Input, without zero-length edges: ring r has points begin_[r] .. begin_[r + 1] - 1; edge i
   // runs from point i to point next_[i] and carries ids_[i].
@@ -399,7 +369,7 @@ class Resolver {
     if (next_[f] == e) return;  // a two-edge ring (dropped on load): cannot happen
     const std::uint32_t ia = e, ib = f, id = next_[f];
     const Vec2 &a = pts_[ia], &b = pts_[ib], &d = pts_[id];
-    if (orient(a, b, d) != 0 || lex_compare(a, b) != lex_compare(d, b)) return;
+    if (orient(a, b, d) != 0 || compare_xy(a, b) != compare_xy(d, b)) return;
     if (a == d) {
       vertices_.unite(ia, id);
     } else if (strictly_between(a, d, b)) {
@@ -526,14 +496,7 @@ class Resolver {
 
   int ring_winding(std::uint32_t r, const Vec2& p) const {
     int w = 0;
-    for (std::uint32_t i = begin_[r]; i < begin_[r + 1]; ++i) {
-      const Vec2 &a = pts_[i], &b = pts_[next_[i]];
-      if (a[1] <= p[1]) {
-        if (b[1] > p[1] && orient(a, b, p) > 0) ++w;
-      } else if (b[1] <= p[1] && orient(a, b, p) < 0) {
-        --w;
-      }
-    }
+    for (std::uint32_t i = begin_[r]; i < begin_[r + 1]; ++i) w += winding_step(pts_[i], pts_[next_[i]], p, orienter());
     return w;
   }
 
@@ -541,7 +504,7 @@ class Resolver {
   int ring_orientation(std::uint32_t r) const {
     std::uint32_t m = begin_[r];
     for (std::uint32_t i = begin_[r] + 1; i < begin_[r + 1]; ++i)
-      if (lex_compare(pts_[i], pts_[m]) < 0) m = i;
+      if (compare_xy(pts_[i], pts_[m]) < 0) m = i;
     const std::uint32_t prev = m == begin_[r] ? begin_[r + 1] - 1 : m - 1;
     return orient(pts_[prev], pts_[m], pts_[next_[m]]);
   }
@@ -561,7 +524,7 @@ class Resolver {
       const std::uint32_t c = clusters_.find(r);
       if (c == r) roots_.push_back(r);
       for (std::uint32_t i = begin_[r]; i < begin_[r + 1]; ++i)
-        if (cluster_min_[c] == kNone || lex_compare(pts_[i], pts_[cluster_min_[c]]) < 0) cluster_min_[c] = i;
+        if (cluster_min_[c] == kNone || compare_xy(pts_[i], pts_[cluster_min_[c]]) < 0) cluster_min_[c] = i;
     }
     if (roots_.size() < 2) return;
     point_boxes_.clear();
@@ -621,14 +584,7 @@ class Resolver {
       const Vec2& p = pts_[cluster_min_[tests_[t].second]];
       const std::size_t k = bucket(p[1]);
       int w = 0;
-      for (std::uint32_t s = start[k]; s < start[k + 1]; ++s) {
-        const Vec2 &a = pts_[edges[s]], &b = pts_[next_[edges[s]]];
-        if (a[1] <= p[1]) {
-          if (b[1] > p[1] && orient(a, b, p) > 0) ++w;
-        } else if (b[1] <= p[1] && orient(a, b, p) < 0) {
-          --w;
-        }
-      }
+      for (std::uint32_t s = start[k]; s < start[k + 1]; ++s) w += winding_step(pts_[edges[s]], pts_[next_[edges[s]]], p, orienter());
       outside_[tests_[t].second] += w;
     }
     return true;
@@ -783,9 +739,19 @@ class Resolver {
     return best;
   }
 
+  // Phases 3-5 on the rings that meet something, one function each over the members above.
   void resolve_clusters(std::vector<Ring>& out) {
+    make_pieces();
+    make_halfedges();
+    order_around_vertices();
+    spread_windings();
+    trace_boundary(out);
+  }
+
+  // 3a. Pieces: whole edges that meet nothing, and the cut pieces of those that do; pieces of
+  // edges that overlap others are merged where they coincide (their contributions add up).
+  void make_pieces() {
     graph_vertex_.assign(vertices_.parent.size(), kNone);
-    // Pieces: whole edges that meet nothing, and the cut pieces of those that do, merged.
     std::vector<Cut>& cuts = cuts_;
     std::vector<std::uint32_t>& chain = chain_;
     for (std::uint32_t r = 0; r < ring_count(); ++r) {
@@ -823,9 +789,14 @@ class Resolver {
       pieces_.push_back(p);
       i = j;
     }
-    // Halfedges 2p (u -> v) and 2p + 1 (v -> u), grouped by source vertex.
-    const std::uint32_t nv = static_cast<std::uint32_t>(vertex_root_.size());
-    const std::uint32_t nh = static_cast<std::uint32_t>(2 * pieces_.size());
+  }
+
+  std::uint32_t vertex_count() const { return static_cast<std::uint32_t>(vertex_root_.size()); }
+  std::uint32_t halfedge_count() const { return static_cast<std::uint32_t>(2 * pieces_.size()); }
+
+  // 3b. Halfedges 2p (u -> v) and 2p + 1 (v -> u), grouped by source vertex.
+  void make_halfedges() {
+    const std::uint32_t nv = vertex_count(), nh = halfedge_count();
     source_.resize(nh);
     out_begin_.assign(nv + 1, 0);
     for (std::uint32_t p = 0; p < pieces_.size(); ++p) {
@@ -842,7 +813,13 @@ class Resolver {
       pos_[h] = fill_[source_[h]] - out_begin_[source_[h]];
       out_[fill_[source_[h]]++] = h;
     }
-    // Around each vertex: counter-clockwise (only the cyclic order matters but at the anchors).
+  }
+
+  // 3c. Around each vertex: counter-clockwise (only the cyclic order matters but at the
+  // clusters' smallest vertices, where phase 4 starts); then the face-walking successor of
+  // every halfedge.
+  void order_around_vertices() {
+    const std::uint32_t nv = vertex_count(), nh = halfedge_count();
     sorted_.assign(nv, 0);
     for (std::uint32_t v = 0; v < nv; ++v)
       if (out_begin_[v + 1] - out_begin_[v] > 2 && !order_crossing(v)) sort_around(v);
@@ -855,10 +832,12 @@ class Resolver {
     }
     contribution_.resize(pieces_.size());
     for (std::size_t p = 0; p < pieces_.size(); ++p) contribution_[p] = pieces_[p].contribution;
+  }
 
-    // Windings, cluster by cluster, from the face left of the smallest vertex.
+  // 4. Windings, cluster by cluster, from the face left of the smallest vertex.
+  void spread_windings() {
     std::vector<int>& w = winding_;
-    w.assign(nh, kUnset);
+    w.assign(halfedge_count(), kUnset);
     std::vector<std::uint32_t>& stack = stack_;
     for (std::uint32_t r = 0; r < ring_count(); ++r) {
       if (!crossing_ring_[r] || clusters_.find(r) != r) continue;
@@ -886,75 +865,70 @@ class Resolver {
         }
       }
     }
+  }
 
-    // Boundary: positive on the left, not on the right.
-    const int k = min_winding_;
-    auto boundary = [&w, k](std::uint32_t h) { return w[h] >= k && w[h ^ 1u] < k; };
-    std::vector<std::uint8_t>& traced = traced_;
-    traced.assign(nh, 0);
-    std::vector<std::uint32_t>& where = where_;
-    where.assign(nv, kNone);
-    auto& walk = walk_;
-    auto emit = [&](std::size_t from) {
-      Ring ring;
-      ring.points.reserve(walk.size() - from);
-      ring.ids.reserve(walk.size() - from);
-      for (std::size_t k = from; k < walk.size(); ++k) {
-        where[walk[k].first] = kNone;
-        const Vec2 p = coordinates(walk[k].first);
-        if (!ring.points.empty() && ring.points.back() == p) {  // two crossings rounded together
-          ring.ids.back() = walk[k].second;
-          continue;
-        }
-        ring.points.push_back(p);
-        ring.ids.push_back(walk[k].second);
+  // Halfedge h has the region (winding >= min_winding) on its left and not on its right.
+  bool on_boundary(std::uint32_t h) const { return winding_[h] >= min_winding_ && winding_[h ^ 1u] < min_winding_; }
+
+  // The walk from walk_[from] on as a ring of `out` (crossings rounded; points that round
+  // together merged); the walk is cut back to `from`.
+  void emit(std::size_t from, std::vector<Ring>& out) {
+    Ring ring;
+    ring.points.reserve(walk_.size() - from);
+    ring.ids.reserve(walk_.size() - from);
+    for (std::size_t k = from; k < walk_.size(); ++k) {
+      where_[walk_[k].first] = kNone;
+      const Vec2 p = coordinates(walk_[k].first);
+      if (!ring.points.empty() && ring.points.back() == p) {  // two crossings rounded together
+        ring.ids.back() = walk_[k].second;
+        continue;
       }
-      while (ring.points.size() > 1 && ring.points.back() == ring.points.front()) {
-        ring.points.pop_back();
-        ring.ids.pop_back();
-      }
-      walk.resize(from);
-      if (ring.points.size() >= 3) out.push_back(std::move(ring));
-    };
+      ring.points.push_back(p);
+      ring.ids.push_back(walk_[k].second);
+    }
+    while (ring.points.size() > 1 && ring.points.back() == ring.points.front()) {
+      ring.points.pop_back();
+      ring.ids.pop_back();
+    }
+    walk_.resize(from);
+    if (ring.points.size() >= 3) out.push_back(std::move(ring));
+  }
+
+  // 5. The boundary: along halfedges with the region on the left, turning through inside
+  // faces; a walk back at a vertex it passed is split there, so every ring is simple.
+  void trace_boundary(std::vector<Ring>& out) {
+    const std::uint32_t nh = halfedge_count();
+    traced_.assign(nh, 0);
+    where_.assign(vertex_count(), kNone);
     // Exact decisions make every walk close, turning at most once round a vertex per step;
     // inconsistent (floating-point) ones can miss: stop with an error instead of hanging.
     auto lost = []() { throw std::runtime_error("positive-winding resolution: the boundary walk does not close"); };
     for (std::uint32_t start = 0; start < nh; ++start) {
-      if (traced[start] || !boundary(start)) continue;
-      walk.clear();
+      if (traced_[start] || !on_boundary(start)) continue;
+      walk_.clear();
       std::uint32_t h = start;
       std::uint32_t steps = 0;
       do {
         if (++steps > nh) lost();
-        traced[h] = 1;
+        traced_[h] = 1;
         const std::uint32_t v = source_[h];
-        if (where[v] != kNone) emit(where[v]);  // back at a vertex: that loop is a ring of its own
-        where[v] = static_cast<std::uint32_t>(walk.size());
-        walk.emplace_back(v, pieces_[h / 2].id);
+        if (where_[v] != kNone) emit(where_[v], out);  // back at a vertex: that loop is a ring of its own
+        where_[v] = static_cast<std::uint32_t>(walk_.size());
+        walk_.emplace_back(v, pieces_[h / 2].id);
         std::uint32_t n = next(h);
         const std::uint32_t around = source_[n], degree = out_begin_[around + 1] - out_begin_[around];
-        for (std::uint32_t turns = 0; !boundary(n); ++turns) {
+        for (std::uint32_t turns = 0; !on_boundary(n); ++turns) {
           if (turns > degree) lost();
           n = next(n ^ 1u);
         }
         h = n;
       } while (h != start);
-      emit(0);
+      emit(0, out);
     }
   }
 };
 
 }  // namespace
-
-double signed_area(const Ring& ring) {
-  const auto& p = ring.points;
-  if (p.size() < 3) return 0;
-  double twice = 0;
-  for (std::size_t i = 1; i + 1 < p.size(); ++i) {
-    twice += (p[i][0] - p[0][0]) * (p[i + 1][1] - p[0][1]) - (p[i + 1][0] - p[0][0]) * (p[i][1] - p[0][1]);
-  }
-  return 0.5 * twice;
-}
 
 std::vector<Ring> resolve_positive_winding(const std::vector<Ring>& rings, ResolveStats* stats, Arithmetic arithmetic) {
   return resolve_winding_at_least(rings, 1, stats, arithmetic);

@@ -59,6 +59,9 @@ struct OutlineSegment {
   bool has_uv = false;
 };
 
+// A closed outline with its provenance. Not the geometry kernel's plain ring (polygon.h):
+// each point names the mesh edge and parameter it lies at, each segment its face, UVs and
+// normal, which the hatch stage reads; the kernel gets a loop's points as a plain ring.
 struct Loop {
   std::vector<OutlinePoint> points;
   std::vector<OutlineSegment> segments;  // as many as points

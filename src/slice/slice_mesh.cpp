@@ -16,7 +16,6 @@
 #include <cmath>
 
 #include <CGAL/Box_intersection_d/Box_with_handle_d.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/box_intersection_d.h>
 
 #include "core/error.h"
@@ -26,8 +25,6 @@
 
 namespace hatch3d::slice {
 namespace {
-
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
 // Corner k = 3t + c of triangle t names the halfedge from its corner c to corner c + 1.
 struct Context {
@@ -138,15 +135,15 @@ void drop_zero_length(Chain& chain) {
   chain.segments = std::move(kept);
 }
 
-double signed_area(const std::vector<OutlinePoint>& p) {
-  // Shoelace about the first point: smaller terms, less cancellation far from the origin.
-  double twice = 0;
-  const double x0 = p[0].xy[0], y0 = p[0].xy[1];
-  for (std::size_t i = 1; i + 1 < p.size(); ++i) {
-    twice += (p[i].xy[0] - x0) * (p[i + 1].xy[1] - y0) - (p[i + 1].xy[0] - x0) * (p[i].xy[1] - y0);
-  }
-  return 0.5 * twice;
+// A loop's points as the geometry kernel's ring.
+std::vector<Vec2> xy_of(const std::vector<OutlinePoint>& points) {
+  std::vector<Vec2> xy;
+  xy.reserve(points.size());
+  for (const OutlinePoint& p : points) xy.push_back(p.xy);
+  return xy;
 }
+
+double signed_area(const std::vector<OutlinePoint>& points) { return polygon::signed_area(xy_of(points)); }
 
 double distance(const Vec2& a, const Vec2& b) { return std::hypot(a[0] - b[0], a[1] - b[1]); }
 
@@ -202,25 +199,9 @@ void close_gaps(std::vector<Chain>& open, double max_gap, Layer& layer) {
   }
 }
 
-// Exact winding number of loop `l` around point p (CGAL's exact orientation predicate).
-int winding(const Loop& l, const Vec2& p) {
-  int w = 0;
-  const K::Point_2 q(p[0], p[1]);
-  const std::size_t n = l.points.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec2& a = l.points[i].xy;
-    const Vec2& b = l.points[(i + 1) % n].xy;
-    if (a[1] <= p[1] && b[1] > p[1]) {
-      if (CGAL::orientation(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]), q) == CGAL::LEFT_TURN) ++w;
-    } else if (b[1] <= p[1] && a[1] > p[1]) {
-      if (CGAL::orientation(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]), q) == CGAL::RIGHT_TURN) --w;
-    }
-  }
-  return w;
-}
-
 // Do any two segments of the layer's loops meet, other than consecutive segments of one loop
-// at their shared point? Decided exactly (CGAL's do_intersect), after a box filter.
+// at their shared point? Decided exactly (the geometry kernel's segments_meet and folds_back),
+// after a box filter.
 bool loops_meet(const Layer& layer) {
   struct Ref {
     std::uint32_t loop, segment;
@@ -238,11 +219,9 @@ bool loops_meet(const Layer& layer) {
     }
   }
   bool meet = false;
-  auto segment = [&layer](const Ref& r) {
-    const auto& pts = layer.loops[r.loop].points;
-    const Vec2& a = pts[r.segment].xy;
-    const Vec2& b = pts[(r.segment + 1) % pts.size()].xy;
-    return K::Segment_2(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]));
+  auto point = [&layer](std::uint32_t loop, std::uint32_t i) -> const Vec2& {
+    const auto& pts = layer.loops[loop].points;
+    return pts[i % pts.size()].xy;
   };
   auto check = [&](const Box& x, const Box& y) {
     if (meet) return;
@@ -252,16 +231,17 @@ bool loops_meet(const Layer& layer) {
       const std::uint32_t d = (a.segment + n - b.segment) % n;
       if (d == 1 || d == n - 1) {
         // Neighbours share a point; they meet elsewhere only when the outline folds back.
-        const K::Segment_2 s = segment(a), t = segment(b);
         // Exact: collinear pieces run opposite ways when their ends compare the other way round.
-        if (CGAL::collinear(s.source(), s.target(), t.source()) && CGAL::collinear(s.source(), s.target(), t.target()) &&
-            CGAL::compare_xy(s.source(), s.target()) != CGAL::compare_xy(t.source(), t.target())) {
-          meet = true;
-        }
+        const std::uint32_t first = d == 1 ? b.segment : a.segment;
+        const Vec2 &p = point(a.loop, first), &q = point(a.loop, first + 1), &r = point(a.loop, first + 2);
+        if (polygon::orientation(p, q, r) == 0 && polygon::compare_xy(p, q) != polygon::compare_xy(q, r)) meet = true;
         return;
       }
     }
-    if (CGAL::do_intersect(segment(a), segment(b))) meet = true;
+    if (polygon::segments_meet(point(a.loop, a.segment), point(a.loop, a.segment + 1), point(b.loop, b.segment),
+                               point(b.loop, b.segment + 1))) {
+      meet = true;
+    }
   };
   CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), check);
   return meet;
@@ -272,12 +252,14 @@ bool loops_meet(const Layer& layer) {
 // shell of the same orientation does not). Exact: winding numbers at a loop's vertex, which
 // lies on no other loop.
 void drop_interior_loops(Layer& layer) {
+  std::vector<std::vector<Vec2>> rings;
+  for (const Loop& loop : layer.loops) rings.push_back(xy_of(loop.points));
   std::vector<std::uint8_t> boundary(layer.loops.size(), 0);
   for (std::size_t i = 0; i < layer.loops.size(); ++i) {
     const Vec2& p = layer.loops[i].points.front().xy;
     int outside = 0;
     for (std::size_t j = 0; j < layer.loops.size(); ++j)
-      if (j != i) outside += winding(layer.loops[j], p);
+      if (j != i) outside += polygon::winding_number(rings[j], p);
     const int inside = outside + (layer.loops[i].area > 0 ? 1 : -1);
     boundary[i] = (inside > 0) != (outside > 0);
   }
@@ -355,35 +337,15 @@ void resolve_crossing_loops(Layer& layer, Arithmetic arithmetic) {
 }
 
 // Outer loops are the counter-clockwise ones; each clockwise loop is a hole of the smallest
-// outer loop around it (tested at one of its vertices that is not on that outer loop).
+// outer loop around it (the geometry kernel's nest, exact).
 void nest(Layer& layer) {
-  std::vector<std::size_t> outers;
-  for (std::size_t i = 0; i < layer.loops.size(); ++i)
-    if (layer.loops[i].area > 0) outers.push_back(i);
-  std::sort(outers.begin(), outers.end(),
-            [&layer](std::size_t a, std::size_t b) { return layer.loops[a].area < layer.loops[b].area; });
-  std::vector<std::array<double, 4>> box(layer.loops.size());
-  for (std::size_t i = 0; i < layer.loops.size(); ++i) {
-    box[i] = {INFINITY, INFINITY, -INFINITY, -INFINITY};
-    for (const auto& p : layer.loops[i].points) {
-      box[i] = {std::min(box[i][0], p.xy[0]), std::min(box[i][1], p.xy[1]), std::max(box[i][2], p.xy[0]),
-                std::max(box[i][3], p.xy[1])};
-    }
-  }
-  std::vector<Polygon> polygons(outers.size());
-  for (std::size_t k = 0; k < outers.size(); ++k) polygons[k].outer = outers[k];
-  for (std::size_t i = 0; i < layer.loops.size(); ++i) {
-    if (layer.loops[i].area > 0) continue;
-    for (std::size_t k = 0; k < outers.size(); ++k) {  // smallest first
-      const std::size_t o = outers[k];
-      if (box[i][0] < box[o][0] || box[i][1] < box[o][1] || box[i][2] > box[o][2] || box[i][3] > box[o][3]) continue;
-      if (winding(layer.loops[o], layer.loops[i].points.front().xy) != 0) {
-        polygons[k].holes.push_back(i);
-        break;
-      }
-    }
-  }
-  layer.polygons = std::move(polygons);
+  std::vector<std::vector<Vec2>> rings;
+  std::vector<const std::vector<Vec2>*> refs;
+  rings.reserve(layer.loops.size());
+  for (const Loop& loop : layer.loops) rings.push_back(xy_of(loop.points));
+  for (const auto& r : rings) refs.push_back(&r);
+  layer.polygons.clear();
+  for (const polygon::Nest& n : polygon::nest(refs)) layer.polygons.push_back({n.outer, n.holes});
 }
 
 }  // namespace

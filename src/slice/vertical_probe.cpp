@@ -1,16 +1,15 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Vertical rays for skin lightness. Whether a ray meets a face is decided exactly: inside (or on
-// the boundary of) the face's shadow by exact orientation predicates, at or beyond the ray's
+// the boundary of) the face's shadow by the geometry kernel's exact orientation, at or beyond the ray's
 // start by the face's corner heights where they decide it. Interpolated doubles failed both
 // ways: a ray through an edge shared by two faces could miss both (each barycentric a rounding
 // below 0), and a flat top exactly at the ray's start could come out a rounding below it (a
 // slab's hatched top read grey 0.5 on 6 % of its pieces, a box's on 93 %). The barycentric
 // weights then only select where the texture is read.
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-
 #include <algorithm>
 #include <cmath>
 
+#include "polygon/polygon.h"
 #include "slice/slice.h"
 
 namespace hatch3d::slice {
@@ -40,8 +39,7 @@ VerticalProbe::VerticalProbe(const mesh::TexturedMesh& mesh) : mesh_(&mesh) {
   auto cells_of = [&](std::size_t t, auto&& visit) {
     const auto& tri = mesh.triangles[t];
     const auto &a = p[tri[0]], &b = p[tri[1]], &d = p[tri[2]];
-    using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-    if (CGAL::orientation(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]), K::Point_2(d[0], d[1])) == CGAL::COLLINEAR) {
+    if (polygon::orientation({a[0], a[1]}, {b[0], b[1]}, {d[0], d[1]}) == 0) {
       return;  // edge-on: never hit
     }
     double a0 = INFINITY, b0 = INFINITY, a1 = -INFINITY, b1 = -INFINITY;
@@ -76,14 +74,11 @@ SurfaceHit VerticalProbe::first_hit(double x, double y, double z, bool upward) c
     const std::uint32_t t = cell_triangles_[k];
     const auto& tri = mesh_->triangles[t];
     const auto &a = p[tri[0]], &b = p[tri[1]], &d = p[tri[2]];
-    using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-    const K::Point_2 pa(a[0], a[1]), pb(b[0], b[1]), pd(d[0], d[1]), q(x, y);
-    const CGAL::Orientation face = CGAL::orientation(pa, pb, pd);
-    if (face == CGAL::COLLINEAR) continue;  // seen edge-on
-    const CGAL::Orientation o1 = CGAL::orientation(pa, pb, q), o2 = CGAL::orientation(pb, pd, q),
-                            o3 = CGAL::orientation(pd, pa, q);
-    if ((o1 != face && o1 != CGAL::COLLINEAR) || (o2 != face && o2 != CGAL::COLLINEAR) ||
-        (o3 != face && o3 != CGAL::COLLINEAR)) {
+    const polygon::Vec2 pa{a[0], a[1]}, pb{b[0], b[1]}, pd{d[0], d[1]}, q{x, y};
+    const int face = polygon::orientation(pa, pb, pd);
+    if (face == 0) continue;  // seen edge-on
+    const int o1 = polygon::orientation(pa, pb, q), o2 = polygon::orientation(pb, pd, q), o3 = polygon::orientation(pd, pa, q);
+    if ((o1 != face && o1 != 0) || (o2 != face && o2 != 0) || (o3 != face && o3 != 0)) {
       continue;
     }
     const double z_lo = std::min({a[2], b[2], d[2]}), z_hi = std::max({a[2], b[2], d[2]});

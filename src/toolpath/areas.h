@@ -7,7 +7,7 @@
 
 namespace hatch3d::toolpath {
 
-using Regions = std::vector<hatch::Region>;
+using Regions = polygon::Regions;
 
 struct LayerAreas {
   std::vector<Regions> walls;  // per wall, outermost first: the regions whose boundaries are its centre lines

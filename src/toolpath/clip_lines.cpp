@@ -14,7 +14,7 @@
 
 namespace hatch3d::toolpath {
 
-std::vector<std::array<Vec2, 2>> clip_lines(const std::vector<hatch::Region>& regions, double angle_deg,
+std::vector<std::array<Vec2, 2>> clip_lines(const std::vector<polygon::Region>& regions, double angle_deg,
                                             double spacing, double phase) {
   std::vector<std::array<Vec2, 2>> pieces;
   if (!(spacing > 0) || !std::isfinite(spacing) || !std::isfinite(angle_deg) || !std::isfinite(phase)) return pieces;
@@ -64,7 +64,7 @@ std::vector<std::array<Vec2, 2>> clip_lines(const std::vector<hatch::Region>& re
       }
     }
   };
-  for (const hatch::Region& region : regions) {
+  for (const polygon::Region& region : regions) {
     add_ring(region.outer);
     for (const auto& hole : region.holes) add_ring(hole);
   }

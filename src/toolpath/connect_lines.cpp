@@ -45,7 +45,7 @@ std::vector<std::vector<std::size_t>> group_lines(const std::vector<std::array<V
 }  // namespace
 
 std::vector<std::vector<Vec2>> connect_lines(const std::vector<std::array<Vec2, 2>>& segments,
-                                             const std::vector<hatch::Region>& regions, double max_join) {
+                                             const std::vector<polygon::Region>& regions, double max_join) {
   std::vector<std::vector<Vec2>> polylines;
   if (segments.empty()) return polylines;
   const auto lines = group_lines(segments);

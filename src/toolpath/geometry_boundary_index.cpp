@@ -6,10 +6,15 @@
 #include <cmath>
 #include <limits>
 
-#include "toolpath/geometry_predicates.h"
+#include "polygon/polygon.h"
 
 namespace hatch3d::toolpath::geometry {
 namespace {
+
+using polygon::boxes_disjoint;
+using polygon::collinear_between;
+using polygon::orientation;
+using polygon::segments_meet;
 
 double parameter_of(const Vec2& a, const Vec2& b, const Vec2& p) {
   const double dx = b[0] - a[0], dy = b[1] - a[1];
@@ -25,7 +30,7 @@ double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
 
 }  // namespace
 
-BoundaryIndex::BoundaryIndex(const std::vector<hatch::Region>& regions) {
+BoundaryIndex::BoundaryIndex(const std::vector<polygon::Region>& regions) {
   auto add_ring = [this](const std::vector<Vec2>& points, int region, bool outer) {
     if (points.size() < 2) return;
     const auto r = static_cast<std::uint32_t>(rings_.size());
@@ -47,7 +52,7 @@ BoundaryIndex::BoundaryIndex(const std::vector<hatch::Region>& regions) {
     }
   };
   std::size_t points = 0, rings = 0;
-  for (const hatch::Region& region : regions) {
+  for (const polygon::Region& region : regions) {
     points += region.outer.size(), ++rings;
     for (const auto& hole : region.holes) points += hole.size(), ++rings;
   }

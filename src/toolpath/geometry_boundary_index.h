@@ -5,7 +5,7 @@
 //
 // Cells are visited conservatively (ranges widened by far more than their rounding), so
 // rounding cannot hide an edge; every yes/no answer about an edge is then decided by
-// the exact predicates of geometry_predicates.h. Only contact positions (parameters, points)
+// the geometry kernel's exact predicates (polygon.h). Only contact positions (parameters, points)
 // are rounded. Const queries may run concurrently.
 #pragma once
 #include <cstdint>
@@ -31,14 +31,14 @@ struct Location {
 
 class BoundaryIndex {
  public:
-  explicit BoundaryIndex(const std::vector<hatch::Region>& regions);
+  explicit BoundaryIndex(const std::vector<polygon::Region>& regions);
 
   // Whether the closed segment a-b shares a point with any boundary edge (exact).
   bool meets(const Vec2& a, const Vec2& b) const;
   // Every contact of a-b with the boundary: one per edge crossed or touched, the two ends of a
   // collinear overlap; unsorted.
   std::vector<Contact> contacts(const Vec2& a, const Vec2& b) const;
-  // The region holding p (exact even-odd ray cast with holes); within `tol` of an edge: on the
+  // The region holding p (exact even-odd ray cast with holes, by the kernel's orientation); within `tol` of an edge: on the
   // boundary, with that edge's region.
   Location locate(const Vec2& p, double tol) const;
   // Whether a-b lies in the closed regions: every piece between its contacts with the boundary

@@ -13,7 +13,7 @@ namespace hatch3d::toolpath {
 // joining segment is at most max_join long and crosses no boundary of the regions.
 // Input: segments, the regions they were clipped to, max_join (mm). Output: polylines (>= 2 points).
 std::vector<std::vector<Vec2>> connect_lines(const std::vector<std::array<Vec2, 2>>& segments,
-                                             const std::vector<hatch::Region>& regions, double max_join);
+                                             const std::vector<polygon::Region>& regions, double max_join);
 
 struct TravelSettings {
   bool combing = true;  // route travels inside the part instead of retracting, where possible
@@ -27,6 +27,6 @@ struct TravelSettings {
 // it retracts. Paths in `fixed_first` count are kept first and in order (the prime tower).
 // Returns the end point of the last path (or start if there are none).
 Vec2 order_paths(std::vector<Path>& paths, std::size_t fixed_first, const Vec2& start,
-                 const std::vector<hatch::Region>& part, const TravelSettings& settings);
+                 const std::vector<polygon::Region>& part, const TravelSettings& settings);
 
 }  // namespace hatch3d::toolpath

@@ -165,7 +165,7 @@ class EntryGrid {
 }  // namespace
 
 Vec2 order_paths(std::vector<Path>& paths, std::size_t fixed_first, const Vec2& start,
-                 const std::vector<hatch::Region>& part, const TravelSettings& settings) {
+                 const std::vector<polygon::Region>& part, const TravelSettings& settings) {
   fixed_first = std::min(fixed_first, paths.size());
   std::vector<Path> ordered;
   ordered.reserve(paths.size());

@@ -112,10 +112,10 @@ std::vector<Path> prime_tower(const ToolpathSettings& s, double speed) {
 
 Regions tower_region(const ToolpathSettings& s) {
   const double half = 0.5 * s.prime_tower_size, x = s.prime_tower_x, y = s.prime_tower_y;
-  return {hatch::Region{{{x - half, y - half}, {x + half, y - half}, {x + half, y + half}, {x - half, y + half}}, {}}};
+  return {polygon::Region{{{x - half, y - half}, {x + half, y - half}, {x + half, y + half}, {x - half, y + half}}, {}}};
 }
 
-Vec2 centre_of(const hatch::Region& r) {
+Vec2 centre_of(const polygon::Region& r) {
   Vec2 c{0, 0};
   for (const Vec2& p : r.outer) {
     c[0] += p[0];
@@ -125,24 +125,11 @@ Vec2 centre_of(const hatch::Region& r) {
   return {c[0] / n, c[1] / n};
 }
 
-// Which island of `islands` the paths' first point lies in (by winding, inside the outer and
-// outside its holes), for grouping paths per island; islands.size() if none.
+// Which island of `islands` holds p (inside it or on its boundary, decided exactly), for
+// grouping paths per island; islands.size() if none.
 std::size_t island_of(const Regions& islands, const Vec2& p) {
-  auto inside = [](const std::vector<Vec2>& ring, const Vec2& q) {
-    bool in = false;
-    for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
-      if ((ring[i][1] > q[1]) != (ring[j][1] > q[1]) &&
-          q[0] < (ring[j][0] - ring[i][0]) * (q[1] - ring[i][1]) / (ring[j][1] - ring[i][1]) + ring[i][0])
-        in = !in;
-    }
-    return in;
-  };
-  for (std::size_t k = 0; k < islands.size(); ++k) {
-    if (!inside(islands[k].outer, p)) continue;
-    bool in_hole = false;
-    for (const auto& hole : islands[k].holes) in_hole = in_hole || inside(hole, p);
-    if (!in_hole) return k;
-  }
+  for (std::size_t k = 0; k < islands.size(); ++k)
+    if (polygon::locate(islands[k], p) != polygon::Location::outside) return k;
   return islands.size();
 }
 
@@ -163,10 +150,8 @@ LayerPlan plan_layer(const hatch::HatchedLayer& layer, const LayerAreas& a, cons
   std::vector<Path> fixed;
   if (s.prime_tower) fixed = prime_tower(s, speed(s.infill_speed));
   if (skirt_around) {
-    hatch::HatchSettings around;
-    around.sampling_mm = 10;
     for (int k = 0; k < s.skirt_loops; ++k) {
-      add_rings(hatch::offset_regions(*skirt_around, s.skirt_distance + (k + 0.5) * w, around), Feature::skirt, w,
+      add_rings(polygon::offset(*skirt_around, s.skirt_distance + (k + 0.5) * w), Feature::skirt, w,
                 speed(s.inner_wall_speed), fixed);
     }
   }
@@ -279,9 +264,9 @@ std::vector<LayerPlan> plan_toolpaths(const std::vector<hatch::HatchedLayer>& la
   const bool skirt = settings.skirt_loops > 0 && begin < end && layers[begin].index == 0;
   if (skirt) {
     skirt_around = layers[begin].regions;
-    if (settings.prime_tower) skirt_around = hatch::unite_regions(skirt_around, tower_region(settings));
+    if (settings.prime_tower) skirt_around = polygon::unite(skirt_around, tower_region(settings));
     const std::vector<Vec2>* shield = shield_of(layers[begin].index);
-    if (shield && shield->size() >= 3) skirt_around = hatch::unite_regions(skirt_around, {hatch::Region{*shield, {}}});
+    if (shield && shield->size() >= 3) skirt_around = polygon::unite(skirt_around, {polygon::Region{*shield, {}}});
   }
   tbb::parallel_for(begin, end, [&](std::size_t i) {
     plans[i - begin] = plan_layer(layers[i], areas[i], skirt && i == begin ? &skirt_around : nullptr,

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Walls, skins and infill areas per layer. The skin rule is the usual one (a point of a layer is
 // skin unless every layer within the skin thickness above, and below, covers it), decided by the
-// exact region arithmetic of the hatch stage; horizontal hatching goes on the part the very
+// exact region arithmetic of the geometry kernel (polygon.h); horizontal hatching goes on the part the very
 // next layer does not cover, which is what is seen from outside.
 #include <tbb/parallel_for.h>
 
@@ -25,21 +25,17 @@ std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& laye
   end = std::min(end, n);
   begin = std::min(begin, end);
   std::vector<LayerAreas> areas(n);
-  // Constant insets need no sampling along straight pieces: the outline already has a point
-  // every sampling distance where it bends.
-  hatch::HatchSettings inset;
-  inset.sampling_mm = 10;
   const double w = s.line_width;
   tbb::parallel_for(begin, end, [&](std::size_t i) {
     LayerAreas& a = areas[i];
     for (int k = 0; k < s.wall_count; ++k) {
       const Regions& from = k == 0 ? layers[i].regions : a.walls.back();
-      Regions wall = hatch::offset_regions(from, k == 0 ? -0.5 * w : -w, inset);
+      Regions wall = polygon::offset(from, k == 0 ? -0.5 * w : -w);
       if (wall.empty()) break;
       a.walls.push_back(std::move(wall));
     }
     // Skin and infill lines end where they overlap the innermost wall by 15 % of a line.
-    if (a.walls.size() == static_cast<std::size_t>(s.wall_count)) a.inner = hatch::offset_regions(a.walls.back(), -0.85 * w, inset);
+    if (a.walls.size() == static_cast<std::size_t>(s.wall_count)) a.inner = polygon::offset(a.walls.back(), -0.85 * w);
   });
 
   auto layers_for = [&](double thickness, std::size_t i) {
@@ -58,27 +54,27 @@ std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& laye
     // resolve k nearly coincident outlines at once, the polygon resolver's slowest case (the
     // alike outlines of a hatched cylinder took most of a second per layer).
     const std::size_t up = layers_for(s.top_skin_thickness, i), down = layers_for(s.bottom_skin_thickness, i);
-    auto uncovered_by = [&](std::size_t j) { return hatch::subtract_regions(a.inner, layers[j].regions); };
+    auto uncovered_by = [&](std::size_t j) { return polygon::subtract(a.inner, layers[j].regions); };
     Regions next_up, next_down;  // inner - the layer just above / below (all of it at the stack's ends)
     auto exposed = [&](std::size_t count, bool above, Regions& next) -> Regions {
       next = (above ? i + 1 < n : i > 0) ? uncovered_by(above ? i + 1 : i - 1) : a.inner;
       if (count == 0) return {};
       if (above ? i + count >= n : i < count) return a.inner;
       Regions all = next;
-      for (std::size_t j = 2; j <= count; ++j) all = hatch::unite_regions(all, uncovered_by(above ? i + j : i - j));
+      for (std::size_t j = 2; j <= count; ++j) all = polygon::unite(all, uncovered_by(above ? i + j : i - j));
       return all;
     };
-    Regions solid = hatch::unite_regions(exposed(up, true, next_up), exposed(down, false, next_down));
+    Regions solid = polygon::unite(exposed(up, true, next_up), exposed(down, false, next_down));
     if (s.horizontal_hatching) {
       a.hatched_top = std::move(next_up);
       a.hatched_bottom = std::move(next_down);
       // Where a layer is both a top and a bottom (a one-layer plate), the top is hatched.
-      a.hatched_bottom = hatch::subtract_regions(a.hatched_bottom, a.hatched_top);
-      solid = hatch::subtract_regions(hatch::subtract_regions(solid, a.hatched_top), a.hatched_bottom);
+      a.hatched_bottom = polygon::subtract(a.hatched_bottom, a.hatched_top);
+      solid = polygon::subtract(polygon::subtract(solid, a.hatched_top), a.hatched_bottom);
     }
     a.skin = std::move(solid);
-    Regions not_infill = hatch::unite_regions(a.skin, hatch::unite_regions(a.hatched_top, a.hatched_bottom));
-    a.infill = hatch::subtract_regions(a.inner, not_infill);
+    Regions not_infill = polygon::unite(a.skin, polygon::unite(a.hatched_top, a.hatched_bottom));
+    a.infill = polygon::subtract(a.inner, not_infill);
   });
   return areas;
 }

@@ -148,10 +148,10 @@ std::size_t skin_context_layers(const ToolpathSettings& settings, double thinnes
 
 // Parallel lines at `angle_deg` spaced `spacing` apart (one passes through `phase` along the
 // normal), clipped to the regions: the pieces inside, as 2-point segments ordered along each line.
-std::vector<std::array<Vec2, 2>> clip_lines(const std::vector<hatch::Region>& regions, double angle_deg,
+std::vector<std::array<Vec2, 2>> clip_lines(const std::vector<polygon::Region>& regions, double angle_deg,
                                             double spacing, double phase = 0);
 
 // Whether the straight travel a -> b crosses any boundary of the regions.
-bool crosses_boundary(const std::vector<hatch::Region>& regions, const Vec2& a, const Vec2& b);
+bool crosses_boundary(const std::vector<polygon::Region>& regions, const Vec2& a, const Vec2& b);
 
 }  // namespace hatch3d::toolpath
