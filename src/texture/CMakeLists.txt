@@ -26,6 +26,6 @@ add_library(hatch3d_texture STATIC settings_table.cpp
   texture.h)
 target_link_libraries(hatch3d_texture
   PUBLIC hatch3d_mesh hatch3d_core
-  PRIVATE PNG::PNG JPEG::JPEG CGAL::CGAL ${CMAKE_DL_LIBS} hatch3d_warnings)
+  PRIVATE hatch3d_polygon PNG::PNG JPEG::JPEG ${CMAKE_DL_LIBS} hatch3d_warnings)
 target_compile_definitions(hatch3d_texture PRIVATE HATCH3D_OIIO_PLUGIN_PATH="$<TARGET_FILE:hatch3d_oiio>")
 add_dependencies(hatch3d_texture hatch3d_oiio)
