@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 
@@ -35,11 +36,23 @@ inline std::string test_name() {
   return name;
 }
 
+// The folder this build's tests write into: one per build (named after the binary's path), so
+// two checkouts or a mutation run testing at the same time do not share files.
+inline std::string temp_root() {
+  static const std::string root = [] {
+    const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) /
+                                      ("hatch3d-tests-" + std::to_string(std::hash<std::string>{}(HATCH3D_CLI) % 1000000007));
+    std::filesystem::create_directories(dir);
+    return dir.string() + "/";
+  }();
+  return root;
+}
+
 // `args` are appended to the binary's path as a shell command line.
 inline CliRun run_cli(const std::string& args) {
   // ctest runs tests in parallel: name the capture files after the test and the call.
   static int call = 0;
-  const std::string stem = ::testing::TempDir() + "cli_" + test_name() + "_" + std::to_string(call++);
+  const std::string stem = temp_root() + "cli_" + test_name() + "_" + std::to_string(call++);
   const std::string out = stem + ".out", err = stem + ".err";
   const std::string command = std::string(HATCH3D_CLI) + " " + args + " >" + out + " 2>" + err;
   const int status = std::system(command.c_str());
@@ -54,7 +67,7 @@ inline std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
 // A fresh output folder named after the test (it does not exist yet: the command creates it).
 inline std::string out_dir(const std::string& suffix = "") {
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("hatch3d_" + test_name() + suffix);
+  const std::filesystem::path dir = std::filesystem::path(temp_root()) / ("hatch3d_" + test_name() + suffix);
   std::filesystem::remove_all(dir);
   return dir.string();
 }

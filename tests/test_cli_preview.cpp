@@ -63,7 +63,7 @@ std::string binary_stamp() {
 
 // `hatch3d slice ARGS -o NAME.gcode --report NAME.json`, once per binary.
 Sliced slice_cached(const std::string& name, const std::string& args) {
-  const fs::path dir = fs::path(::testing::TempDir()) / "hatch3d_preview_cache";
+  const fs::path dir = fs::path(hatch3d::test::temp_root()) / "hatch3d_preview_cache";
   fs::create_directories(dir);
   const std::string key = binary_stamp() + "\n" + args;
   const Sliced s{(dir / (name + ".gcode")).string(), (dir / (name + ".json")).string()};

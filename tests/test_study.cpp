@@ -70,7 +70,7 @@ std::string deterministic_columns(const std::string& csv) {
 }
 
 std::string fresh_dir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("hatch3d_study_" + name);
+  const fs::path dir = fs::path(hatch3d::test::temp_root()) / ("hatch3d_study_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir.string();
