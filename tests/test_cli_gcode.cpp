@@ -1139,10 +1139,16 @@ TEST(CliGcode, OozeShieldIsAWallAroundThePartOnEveryLayerByThatLayersTool) {
   const std::string dir = test::out_dir();
   fs::create_directories(dir);
   const std::string out = dir + "/shield.gcode";
+  const std::string report = dir + "/shield.json";
   const CliResult r = run_hatch3d(plaque_args("--set ooze_shield=true --set ooze_shield_distance=2 --set prime_tower=false "
-                                              "--set skirt_loops=0 -o " + test::quoted(out)),
+                                              "--set skirt_loops=0 -o " + test::quoted(out) + " --report " +
+                                              test::quoted(report)),
                                   dir + "/shield");
   ASSERT_EQ(r.code, 0) << r.err;
+  // The report names the shield's time as its own; the G-code types it SKIRT, as viewers know it.
+  const nlohmann::json times = nlohmann::json::parse(test::slurp(report))["time_per_feature_s"];
+  EXPECT_GT(times.value("OOZE-SHIELD", 0.0), 0.0) << times.dump();
+  EXPECT_EQ(times.value("SKIRT", -1.0), 0.0) << "no skirt loops: " << times.dump();
   const Scan scan = scan_gcode(test::slurp(out), 0);
   ASSERT_GT(scan.layer_comments, 10u);
   std::map<int, std::vector<std::array<double, 2>>> shield, part;

@@ -326,11 +326,14 @@ TEST(Toolpath, OozeShieldIsPrintedOnEveryLayerAroundThePart) {
   for (const LayerPlan& p : plans) {
     const Path* shield = nullptr;
     for (const Path& path : p.paths)
-      if (path.feature == Feature::skirt && path.closed && (p.index > 0 || ring_area(path.points) < 250))
+      if (path.feature == Feature::ooze_shield) {
+        EXPECT_EQ(shield, nullptr) << "one shield per layer";
+        EXPECT_TRUE(path.closed);
         shield = &path;
+      }
     ASSERT_NE(shield, nullptr) << "layer " << p.index;
     for (const Path& path : p.paths) {
-      if (path.feature == Feature::skirt) continue;
+      if (path.feature == Feature::skirt || path.feature == Feature::ooze_shield) continue;
       for (const Vec2& q : path.points) EXPECT_GE(inside_distance(shield->points, q), 3 - 1e-9) << "layer " << p.index;
     }
   }

@@ -114,7 +114,10 @@ class PlanChecker {
         if (path.width[k] > 0 && !(std::isfinite(layer.height) && layer.height > 0)) {
           throw InputError(where_, layer_name(i) + ": the layer height must be positive to extrude");
         }
-        if (path.width[k] > 0 && path.feature != Feature::prime_tower && path.feature != Feature::skirt) part_ = true;
+        if (path.width[k] > 0 && path.feature != Feature::prime_tower && path.feature != Feature::skirt &&
+            path.feature != Feature::ooze_shield) {
+          part_ = true;
+        }
       }
     }
     lo_[2] = std::min(lo_[2], layer.z), hi_[2] = std::max(hi_[2], layer.z);
@@ -408,7 +411,7 @@ class BodyWriter {
       if (hop) lift(z);
       if (static_cast<int>(path.feature) != feature) {
         feature = static_cast<int>(path.feature);
-        insert(std::string(";TYPE:") + toolpath::feature_name(path.feature) + "\n");
+        insert(std::string(";TYPE:") + toolpath::gcode_type_name(path.feature) + "\n");
       }
       const auto category = static_cast<std::uint8_t>(path.feature);
       for (std::size_t k = 0; k < n; ++k) {

@@ -10,7 +10,7 @@ add_library(hatch3d_mesh STATIC
   remove_degenerate_and_duplicate_triangles.cpp
   remove_collinear_triangles.cpp
   is_oriented_manifold.cpp
-  orient_and_validate.cpp
+  check_and_repair.cpp
   build_surface_mesh.cpp
   opposite_corners.cpp)
 include(CGAL_TBB_support)

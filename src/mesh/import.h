@@ -86,9 +86,10 @@ bool is_oriented_manifold(const TexturedMesh& mesh);
 // Counts non-manifold edges and vertices. Throws InputError if no mesh can be made.
 void orient_soup(TexturedMesh& mesh);
 
-// Validates the polygon mesh orient_soup made: borders, objects, self-intersections (a
-// Surface_mesh is built only for that check), orientation, volume. If options.repair, turns
-// inside-out closed objects outward. Fills mesh.report and mesh.opposite_corner.
-void validate(TexturedMesh& mesh, const LoadOptions& options);
+// Checks the polygon mesh orient_soup made (borders, objects, self-intersections: a
+// Surface_mesh is built only for that check; orientation, volume) and, if options.repair,
+// repairs it: inside-out closed objects are turned outward. Fills mesh.report and
+// mesh.opposite_corner.
+void check_and_repair(TexturedMesh& mesh, const LoadOptions& options);
 
 }  // namespace hatch3d::mesh::detail

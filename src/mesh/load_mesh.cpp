@@ -92,7 +92,7 @@ TexturedMesh load_mesh(const std::string& path, const LoadOptions& options) {
   mesh.report.degenerate_faces = detail::remove_collinear_triangles(mesh, options.repair);
   if (mesh.triangles.empty()) throw InputError(path, "no faces left: every triangle is degenerate");
   timer.mark("needles", "building the surface", 0.60);
-  detail::validate(mesh, options);  // also fills mesh.opposite_corner
+  detail::check_and_repair(mesh, options);  // also fills mesh.opposite_corner
   compute_bbox(mesh);
   return mesh;
 }

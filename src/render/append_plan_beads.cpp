@@ -11,9 +11,11 @@ void append_plan_beads(const toolpath::LayerPlan& plan, std::vector<Bead>& beads
   for (const toolpath::Path& path : plan.paths) {
     const std::size_t n = path.segment_count();
     if (n == 0 || path.width.size() < n) continue;
+    // The ooze shield is drawn as the skirt is: beside the part, shown with --show-tower.
+    const bool beside = path.feature == toolpath::Feature::skirt || path.feature == toolpath::Feature::ooze_shield;
     const BeadRole role = path.feature == toolpath::Feature::prime_tower ? BeadRole::prime_tower
-                          : path.feature == toolpath::Feature::skirt     ? BeadRole::skirt
-                                                                         : BeadRole::part;
+                          : beside                                        ? BeadRole::skirt
+                                                                          : BeadRole::part;
     for (std::size_t k = 0; k < n; ++k) {
       if (!(path.width[k] > 0)) continue;
       const toolpath::Vec2& a = path.points[k];

@@ -155,7 +155,7 @@ LayerPlan plan_layer(const hatch::HatchedLayer& layer, const LayerAreas& a, cons
                 speed(s.inner_wall_speed), fixed);
     }
   }
-  if (shield && shield->size() >= 3) fixed.push_back(closed_path(Feature::skirt, *shield, w, speed(s.inner_wall_speed)));
+  if (shield && shield->size() >= 3) fixed.push_back(closed_path(Feature::ooze_shield, *shield, w, speed(s.inner_wall_speed)));
 
   // Paths of the part, grouped per island of the outline, in the order walls (inside out, so the
   // outer wall leans on the inner one), skin, infill.

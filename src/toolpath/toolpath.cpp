@@ -16,8 +16,13 @@ const char* feature_name(Feature feature) {
     case Feature::fill: return "FILL";
     case Feature::prime_tower: return "PRIME-TOWER";
     case Feature::skirt: return "SKIRT";
+    case Feature::ooze_shield: return "OOZE-SHIELD";
   }
   return "UNKNOWN";
+}
+
+const char* gcode_type_name(Feature feature) {
+  return feature == Feature::ooze_shield ? feature_name(Feature::skirt) : feature_name(feature);
 }
 
 double bead_area(double width, double height) {

@@ -24,10 +24,13 @@ namespace hatch3d::toolpath {
 
 using Vec2 = std::array<double, 2>;
 
-enum class Feature : std::uint8_t { wall_outer, wall_inner, skin, fill, prime_tower, skirt };
-constexpr std::size_t kFeatureCount = 6;
-// The G-code comment name: WALL-OUTER, WALL-INNER, SKIN, FILL, PRIME-TOWER, SKIRT.
+enum class Feature : std::uint8_t { wall_outer, wall_inner, skin, fill, prime_tower, skirt, ooze_shield };
+constexpr std::size_t kFeatureCount = 7;
+// The name reports use: WALL-OUTER, WALL-INNER, SKIN, FILL, PRIME-TOWER, SKIRT, OOZE-SHIELD.
 const char* feature_name(Feature feature);
+// The G-code ;TYPE: comment: the same, except that the ooze shield is SKIRT, the type Cura's
+// viewers and the Ultimaker firmware know for a wall beside the part (they have no shield type).
+const char* gcode_type_name(Feature feature);
 
 // One extrusion path. Segment i runs from points[i] to points[i + 1]; a closed path has one
 // more segment, from the last point back to the first.

@@ -227,7 +227,7 @@ Topology topology(const TexturedMesh& mesh) {
 
 }  // namespace
 
-void validate(TexturedMesh& mesh, const LoadOptions& options) {
+void check_and_repair(TexturedMesh& mesh, const LoadOptions& options) {
   MeshReport& r = mesh.report;
   StepTimer timer(r, options.progress);
   mesh.opposite_corner = opposite_corners(mesh);
