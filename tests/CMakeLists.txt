@@ -55,3 +55,9 @@ add_dependencies(test_figures hatch3d hatch3d_figure_offsets)
 # hatch3d study: perturbations, invariants, child processes (crash, timeout), shards and merge, a small real run.
 hatch3d_test(test_study SOURCES test_study.cpp cli_run.h LIBS hatch3d_study)
 add_dependencies(test_study hatch3d)
+# Rules a mutation run (scripts/mutate) found unpinned: unit level, and end to end through the CLI.
+hatch3d_test(test_pinned_rules SOURCES test_pinned_rules.cpp gcode_moves.h LIBS hatch3d_hatch hatch3d_toolpath hatch3d_gcode)
+hatch3d_test(test_pinned_cli SOURCES test_pinned_cli.cpp cli_run.h gcode_moves.h gcoder.h obj_text.h LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_pinned_cli hatch3d)
+target_compile_definitions(test_pinned_cli PRIVATE HATCH3D_PRINTRUN_PATH="${HATCH3D_PRINTRUN_DIR}"
+  HATCH3D_GCODE_READ="${CMAKE_CURRENT_SOURCE_DIR}/gcode_read.py")
