@@ -144,7 +144,7 @@ TEST(Kernel, CrossSignAndOrientationMatchTheOracle) {
 TEST(Kernel, OrientationOfRoundedPointsOnLines) {
   std::mt19937_64 rng(15);
   std::uniform_real_distribution<double> coord(-100, 100), t(-2, 3);
-  std::uniform_int_distribution<int> dyadic(-1 << 20, 1 << 20);
+  std::uniform_int_distribution<int> dyadic(-(1 << 20), 1 << 20);
   const double exact_t[] = {-1, 0.5, 2, 0.25, -3};
   int collinear = 0;
   for (int trial = 0; trial < 20000; ++trial) {
