@@ -18,6 +18,8 @@ endfunction()
 hatch3d_test(test_mesh SOURCES test_mesh_load.cpp test_mesh_validate.cpp test_mesh_off.cpp obj_text.h
   LIBS hatch3d_mesh nlohmann_json::nlohmann_json assimp::assimp)
 hatch3d_test(test_surface_mesh SOURCES test_surface_mesh.cpp LIBS hatch3d_mesh)
+# White-box tests of a stage's internal/ headers: only these reach past the public headers.
+target_include_directories(test_surface_mesh PRIVATE ${PROJECT_SOURCE_DIR}/src)
 pkg_check_modules(CLIPPER REQUIRED IMPORTED_TARGET polyclipping)  # an independent oracle, tests only
 hatch3d_test(test_polygon SOURCES test_polygon.cpp LIBS hatch3d_polygon PkgConfig::CLIPPER)
 # The geometry kernel against CGAL's exact kernel, GMP rationals and Boost.Geometry.
@@ -32,11 +34,12 @@ hatch3d_test(test_cli_slice SOURCES test_cli_slice.cpp LIBS nlohmann_json::nlohm
 add_dependencies(test_cli_slice hatch3d)
 hatch3d_test(test_cli_hatch SOURCES test_cli_hatch.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_hatch hatch3d)
-hatch3d_test(test_slice SOURCES test_slice.cpp slice_checks.h LIBS hatch3d_slice CGAL::CGAL)
+hatch3d_test(test_slice SOURCES test_slice.cpp slice_checks.h LIBS hatch3d_slice hatch3d_polygon CGAL::CGAL)
 hatch3d_test(test_toolpath SOURCES test_toolpath.cpp LIBS hatch3d_toolpath)
 hatch3d_test(test_settings SOURCES test_settings.cpp LIBS hatch3d_pipeline nlohmann_json::nlohmann_json)
 add_dependencies(test_settings hatch3d)
 hatch3d_test(test_toolpath_lines SOURCES test_toolpath_lines.cpp LIBS hatch3d_toolpath hatch3d_polygon)
+target_include_directories(test_toolpath_lines PRIVATE ${PROJECT_SOURCE_DIR}/src)  # white-box: toolpath/internal
 # G-code: read back with printrun's gcoder (scripts/setup unpacks it into .deps/printrun).
 set(HATCH3D_PRINTRUN_DIR "${PROJECT_SOURCE_DIR}/.deps/printrun/usr/lib/python3/dist-packages" CACHE PATH
   "Folder holding printrun's Python package (gcoder.py), for the G-code tests")

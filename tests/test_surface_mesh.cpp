@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "mesh/mesh.h"
-#include "mesh/surface_mesh.h"
+#include "mesh/internal/surface_mesh.h"
 #include "obj_text.h"
 #include "test_paths.h"
 

@@ -12,8 +12,8 @@
 
 #include <gtest/gtest.h>
 
-#include "toolpath/geometry_boundary_index.h"
-#include "toolpath/order.h"
+#include "toolpath/internal/geometry_boundary_index.h"
+#include "toolpath/internal/order.h"
 #include "toolpath/toolpath.h"
 
 namespace hatch3d::toolpath {

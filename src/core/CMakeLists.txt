@@ -1,3 +1,3 @@
-add_library(hatch3d_core STATIC atomic_file.cpp colour.cpp setting_table.cpp setting_table.h)
-target_include_directories(hatch3d_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
+add_library(hatch3d_core STATIC atomic_file.cpp colour.cpp setting_table.cpp)
+hatch3d_public_headers(hatch3d_core core arithmetic.h atomic_file.h colour.h error.h progress.h setting_table.h)
 target_link_libraries(hatch3d_core PRIVATE hatch3d_warnings)

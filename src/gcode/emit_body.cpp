@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "core/error.h"
-#include "gcode/emit.h"
+#include "internal/emit.h"
 
 namespace hatch3d::gcode::detail {
 

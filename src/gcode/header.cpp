@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-#include "gcode/emit.h"
+#include "internal/emit.h"
 
 #ifndef HATCH3D_VERSION
 #define HATCH3D_VERSION "0.0.0"

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "gcode/emit.h"
+#include "internal/emit.h"
 
 namespace hatch3d::gcode::detail {
 

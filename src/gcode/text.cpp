@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "gcode/emit.h"
+#include "internal/emit.h"
 
 namespace hatch3d::gcode::detail {
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "core/error.h"
-#include "gcode/emit.h"
+#include "internal/emit.h"
 
 namespace hatch3d::gcode {
 

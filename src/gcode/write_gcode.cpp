@@ -11,7 +11,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "gcode/emit.h"
+#include "internal/emit.h"
 
 namespace hatch3d::gcode {
 

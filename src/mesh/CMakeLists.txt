@@ -13,6 +13,7 @@ add_library(hatch3d_mesh STATIC
   check_and_repair.cpp
   build_surface_mesh.cpp
   opposite_corners.cpp)
+hatch3d_public_headers(hatch3d_mesh mesh mesh.h)
 include(CGAL_TBB_support)
 target_link_libraries(hatch3d_mesh
   PUBLIC hatch3d_core CGAL::CGAL

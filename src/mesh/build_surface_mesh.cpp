@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "mesh/edge_pairs.h"
-#include "mesh/surface_mesh.h"
+#include "internal/edge_pairs.h"
+#include "internal/surface_mesh.h"
 
 namespace hatch3d::mesh {
 namespace {

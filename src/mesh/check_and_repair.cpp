@@ -14,8 +14,8 @@
 #include <stdexcept>
 
 #include "core/error.h"
-#include "mesh/import.h"
-#include "mesh/surface_mesh.h"
+#include "internal/import.h"
+#include "internal/surface_mesh.h"
 
 namespace hatch3d::mesh::detail {
 namespace {

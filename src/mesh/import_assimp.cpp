@@ -16,7 +16,7 @@
 #include <set>
 
 #include "core/error.h"
-#include "mesh/import.h"
+#include "internal/import.h"
 
 namespace hatch3d::mesh::detail {
 namespace {

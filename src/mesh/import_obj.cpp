@@ -17,7 +17,7 @@
 #include <string_view>
 
 #include "core/error.h"
-#include "mesh/import.h"
+#include "internal/import.h"
 
 namespace hatch3d::mesh::detail {
 namespace {

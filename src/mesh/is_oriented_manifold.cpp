@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <numeric>
 
-#include "mesh/edge_pairs.h"
-#include "mesh/import.h"
+#include "internal/edge_pairs.h"
+#include "internal/import.h"
 
 namespace hatch3d::mesh::detail {
 namespace {

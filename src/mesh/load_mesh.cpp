@@ -10,7 +10,7 @@
 #include <system_error>
 
 #include "core/error.h"
-#include "mesh/import.h"
+#include "internal/import.h"
 
 namespace hatch3d::mesh {
 namespace {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <stdexcept>
 
-#include "mesh/edge_pairs.h"
+#include "internal/edge_pairs.h"
 #include "mesh/mesh.h"
 
 namespace hatch3d::mesh {

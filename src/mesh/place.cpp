@@ -6,7 +6,7 @@
 #include <string>
 
 #include "core/error.h"
-#include "mesh/import.h"
+#include "internal/import.h"
 
 namespace hatch3d::mesh::detail {
 namespace {

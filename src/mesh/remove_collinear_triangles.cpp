@@ -16,8 +16,8 @@
 #include <set>
 #include <unordered_map>
 
-#include "mesh/edge_pairs.h"
-#include "mesh/import.h"
+#include "internal/edge_pairs.h"
+#include "internal/import.h"
 
 namespace hatch3d::mesh::detail {
 namespace {

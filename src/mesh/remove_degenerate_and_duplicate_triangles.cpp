@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <numeric>
 
-#include "mesh/import.h"
+#include "internal/import.h"
 
 namespace hatch3d::mesh::detail {
 namespace {

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <system_error>
 
-#include "mesh/import.h"
+#include "internal/import.h"
 
 namespace hatch3d::mesh::detail {
 namespace {

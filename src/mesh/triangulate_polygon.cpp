@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "mesh/import.h"
+#include "internal/import.h"
 
 namespace hatch3d::mesh::detail {
 namespace {

@@ -5,7 +5,7 @@
 // each position, and vertices keep the file's order.
 #include <cstring>
 
-#include "mesh/import.h"
+#include "internal/import.h"
 
 namespace hatch3d::mesh::detail {
 namespace {

@@ -10,9 +10,8 @@ add_library(hatch3d_preview STATIC
   write_outlines.cpp
   hatched_svg.cpp
   hatched_json.cpp
-  outlines.h
-  hatched.h
-  page.h)
+  internal/page.h)
+hatch3d_public_headers(hatch3d_preview preview outlines.h hatched.h)
 target_link_libraries(hatch3d_preview
   PUBLIC hatch3d_hatch hatch3d_slice hatch3d_core
   PRIVATE nlohmann_json::nlohmann_json hatch3d_warnings)

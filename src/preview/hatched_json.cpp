@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "preview/hatched.h"
-#include "preview/page.h"
+#include "internal/page.h"
 
 namespace hatch3d::preview {
 namespace {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "preview/hatched.h"
-#include "preview/page.h"
+#include "internal/page.h"
 
 namespace hatch3d::preview {
 namespace {

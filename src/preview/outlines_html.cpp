@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "preview/outlines.h"
-#include "preview/page.h"
+#include "internal/page.h"
 
 namespace hatch3d::preview {
 namespace {

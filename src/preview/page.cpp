@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "preview/page.h"
+#include "internal/page.h"
 
 #include <algorithm>
 #include <cmath>

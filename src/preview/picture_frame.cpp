@@ -3,7 +3,7 @@
 #include <limits>
 
 #include "preview/outlines.h"
-#include "preview/page.h"
+#include "internal/page.h"
 
 namespace hatch3d::preview {
 

@@ -4,7 +4,7 @@
 #include <filesystem>
 
 #include "preview/outlines.h"
-#include "preview/page.h"
+#include "internal/page.h"
 
 namespace hatch3d::preview {
 

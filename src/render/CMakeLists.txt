@@ -29,10 +29,10 @@ add_library(hatch3d_render STATIC
   lightness_image.cpp
   comparison_image.cpp
   write_png.cpp
-  render.h
-  raster.h
-  fft.h
-  blur_several.h)
+  internal/raster.h
+  internal/fft.h
+  internal/blur_several.h)
+hatch3d_public_headers(hatch3d_render render render.h)
 target_link_libraries(hatch3d_render
   PUBLIC hatch3d_toolpath hatch3d_tone hatch3d_texture hatch3d_mesh hatch3d_core
   PRIVATE hatch3d_gcode

@@ -4,7 +4,7 @@
 #include <utility>
 #include <vector>
 
-#include "render/blur_several.h"
+#include "internal/blur_several.h"
 #include "render/render.h"
 
 namespace hatch3d::render {

@@ -13,8 +13,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "render/blur_several.h"
-#include "render/fft.h"
+#include "internal/blur_several.h"
+#include "internal/fft.h"
 
 namespace hatch3d::render::detail {
 

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "core/colour.h"
-#include "render/blur_several.h"
+#include "internal/blur_several.h"
 #include "render/render.h"
 
 namespace hatch3d::render {

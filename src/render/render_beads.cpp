@@ -36,7 +36,7 @@
 #include <optional>
 #include <vector>
 
-#include "render/raster.h"
+#include "internal/raster.h"
 #include "render/render.h"
 
 namespace hatch3d::render {

@@ -12,7 +12,7 @@
 #include <mutex>
 #include <vector>
 
-#include "render/raster.h"
+#include "internal/raster.h"
 #include "render/render.h"
 
 namespace hatch3d::render {

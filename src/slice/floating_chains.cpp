@@ -8,7 +8,7 @@
 #include <unordered_map>
 
 #include "core/arithmetic.h"
-#include "slice/floating_chains.h"
+#include "internal/floating_chains.h"
 
 namespace hatch3d::slice::detail {
 namespace {

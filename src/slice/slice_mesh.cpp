@@ -20,7 +20,7 @@
 
 #include "core/error.h"
 #include "polygon/polygon.h"
-#include "slice/floating_chains.h"
+#include "internal/floating_chains.h"
 #include "slice/slice.h"
 
 namespace hatch3d::slice {

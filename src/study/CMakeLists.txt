@@ -1,8 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Robustness studies: case lists, perturbations, invariants, child processes, CSV, summary, plot.
 add_library(hatch3d_study STATIC
-  study.h
-  random.h
+  internal/random.h
   names.cpp
   cases.cpp
   corpus_meshes.cpp
@@ -19,6 +18,7 @@ add_library(hatch3d_study STATIC
   csv.cpp
   summary_markdown.cpp
   bar_chart.cpp)
+hatch3d_public_headers(hatch3d_study study study.h)
 target_link_libraries(hatch3d_study
   PUBLIC hatch3d_toolpath hatch3d_hatch hatch3d_slice hatch3d_mesh hatch3d_core
   PRIVATE hatch3d_render CGAL::CGAL assimp::assimp hatch3d_warnings)

@@ -7,7 +7,7 @@
 #include <numeric>
 #include <set>
 
-#include "study/random.h"
+#include "internal/random.h"
 #include "study/study.h"
 
 namespace hatch3d::study {

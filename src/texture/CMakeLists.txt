@@ -3,10 +3,9 @@
 
 # OpenImageIO in a plugin of its own, loaded only for formats other than PNG, JPEG and PNM:
 # linking it costs every process about 120 MB of memory (see image_decoders.h).
-add_library(hatch3d_oiio MODULE oiio_plugin.cpp oiio_plugin_abi.h)
+add_library(hatch3d_oiio MODULE oiio_plugin.cpp internal/oiio_plugin_abi.h)
 set_target_properties(hatch3d_oiio PROPERTIES PREFIX "" OUTPUT_NAME hatch3d_oiio
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/hatch3d CXX_VISIBILITY_PRESET hidden)
-target_include_directories(hatch3d_oiio PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hatch3d_oiio PRIVATE PkgConfig::OIIO hatch3d_warnings)
 
 add_library(hatch3d_texture STATIC settings_table.cpp
@@ -21,9 +20,9 @@ add_library(hatch3d_texture STATIC settings_table.cpp
   prepare_tones.cpp
   tone_at.cpp
   vertical_probe.cpp
-  image_decoders.h
-  oiio_plugin_abi.h
-  texture.h)
+  internal/image_decoders.h
+  internal/oiio_plugin_abi.h)
+hatch3d_public_headers(hatch3d_texture texture texture.h)
 target_link_libraries(hatch3d_texture
   PUBLIC hatch3d_mesh hatch3d_core
   PRIVATE hatch3d_polygon PNG::PNG JPEG::JPEG ${CMAKE_DL_LIBS} hatch3d_warnings)

@@ -10,7 +10,7 @@
 #include <csetjmp>
 #include <vector>
 
-#include "texture/image_decoders.h"
+#include "internal/image_decoders.h"
 
 namespace hatch3d::texture::detail {
 namespace {

@@ -9,7 +9,7 @@
 #include <cstring>
 #include <vector>
 
-#include "texture/image_decoders.h"
+#include "internal/image_decoders.h"
 
 namespace hatch3d::texture::detail {
 namespace {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "texture/image_decoders.h"
+#include "internal/image_decoders.h"
 
 namespace hatch3d::texture::detail {
 namespace {

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "texture/image_decoders.h"
-#include "texture/oiio_plugin_abi.h"
+#include "internal/image_decoders.h"
+#include "internal/oiio_plugin_abi.h"
 
 namespace hatch3d::texture::detail {
 namespace {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/error.h"
-#include "texture/image_decoders.h"
+#include "internal/image_decoders.h"
 #include "texture/texture.h"
 
 namespace hatch3d::texture {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "texture/oiio_plugin_abi.h"
+#include "internal/oiio_plugin_abi.h"
 
 namespace {
 

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <tuple>
 
-#include "toolpath/geometry_boundary_index.h"
-#include "toolpath/order.h"
+#include "internal/geometry_boundary_index.h"
+#include "internal/order.h"
 
 namespace hatch3d::toolpath {
 namespace {

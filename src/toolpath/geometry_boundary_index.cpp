@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The grid of boundary edges (see geometry_boundary_index.h).
-#include "toolpath/geometry_boundary_index.h"
+#include "internal/geometry_boundary_index.h"
 
 #include <algorithm>
 #include <cmath>

@@ -2,7 +2,7 @@
 // Combed travel along a region's boundary (see geometry_comb.h). The route runs on the
 // boundary itself (the caller chooses which regions bound travel, e.g. the outer walls' centre
 // lines), so legs are judged by containment in the closed region, not by touching.
-#include "toolpath/geometry_comb.h"
+#include "internal/geometry_comb.h"
 
 #include <algorithm>
 #include <cmath>

@@ -11,9 +11,9 @@
 #include <cstdint>
 #include <limits>
 
-#include "toolpath/geometry_boundary_index.h"
-#include "toolpath/geometry_comb.h"
-#include "toolpath/order.h"
+#include "internal/geometry_boundary_index.h"
+#include "internal/geometry_comb.h"
+#include "internal/order.h"
 
 namespace hatch3d::toolpath {
 namespace {

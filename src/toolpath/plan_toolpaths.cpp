@@ -8,8 +8,8 @@
 #include <cmath>
 
 #include "core/error.h"
-#include "toolpath/areas.h"
-#include "toolpath/order.h"
+#include "internal/areas.h"
+#include "internal/order.h"
 
 namespace hatch3d::toolpath {
 namespace {

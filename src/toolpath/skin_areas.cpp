@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "toolpath/areas.h"
+#include "internal/areas.h"
 
 namespace hatch3d::toolpath {
 

@@ -4,7 +4,7 @@
 #include <optional>
 #include <vector>
 
-#include "toolpath/geometry_boundary_index.h"
+#include "geometry_boundary_index.h"
 
 namespace hatch3d::toolpath::geometry {
 
