@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -762,6 +763,55 @@ TEST(FilamentColours, TheDarkerOnePrintsTheBlackLayers) {
   EXPECT_EQ(paper.model, tone::ToneModel::paper);
   EXPECT_EQ(paper.range, tone::ToneRange::clip);
   EXPECT_EQ(paper.source, texture::ToneSource::red);
+}
+
+}  // namespace
+}  // namespace hatch3d
+
+namespace hatch3d {
+namespace {
+
+// The command-line options that are settings take their name and help from the setting's table
+// entry: every "(setting KEY: ...)" line of every printing command's help is the option --KEY
+// with that setting's accepted values and default, so the help cannot say another range than the
+// check applies or another default than a run records.
+TEST(SettingTables, CommandLineOptionsThatAreSettingsTakeTheirHelpFromTheTables) {
+  std::map<std::string, std::set<std::string>> seen;  // command -> keys
+  for (const std::string command : {"slice", "slice-outlines", "hatch-outlines", "preview"}) {
+    const auto help = test::run_cli(command + " --help");
+    ASSERT_EQ(help.code, 0) << command;
+    std::istringstream lines(help.out);
+    std::string line, previous;
+    while (std::getline(lines, line)) {
+      const auto at = line.find("(setting ");
+      if (at == std::string::npos) {
+        previous = line;
+        continue;
+      }
+      // A long option name and placeholder put the help on the next line.
+      const std::string named = line.rfind("  --", 0) == 0 ? line : previous;
+      const auto colon = line.find(": ", at);
+      ASSERT_NE(colon, std::string::npos) << line;
+      const std::string key = line.substr(at + 9, colon - at - 9);
+      const settings::SettingInfo* info = settings::find_setting(key);
+      ASSERT_NE(info, nullptr) << command << ": " << line;
+      std::string option = "--" + key;
+      for (char& c : option) c = c == '_' ? '-' : c;
+      EXPECT_EQ(named.find("  " + option + " "), 0u) << command << ": " << named;
+      EXPECT_NE(line.find(info->meaning.substr(1)), std::string::npos) << line;
+      EXPECT_NE(line.find(settings::accepted_values(*info) + "; default " + info->default_value), std::string::npos) << line;
+      seen[command].insert(key);
+    }
+  }
+  // Every command that slices takes the same slicing options; hatch-outlines its hatching ones.
+  for (const std::string command : {"slice", "slice-outlines", "hatch-outlines", "preview"}) {
+    for (const char* key : {"layer_height", "first_layer_height", "plane_position", "max_gap", "tone_source", "default_grey"}) {
+      EXPECT_EQ(seen[command].count(key), 1u) << command << " --help lacks the setting " << key;
+    }
+  }
+  for (const char* key : {"sampling", "static_offset", "sag_ratio", "diagonal_weight", "max_slope", "bevel_ratio"}) {
+    EXPECT_EQ(seen["hatch-outlines"].count(key), 1u) << key;
+  }
 }
 
 }  // namespace

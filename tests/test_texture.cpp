@@ -637,7 +637,7 @@ TEST(LoadToneImageDecoders, JpegAndPnmReadAsOpenImageIOReadsThem) {
     std::vector<float> px(std::size_t(w) * h * channels);
     for (std::size_t k = 0; k < px.size(); ++k) px[k] = static_cast<float>((k * 37 % 256) / 255.0);
     for (const std::string ext : {"jpg", "pnm"}) {
-      for (const OIIO::TypeDesc type : {OIIO::TypeDesc(OIIO::TypeDesc::UINT8), OIIO::TypeDesc(OIIO::TypeDesc::UINT16)}) {
+      for (const OIIO::TypeDesc& type : {OIIO::TypeDesc(OIIO::TypeDesc::UINT8), OIIO::TypeDesc(OIIO::TypeDesc::UINT16)}) {
         if (ext == "jpg" && type == OIIO::TypeDesc::UINT16) continue;
         const std::string path = dir.file("c" + std::to_string(channels) + "_" + std::to_string(type.size()) + "." + ext);
         write_image(path, w, h, channels, px, type);

@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "apps/hatch3d/commands.h"
 #include "apps/hatch3d/mesh_options.h"
@@ -31,8 +32,10 @@ struct HatchOutlinesOptions {
   std::string dir;
   SliceCliOptions slicing;
   SettingsOptions settings;
-  // Hatching settings, each only when given: applied as --set would be, named as typed.
-  std::optional<std::string> sampling, static_offset, sag_ratio, diagonal_weight, max_slope, bevel_ratio;
+  // Hatching settings by key (each an option --KEY), each only when given: applied as --set would
+  // be, named as typed.
+  std::vector<std::pair<std::string, std::optional<std::string>>> hatching{
+      {"sampling", {}}, {"static_offset", {}}, {"sag_ratio", {}}, {"diagonal_weight", {}}, {"max_slope", {}}, {"bevel_ratio", {}}};
   bool no_vertical = false;
   bool no_diagonal = false;
   bool white_first = false;
@@ -43,16 +46,7 @@ struct HatchOutlinesOptions {
 // The hatching options are settings: given, they win over the profile and --set, and an error
 // names the option as it was typed.
 void apply_hatch_options(const HatchOutlinesOptions& o, settings::Settings& s) {
-  const std::pair<const std::optional<std::string>*, std::pair<const char*, const char*>> values[] = {
-      {&o.sampling, {"sampling", "--sampling"}},
-      {&o.static_offset, {"static_offset", "--static-offset"}},
-      {&o.sag_ratio, {"sag_ratio", "--sag-ratio"}},
-      {&o.diagonal_weight, {"diagonal_weight", "--diagonal-weight"}},
-      {&o.max_slope, {"max_slope", "--max-slope"}},
-      {&o.bevel_ratio, {"bevel_ratio", "--bevel-ratio"}}};
-  for (const auto& [value, names] : values) {
-    if (*value) s.set(names.first, **value, names.second);
-  }
+  for (const auto& [key, value] : o.hatching) apply_setting_option(s, key, value);
   if (o.no_vertical) s.set("vertical_hatching", "false", "--no-vertical");
   if (o.no_diagonal) s.set("diagonal_hatching", "false", "--no-diagonal");
   if (o.white_first) s.set("first_layer_colour", "white", "--white-first");
@@ -130,19 +124,11 @@ Command add_hatch_outlines_command(CLI::App& app) {
   sub->add_option("-o,--output", o->dir, "Output folder (created if missing)")->required();
   add_slice_options(*sub, o->slicing, "hatch and draw");
   add_settings_options(*sub, o->settings);
-  sub->add_option("--sampling", o->sampling, "Distance between samples along the outlines, mm (setting sampling, 0.1)");
-  sub->add_option("--static-offset", o->static_offset, "Static offset C, mm, outward (setting static_offset, 0.1)");
-  sub->add_option("--sag-ratio", o->sag_ratio,
-                  "The material's sag model A: an overhang of A x s mm sags s mm; eq. 1's largest offset is a = A h / 2 "
-                  "(setting sag_ratio, 1.6)");
-  sub->add_option("--diagonal-weight", o->diagonal_weight, "Weight k of diagonal hatching, eq. 2 (setting diagonal_weight, 0.95)");
-  sub->add_option("--max-slope", o->max_slope,
-                  "theta_max: the slope |nz / n_xy| is clamped at tan(theta_max), degrees (setting max_slope, 80)");
-  sub->add_option("--bevel-ratio", o->bevel_ratio,
-                  "Outward corners whose miter exceeds this many offsets are bevelled, > 1 (setting bevel_ratio, 1.1)");
-  sub->add_flag("--no-vertical", o->no_vertical, "No vertical hatching (eq. 1)");
-  sub->add_flag("--no-diagonal", o->no_diagonal, "No diagonal hatching (eq. 2)");
-  sub->add_flag("--white-first", o->white_first, "Even layers white, odd layers black (default: even layers black)");
+  for (auto& [key, value] : o->hatching) add_setting_option(*sub, key, value);
+  sub->add_flag("--no-vertical", o->no_vertical, "No vertical hatching: eq. 1 off (the setting vertical_hatching=false)");
+  sub->add_flag("--no-diagonal", o->no_diagonal, "No diagonal hatching: eq. 2 off (the setting diagonal_hatching=false)");
+  sub->add_flag("--white-first", o->white_first,
+                "Even layers white, odd layers black (the setting first_layer_colour=white; default: even layers black)");
   sub->add_flag("--svg", o->svg, "Also write DIR/hatched_NNNN.svg for every layer drawn");
   sub->add_flag("--timings", o->timings, "Print the wall time of each loading, slicing, hatching and writing step on stderr");
   return {sub, [mesh, o]() -> int {

@@ -48,26 +48,6 @@ ordered_json typed(const SettingInfo& info, const std::string& value) {
   return value;
 }
 
-std::string kind(const SettingInfo& info) {
-  switch (info.type) {
-    case Type::number: return "number, " + settings::range_text(info);
-    case Type::integer: return "whole number, " + settings::range_text(info);
-    case Type::boolean: return "true or false";
-    case Type::choice: {
-      std::string list;
-      for (const auto& c : info.choices) list += (list.empty() ? "" : " | ") + c;
-      return "one of " + list;
-    }
-    case Type::text:
-      if (info.or_auto) return info.auto_word + " or a number, " + settings::range_text(info);
-      if (info.pairs) return "z:overhang,... pairs (" + info.unit + "), z increasing; empty: none";
-      if (info.colour) return "an sRGB colour #rrggbb";
-      if (info.direction) return "normal, an elevation EL or AZ,EL (degrees, EL in -90..90)";
-      return "text";
-  }
-  return "text";
-}
-
 ordered_json setting_json(const SettingInfo& info, const settings::Settings& s) {
   ordered_json j;
   j["key"] = info.key;
@@ -77,7 +57,7 @@ ordered_json setting_json(const SettingInfo& info, const settings::Settings& s) 
   j["unit"] = info.unit;
   j["default"] = typed(info, info.default_value);
   j["meaning"] = info.meaning;
-  j["accepts"] = kind(info);
+  j["accepts"] = settings::accepted_values(info);
   if (info.type == Type::number || info.type == Type::integer || info.or_auto) {
     j["min"] = info.min;
     j["max"] = info.max;
@@ -134,7 +114,7 @@ void print_one(const SettingInfo& info, const settings::Settings& s) {
   }
   std::cout << "  meaning: " << info.meaning << "\n";
   std::cout << "  section: " << info.section << "\n";
-  std::cout << "  accepts: " << kind(info) << "\n";
+  std::cout << "  accepts: " << settings::accepted_values(info) << "\n";
   std::cout << "  default: " << shown(info, info.default_value) << "\n";
   const auto origin = s.origins().find(info.key);
   std::cout << "  set by:  " << (origin == s.origins().end() ? std::string("(default)") : origin->second) << "\n";

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "apps/hatch3d/settings_options.h"
 #include "core/error.h"
 
 namespace hatch3d::cli {
@@ -26,10 +27,8 @@ void add_mesh_options(CLI::App& command, MeshOptions& o, bool self_intersection_
                      "Also run the whole-mesh self-intersection test (slow on big meshes; crossing outlines are found "
                      "and resolved exactly per layer anyway)");
   }
-  command.add_option("--tone-source", o.tone_source,
-                     "lightness (CIE L*, the default), luminance, red, green, blue, alpha (the setting tone_source)");
-  command.add_option("--default-grey", o.default_grey,
-                     "Lightness of faces with no texture, vertex colour or material (the setting default_grey, 0.5)");
+  add_setting_option(command, "tone_source", o.tone_source);
+  add_setting_option(command, "default_grey", o.default_grey);
   command.add_flag("-q,--quiet", o.quiet, "Print no warnings or progress");
 }
 

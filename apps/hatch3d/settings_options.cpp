@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "apps/hatch3d/settings_options.h"
 
+#include <stdexcept>
 #include <utility>
 
 namespace hatch3d::cli {
@@ -17,6 +18,45 @@ void add_settings_options(CLI::App& command, SettingsOptions& o) {
   // One value per --set, so a positional argument after it is not taken as a second value.
   command.add_option("--set", o.overrides, "Set one setting, key=value (repeatable; after the profile)")
       ->allow_extra_args(false);
+}
+
+std::string option_name(const std::string& key) {
+  std::string name = "--" + key;
+  for (char& c : name) c = c == '_' ? '-' : c;
+  return name;
+}
+
+std::string setting_help(const std::string& key) {
+  const settings::SettingInfo* info = settings::find_setting(key);
+  if (info == nullptr) throw std::logic_error("no setting " + key + " for an option");
+  std::string meaning = info->meaning;
+  // A sentence starts with a capital, unless it starts with a key (hatch_blend ...).
+  const std::string first_word = meaning.substr(0, meaning.find(' '));
+  if (!meaning.empty() && meaning[0] >= 'a' && meaning[0] <= 'z' && first_word.find('_') == std::string::npos) {
+    meaning[0] = static_cast<char>(meaning[0] - 'a' + 'A');
+  }
+  const bool with_unit = !info->unit.empty() && !(info->or_auto && info->default_value == info->auto_word) &&
+                         (info->type == settings::Type::number || info->type == settings::Type::integer || info->or_auto);
+  return meaning + " (setting " + key + ": " + settings::accepted_values(*info) + "; default " + info->default_value +
+         (with_unit ? " " + info->unit : "") + ")";
+}
+
+std::string setting_value_name(const std::string& key) {
+  const settings::SettingInfo* info = settings::find_setting(key);
+  if (info == nullptr) throw std::logic_error("no setting " + key + " for an option");
+  if (info->or_auto) return "NUMBER|" + info->auto_word;
+  switch (info->type) {
+    case settings::Type::number: return "NUMBER";
+    case settings::Type::integer: return "INT";
+    case settings::Type::boolean: return "true|false";
+    case settings::Type::choice: return "WORD";
+    case settings::Type::text: return "TEXT";
+  }
+  return "TEXT";
+}
+
+void apply_setting_option(settings::Settings& s, const std::string& key, const std::optional<std::string>& value) {
+  if (value) s.set(key, *value, option_name(key));
 }
 
 settings::Settings read_settings(const SettingsOptions& o) { return pipeline::read_settings(o.profile, o.overrides); }

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "apps/hatch3d/settings_options.h"
 #include "core/error.h"
 
 namespace hatch3d::cli {
@@ -16,10 +17,10 @@ std::optional<std::size_t> parse_index(const std::string& text) {
 }  // namespace
 
 void apply_slice_options(const SliceCliOptions& o, settings::Settings& s) {
-  if (o.layer_height) s.set("layer_height", *o.layer_height, "--layer-height");
-  if (o.first_layer_height) s.set("first_layer_height", *o.first_layer_height, "--first-layer-height");
-  if (o.plane_position) s.set("plane_position", *o.plane_position, "--plane-position");
-  if (o.max_gap) s.set("max_gap", *o.max_gap, "--max-gap");
+  apply_setting_option(s, "layer_height", o.layer_height);
+  apply_setting_option(s, "first_layer_height", o.first_layer_height);
+  apply_setting_option(s, "plane_position", o.plane_position);
+  apply_setting_option(s, "max_gap", o.max_gap);
 }
 
 RequestedLayers parse_layers(const std::string& text) {
@@ -57,12 +58,10 @@ preview::LayerRange layer_range(const RequestedLayers& r, std::size_t count) {
 }
 
 void add_slice_options(CLI::App& sub, SliceCliOptions& o, const std::string& what) {
-  sub.add_option("--layer-height", o.layer_height, "Layer height in mm (the setting layer_height, 0.1)");
-  sub.add_option("--first-layer-height", o.first_layer_height,
-                 "Height of the first layer in mm (the setting first_layer_height; default: the layer height)");
-  sub.add_option("--plane-position", o.plane_position,
-                 "Where each layer is sliced: 0 its bottom, 1 its top (the setting plane_position, 0.5)");
-  sub.add_option("--max-gap", o.max_gap, "Open outlines whose ends lie closer (mm) are closed (the setting max_gap, 0.5)");
+  add_setting_option(sub, "layer_height", o.layer_height);
+  add_setting_option(sub, "first_layer_height", o.first_layer_height);
+  add_setting_option(sub, "plane_position", o.plane_position);
+  add_setting_option(sub, "max_gap", o.max_gap);
   if (!what.empty())
     sub.add_option("--layers", o.layers, "Layers to " + what + ": A:B (inclusive, from 0), A:, :B or A (default: all)");
 }

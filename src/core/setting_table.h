@@ -43,6 +43,9 @@ struct SettingInfo {
 std::string format_number(double value);
 // "min..max unit" as error messages and listings show a range.
 std::string range_text(const SettingInfo& info);
+// What the setting accepts, for people: "number, 0.001..10 mm", "one of black | white", ...
+// (`hatch3d settings` and the help of the command-line options that are settings).
+std::string accepted_values(const SettingInfo& info);
 
 // Settings as a table reads them (settings::Settings is one). Each throws for an unknown key.
 class Values {
