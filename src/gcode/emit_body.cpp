@@ -212,48 +212,16 @@ class BodyWriter {
 
   void layer(const LayerPlan& layer, std::size_t index, int tool, bool first_of_tool, bool is_fan_layer,
              const LayerPlan* next, bool next_first_of_tool) {
-    moves_.clear();
-    inserts_.clear();
-    x0_ = x_, y0_ = y_, z0_ = z_;
-    insert(";LAYER:" + std::to_string(index) + "\n");
-    if (m_.relative_e) {
-      insert("G92 E0\n");
-      reset_e();
-    }
+    begin_layer(index);
     const bool printing = has_segments(layer);
-    double change_seconds = 0;
-    std::size_t earliest_preheat = 0;  // after this layer's standby command, which it would undo
-    const Extruder& x = m_.extruders[static_cast<std::size_t>(tool)];
+    LayerStart start;
     if (printing) {
-      const bool change = tool != tool_;
-      if (change) {
-        const int old = tool_;
-        const Extruder& ox = m_.extruders[static_cast<std::size_t>(old)];
-        retract(old, ox.tool_change_retraction, ox.retraction_speed);
-        lift(um(layer.z));
-        insert("T" + std::to_string(tool) + "\n");
-        if (!m_.relative_e) {
-          insert("G92 E0\n");
-          reset_e();
-        }
-        insert("M109 S" + temperature(first_of_tool ? x.initial_temperature : x.print_temperature) + "\n");
-        insert("M104 T" + std::to_string(old) + " S" + temperature(ox.standby_temperature) + "\n");
-        earliest_preheat = moves_.size();
-        at_initial_[static_cast<std::size_t>(old)] = false;
-        at_initial_[static_cast<std::size_t>(tool)] = first_of_tool;
-        tool_ = tool;
-        pending_prime_ = x.prime_after_change;
-        change_seconds = kToolChangeSeconds + pending_wait_;
-        ++s_.tool_changes;
+      if (tool != tool_) {
+        start = change_tool(layer, tool, first_of_tool);
       } else {
-        lift(um(layer.z));
-        if (at_initial_[static_cast<std::size_t>(tool)] && !first_of_tool) {
-          // The first layer of this tool is done: from here on its print temperature.
-          if (x.initial_temperature != x.print_temperature) insert("M104 S" + temperature(x.print_temperature) + "\n");
-          at_initial_[static_cast<std::size_t>(tool)] = false;
-        }
+        continue_tool(layer, tool, first_of_tool);
       }
-      pending_wait_ = 0;
+      pending_wait_ = 0;  // the wait for heat is paid by the change it was planned for
     }
     if (is_fan_layer && m_.fan_speed > 0) {
       insert("M106 S" + std::to_string(std::lround(255 * m_.fan_speed)) + "\n");
@@ -261,46 +229,11 @@ class BodyWriter {
     if (printing) paths(layer);
 
     plan_moves(moves_, x0_, y0_, z0_, m_);
-    double moving = 0;
-    for (const Move& mv : moves_) {
-      moving += mv.time;
-      if (mv.category < toolpath::kFeatureCount) {
-        s_.feature_time_s[mv.category] += mv.time;
-      } else if (mv.category == kTravel) {
-        s_.travel_time_s += mv.time;
-      } else {
-        s_.retract_time_s += mv.time;
-      }
-    }
-    s_.tool_change_time_s += change_seconds;
-
-    // Pre-heat the next layer's tool late enough to keep it at standby as long as possible,
-    // early enough that it is hot when this layer ends.
-    std::size_t preheat_at = std::numeric_limits<std::size_t>::max();
-    std::string preheat;
-    if (next != nullptr && next->extruder != tool_) {
-      const Extruder& nx = m_.extruders[static_cast<std::size_t>(next->extruder)];
-      const double target = next_first_of_tool ? nx.initial_temperature : nx.print_temperature;
-      const double needed = (target - nx.standby_temperature) / nx.heat_up_rate;
-      if (needed > 0) {
-        // The last move from which at least `needed` seconds remain (or the first).
-        std::size_t k = earliest_preheat;
-        double left = moving;
-        for (std::size_t i = 0; i < k; ++i) left -= moves_[i].time;
-        while (k < moves_.size() && left - moves_[k].time >= needed) left -= moves_[k++].time;
-        preheat_at = k;
-        preheat = "M104 T" + std::to_string(next->extruder) + " S" + temperature(target) + "\n";
-        pending_wait_ = std::max(0.0, needed - std::max(0.0, left));
-      }
-    }
-
-    print_moves(preheat_at, preheat);
-    const double layer_seconds = moving + change_seconds;
-    s_.layer_time_s.push_back(layer_seconds);
-    elapsed_ += layer_seconds;
-    out += ";TIME_ELAPSED:";
-    append_fixed(out, std::llround(elapsed_ * 1e6), 6, false);
-    out += '\n';
+    const double moving = tally_move_times();
+    s_.tool_change_time_s += start.change_seconds;
+    const Preheat preheat = plan_preheat(next, next_first_of_tool, start.earliest_preheat, moving);
+    print_moves(preheat.at, preheat.text);
+    end_layer(moving + start.change_seconds);
   }
 
   // Retract, lift clear of the print and turn the fan off; not part of the estimate.
@@ -320,6 +253,117 @@ class BodyWriter {
   const std::vector<double>& filament_area() const { return filament_area_; }
 
  private:
+  // What the start of a printing layer leaves for the rest of it.
+  struct LayerStart {
+    double change_seconds = 0;         // the tool change's, with its wait for the tool to heat
+    std::size_t earliest_preheat = 0;  // after this layer's standby command, which it would undo
+  };
+
+  // Where the next tool's pre-heat goes (before moves_[at]; none: past the end) and its command.
+  struct Preheat {
+    std::size_t at = std::numeric_limits<std::size_t>::max();
+    std::string text;
+  };
+
+  // A fresh layer: its moves start where the head is; with relative E, E counts from 0 again.
+  void begin_layer(std::size_t index) {
+    moves_.clear();
+    inserts_.clear();
+    x0_ = x_, y0_ = y_, z0_ = z_;
+    insert(";LAYER:" + std::to_string(index) + "\n");
+    if (m_.relative_e) {
+      insert("G92 E0\n");
+      reset_e();
+    }
+  }
+
+  // The layer starts with another tool: the old one retracts, lifts and goes to standby after the
+  // change; the new one waits for its temperature and primes before it extrudes.
+  LayerStart change_tool(const LayerPlan& layer, int tool, bool first_of_tool) {
+    const Extruder& x = m_.extruders[static_cast<std::size_t>(tool)];
+    const int old = tool_;
+    const Extruder& ox = m_.extruders[static_cast<std::size_t>(old)];
+    retract(old, ox.tool_change_retraction, ox.retraction_speed);
+    lift(um(layer.z));
+    insert("T" + std::to_string(tool) + "\n");
+    if (!m_.relative_e) {
+      insert("G92 E0\n");
+      reset_e();
+    }
+    insert("M109 S" + temperature(first_of_tool ? x.initial_temperature : x.print_temperature) + "\n");
+    insert("M104 T" + std::to_string(old) + " S" + temperature(ox.standby_temperature) + "\n");
+    LayerStart start;
+    start.earliest_preheat = moves_.size();
+    at_initial_[static_cast<std::size_t>(old)] = false;
+    at_initial_[static_cast<std::size_t>(tool)] = first_of_tool;
+    tool_ = tool;
+    pending_prime_ = x.prime_after_change;
+    start.change_seconds = kToolChangeSeconds + pending_wait_;
+    ++s_.tool_changes;
+    return start;
+  }
+
+  // The layer starts with the tool of the layer before: up to its z, and past this tool's first
+  // layer down to its print temperature.
+  void continue_tool(const LayerPlan& layer, int tool, bool first_of_tool) {
+    const Extruder& x = m_.extruders[static_cast<std::size_t>(tool)];
+    lift(um(layer.z));
+    if (at_initial_[static_cast<std::size_t>(tool)] && !first_of_tool) {
+      // The first layer of this tool is done: from here on its print temperature.
+      if (x.initial_temperature != x.print_temperature) insert("M104 S" + temperature(x.print_temperature) + "\n");
+      at_initial_[static_cast<std::size_t>(tool)] = false;
+    }
+  }
+
+  // Adds the planned moves' times to the summary (per feature, travel, retraction); returns
+  // their sum, the layer's time in motion.
+  double tally_move_times() {
+    double moving = 0;
+    for (const Move& mv : moves_) {
+      moving += mv.time;
+      if (mv.category < toolpath::kFeatureCount) {
+        s_.feature_time_s[mv.category] += mv.time;
+      } else if (mv.category == kTravel) {
+        s_.travel_time_s += mv.time;
+      } else {
+        s_.retract_time_s += mv.time;
+      }
+    }
+    return moving;
+  }
+
+  // Pre-heat the next layer's tool late enough to keep it at standby as long as possible,
+  // early enough that it is hot when this layer ends; what is still missing then, the tool
+  // change waits (pending_wait_).
+  Preheat plan_preheat(const LayerPlan* next, bool next_first_of_tool, std::size_t earliest_preheat, double moving) {
+    Preheat preheat;
+    if (next != nullptr && next->extruder != tool_) {
+      const Extruder& nx = m_.extruders[static_cast<std::size_t>(next->extruder)];
+      const double target = next_first_of_tool ? nx.initial_temperature : nx.print_temperature;
+      const double needed = (target - nx.standby_temperature) / nx.heat_up_rate;
+      if (needed > 0) {
+        // The last move from which at least `needed` seconds remain (or the first).
+        std::size_t k = earliest_preheat;
+        double left = moving;
+        for (std::size_t i = 0; i < k; ++i) left -= moves_[i].time;
+        while (k < moves_.size() && left - moves_[k].time >= needed) left -= moves_[k++].time;
+        preheat.at = k;
+        preheat.text = "M104 T" + std::to_string(next->extruder) + " S" + temperature(target) + "\n";
+        pending_wait_ = std::max(0.0, needed - std::max(0.0, left));
+      }
+    }
+    return preheat;
+  }
+
+  // The layer's time in the summary and, as the running total, in the file.
+  void end_layer(double layer_seconds) {
+    s_.layer_time_s.push_back(layer_seconds);
+    elapsed_ += layer_seconds;
+    out += ";TIME_ELAPSED:";
+    append_fixed(out, std::llround(elapsed_ * 1e6), 6, false);
+    out += '\n';
+  }
+
   void insert(std::string text) { inserts_.push_back({moves_.size(), std::move(text)}); }
 
   void reset_e() {
