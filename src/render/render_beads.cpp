@@ -325,6 +325,32 @@ Vec3 along(const Bead& b, std::uint32_t i, std::uint32_t n) {
   return {b.from[0] + t * (b.to[0] - b.from[0]), b.from[1] + t * (b.to[1] - b.from[1]), b.from[2] + t * (b.to[2] - b.from[2])};
 }
 
+// Point `i` of `n` + 1 from a to b (a and b themselves at the ends).
+Vec3 between(const Vec3& a, const Vec3& b, std::uint32_t i, std::uint32_t n) {
+  if (i == 0) return a;
+  if (i == n) return b;
+  const double t = static_cast<double>(i) / n;
+  return {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])};
+}
+
+// A bead's cross-sections: the rigid one, and the hanging one, made only when first asked for.
+struct BeadSections {
+  BeadSections(const Bead& b, double px_per_mm)
+      : bead(b), ppm(px_per_mm), rigid(section(b.width, b.height, px_per_mm, false)) {}
+
+  // Where nothing hangs, the rigid cross-section (the same triangles less the empty strips).
+  const Section& profile(bool hangs) {
+    if (!hangs) return rigid;
+    if (!hanging) hanging = section(bead.width, bead.height, ppm, true);
+    return *hanging;
+  }
+
+  const Bead& bead;
+  double ppm;
+  Section rigid;
+  std::optional<Section> hanging;
+};
+
 constexpr double kPiecePx = 8;  // longest piece of a bead drawn at once, pixels
 
 struct Piece {
@@ -468,28 +494,34 @@ struct Drawer {
   void draw(std::size_t k, std::uint32_t piece, std::uint32_t pieces) {
     const Bead& bead = beads[k];
     const Code what = code_of(bead.tool);
-    // Where nothing hangs, the rigid cross-section (the same triangles less the empty strips).
-    const Section sec = section(bead.width, bead.height, ppm, false);
-    std::optional<Section> hanging_sec;
-    const auto profile = [&](bool hangs) -> const Section& {
-      if (!hangs) return sec;
-      if (!hanging_sec) hanging_sec = section(bead.width, bead.height, ppm, true);
-      return *hanging_sec;
-    };
+    BeadSections sections(bead, ppm);
     const double dx = bead.to[0] - bead.from[0], dy = bead.to[1] - bead.from[1];
     const double length = std::hypot(dx, dy);
     const double tx = dx / length, ty = dy / length;
     const Vec3 side{-ty, tx, 0};
     const Vec3 a = along(bead, piece, pieces), b = along(bead, piece + 1, pieces);
-    // The sweep: in steps of at most kSagStepMm where the bead hangs anywhere along the piece.
+    const std::uint32_t steps = sample_piece_hang(k, piece, pieces, a, b, side, sections.rigid.reach);
+    sweep_piece(a, b, steps, side, sections, what);
+    const double side_angle = std::atan2(side[1], side[0]);
+    // The start: a joint with the bead before, or a round cap through -t; the end: a round cap
+    // unless the next bead joins this one.
+    if (piece == 0) {
+      if (joins(k)) {
+        joint(k, tx, ty, sections, what);
+      } else {
+        cap(k, 0, side_angle, sections, what);
+      }
+    }
+    if (piece + 1 == pieces && !joins(k + 1)) cap(k, 1, side_angle, sections, what);
+  }
+
+ private:
+  // The hang of each side of the piece from a to b into hang_plus and hang_minus: at its ends,
+  // and only where they differ every kSagStepMm in between. Returns the steps to sweep it in.
+  std::uint32_t sample_piece_hang(std::size_t k, std::uint32_t piece, std::uint32_t pieces, const Vec3& a, const Vec3& b,
+                                  const Vec3& side, double reach) {
     std::uint32_t steps = 1;
     hang_plus.assign(2, 0.0), hang_minus.assign(2, 0.0);
-    const auto point = [&](std::uint32_t i, std::uint32_t n) -> Vec3 {
-      if (i == 0) return a;
-      if (i == n) return b;
-      const double t = static_cast<double>(i) / n;
-      return {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])};
-    };
     if (sag) {
       // The piece's ends first; only where they differ is the piece sampled in between.
       const double piece_mm = std::hypot(b[0] - a[0], b[1] - a[1]);
@@ -497,22 +529,30 @@ struct Drawer {
       hang_plus.resize(n + 1), hang_minus.resize(n + 1);
       for (const std::uint32_t i : {0u, n}) {
         const bool end = i == 0 ? piece == 0 : piece + 1 == pieces;
-        const Vec3 p = point(i, n);
-        hang_plus[i] = end ? end_hang(k, i != 0, 1) : hang(k, p, side[0], side[1], sec.reach);
-        hang_minus[i] = end ? end_hang(k, i != 0, -1) : hang(k, p, -side[0], -side[1], sec.reach);
+        const Vec3 p = between(a, b, i, n);
+        hang_plus[i] = end ? end_hang(k, i != 0, 1) : hang(k, p, side[0], side[1], reach);
+        hang_minus[i] = end ? end_hang(k, i != 0, -1) : hang(k, p, -side[0], -side[1], reach);
       }
       if (hang_plus[0] != hang_plus[n] || hang_minus[0] != hang_minus[n]) {
         for (std::uint32_t i = 1; i < n; ++i) {
-          const Vec3 p = point(i, n);
-          hang_plus[i] = hang(k, p, side[0], side[1], sec.reach);
-          hang_minus[i] = hang(k, p, -side[0], -side[1], sec.reach);
+          const Vec3 p = between(a, b, i, n);
+          hang_plus[i] = hang(k, p, side[0], side[1], reach);
+          hang_minus[i] = hang(k, p, -side[0], -side[1], reach);
         }
         steps = n;
       }
     }
+    return steps;
+  }
+
+  // The piece's body: the cross-section swept from a to b in `steps`, each ring hanging by the
+  // samples of sample_piece_hang (one step: by those at the ends).
+  void sweep_piece(const Vec3& a, const Vec3& b, std::uint32_t steps, const Vec3& side, BeadSections& sections,
+                   Code what) {
+    const Section& sec = sections.rigid;
     const std::size_t last = hang_plus.size() - 1;
-    const Section& swept =
-        profile(steps > 1 || hang_plus[0] != 0 || hang_minus[0] != 0 || hang_plus[last] != 0 || hang_minus[last] != 0);
+    const Section& swept = sections.profile(steps > 1 || hang_plus[0] != 0 || hang_minus[0] != 0 || hang_plus[last] != 0 ||
+                                            hang_minus[last] != 0);
     const std::size_t m = swept.full.size();
     const auto ring = [&](std::vector<Vertex>& out, const Vec3& p, double plus, double minus) {
       out.clear();
@@ -526,36 +566,37 @@ struct Drawer {
     for (std::uint32_t s = 0; s < steps; ++s) {
       std::swap(va, vb);
       const std::uint32_t e = steps == 1 ? static_cast<std::uint32_t>(last) : s + 1;
-      ring(vb, point(s + 1, steps), hang_plus[e], hang_minus[e]);
+      ring(vb, between(a, b, s + 1, steps), hang_plus[e], hang_minus[e]);
       for (std::size_t i = 0; i < m; ++i) {
         const std::size_t i1 = (i + 1) % m;
         quad(va[i], vb[i], vb[i1], va[i1], what);
       }
     }
-    const double side_angle = std::atan2(side[1], side[0]);
-    // The start: a joint with the bead before, or a round cap through -t.
-    if (piece == 0) {
-      if (joins(k)) {
-        const Bead& prev = beads[k - 1];
-        const double px = prev.to[0] - prev.from[0], py = prev.to[1] - prev.from[1];
-        const double turn = std::atan2(px * ty - py * tx, px * tx + py * ty);
-        if (turn != 0) {
-          // The gap is on the outside of the turn: the right (-side) of the previous direction
-          // for a left turn, its left for a right turn; swept from there by the turn.
-          const double prev_side = std::atan2(px, -py);  // angle of (-py, px)
-          const int s = turn > 0 ? -1 : 1;
-          const double h0 = sag ? end_hang(k - 1, 1, s) : 0, h1 = sag ? end_hang(k, 0, s) : 0;
-          revolve(k, bead.from, profile(h0 != 0 || h1 != 0), turn > 0 ? prev_side + kPi : prev_side, turn, what, h0, h1);
-        }
-      } else {
-        const double h0 = sag ? end_hang(k, 0, 1) : 0, h1 = sag ? end_hang(k, 0, -1) : 0;
-        revolve(k, bead.from, profile(h0 != 0 || h1 != 0), side_angle, kPi, what, h0, h1);
-      }
+  }
+
+  // The joint where bead k continues bead k - 1 (t = (tx, ty) its direction).
+  void joint(std::size_t k, double tx, double ty, BeadSections& sections, Code what) {
+    const Bead& prev = beads[k - 1];
+    const double px = prev.to[0] - prev.from[0], py = prev.to[1] - prev.from[1];
+    const double turn = std::atan2(px * ty - py * tx, px * tx + py * ty);
+    if (turn != 0) {
+      // The gap is on the outside of the turn: the right (-side) of the previous direction
+      // for a left turn, its left for a right turn; swept from there by the turn.
+      const double prev_side = std::atan2(px, -py);  // angle of (-py, px)
+      const int s = turn > 0 ? -1 : 1;
+      const double h0 = sag ? end_hang(k - 1, 1, s) : 0, h1 = sag ? end_hang(k, 0, s) : 0;
+      revolve(k, beads[k].from, sections.profile(h0 != 0 || h1 != 0), turn > 0 ? prev_side + kPi : prev_side, turn, what,
+              h0, h1);
     }
-    if (piece + 1 == pieces && !joins(k + 1)) {
-      const double h0 = sag ? end_hang(k, 1, 1) : 0, h1 = sag ? end_hang(k, 1, -1) : 0;
-      revolve(k, bead.to, profile(h0 != 0 || h1 != 0), side_angle, -kPi, what, h0, h1);
-    }
+  }
+
+  // A round cap at a free end of bead k (0 from, 1 to): half a turn from the +side, through -t
+  // at the start and +t at the end.
+  void cap(std::size_t k, int end, double side_angle, BeadSections& sections, Code what) {
+    const Bead& bead = beads[k];
+    const double h0 = sag ? end_hang(k, end, 1) : 0, h1 = sag ? end_hang(k, end, -1) : 0;
+    revolve(k, end ? bead.to : bead.from, sections.profile(h0 != 0 || h1 != 0), side_angle, end ? -kPi : kPi, what, h0,
+            h1);
   }
 };
 
