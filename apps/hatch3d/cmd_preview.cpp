@@ -166,13 +166,25 @@ std::string tone_json(const tone::ToneMap& map, const std::array<render::Rgb, 2>
   return j.dump();
 }
 
-int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
-  // Every option is checked before the (possibly long) work and before any file is touched.
+// What the options decide, all checked before the (possibly long) work and before any file is
+// touched.
+struct CheckedOptions {
+  bool gcode_input = false;
+  double ppm = render::kDefaultPxPerMm;
+  render::View view;
+  std::optional<render::Box> frame;
+  std::optional<std::array<render::Rgb, 2>> tool_colours;  // --tool-colours
+  mesh::LoadOptions load;
+  std::optional<pipeline::PrintSetup> setup;  // a mesh input's settings (a G-code brings its own)
+  std::string metrics;                        // --compare: the JSON's path
+};
+
+// Options that do not go together, or not with this kind of input.
+void check_option_combinations(const PreviewOptions& o, bool gcode_input) {
   if (o.output.empty()) throw InputError("-o", "an output PNG file is required");
   if (o.texture_only && o.compare) throw InputError("--compare", "draws the target itself: leave out --texture-only");
   if (!o.metrics.empty() && !o.compare) throw InputError("--metrics", "only with --compare");
   if (!o.lightness.empty() && o.compare) throw InputError("--lightness", "not with --compare (it writes its own picture and metrics)");
-  const bool gcode_input = is_gcode(mesh_options.path);
   if (gcode_input && (!o.settings.profile.empty() || !o.settings.overrides.empty() || o.no_hatching)) {
     throw InputError(o.no_hatching ? "--no-hatching" : !o.settings.profile.empty() ? "--profile" : "--set",
                      "applies to a mesh input: a G-code file was sliced already");
@@ -185,6 +197,10 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
       if (given) throw InputError(option, "applies to a mesh input: a G-code file was sliced already");
   }
   if (!gcode_input && !o.mesh.empty()) throw InputError("--mesh", "only for a G-code input (the input is the mesh)");
+}
+
+// The picture's resolution: --dpi or --px-per-mm, else 300 dpi.
+double pixels_per_mm(const PreviewOptions& o) {
   if (o.px_per_mm && o.dpi) throw InputError("--dpi", "give --dpi or --px-per-mm, not both");
   double ppm = render::kDefaultPxPerMm;
   if (o.dpi) {
@@ -196,28 +212,11 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
       throw InputError("--px-per-mm", "must be a positive number of pixels per mm (300 dpi is 11.81)");
     ppm = *o.px_per_mm;
   }
-  const render::View view = render::parse_view(o.view);
-  if (o.supersampling < 1 || o.supersampling > 8) throw InputError("--supersampling", "must lie in [1, 8]");
-  if (!(o.margin >= 0 && o.margin <= 1000)) throw InputError("--margin", "must lie in [0, 1000] mm");
-  if (!(o.viewing_distance > 0 && o.viewing_distance <= 10000))
-    throw InputError("--viewing-distance", "must be a positive number of mm (at most 10 m)");
-  std::optional<render::Box> frame;
-  if (!o.frame.empty()) frame = parse_frame(o.frame);
-  std::optional<std::array<render::Rgb, 2>> tool_colours;
-  if (!o.tool_colours.empty()) {
-    tool_colours = parse_tool_colours(o.tool_colours);
-    render::filament_style(*tool_colours, "--tool-colours");  // two equally light colours: refused now
-  }
-  if (o.sag_ratio && !(*o.sag_ratio > 0 && *o.sag_ratio <= 100))
-    throw InputError("--sag-ratio", "must lie in (0, 100]: mm of overhang per mm of sag (the paper's 1.6)");
-  if (!(o.filament_diameter > 0 && o.filament_diameter <= 10))
-    throw InputError("--filament-diameter", "must be a positive number of mm (at most 10)");
-  const mesh::LoadOptions load = mesh_options.load_options();
-  mesh_options.tone_options();  // its errors now, not after the work
-  // Mesh-input settings (a G-code brings its own).
-  std::optional<pipeline::PrintSetup> setup;
-  if (!gcode_input) setup = print_setup(o.settings, mesh_options, o.slicing, o.no_hatching);
-  const std::string metrics = o.compare ? (o.metrics.empty() ? metrics_path(o.output) : o.metrics) : std::string();
+  return ppm;
+}
+
+// Every file to be written can be, and the metrics do not overwrite the picture.
+void check_outputs_writable(const PreviewOptions& o, const std::string& metrics) {
   check_can_write(o.output);
   if (!metrics.empty()) {
     check_can_write(metrics);
@@ -225,186 +224,321 @@ int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
       throw InputError("--metrics", "is the output picture itself");
   }
   if (!o.lightness.empty()) check_can_write(o.lightness);
+}
 
-  StageClock clock;
-  std::vector<std::pair<std::string, std::string>> warnings;  // (file, text)
-  render::Render print, target;
+// Every option, in the order their errors are reported.
+CheckedOptions check_options(const MeshOptions& mesh_options, const PreviewOptions& o) {
+  CheckedOptions c;
+  c.gcode_input = is_gcode(mesh_options.path);
+  check_option_combinations(o, c.gcode_input);
+  c.ppm = pixels_per_mm(o);
+  c.view = render::parse_view(o.view);
+  if (o.supersampling < 1 || o.supersampling > 8) throw InputError("--supersampling", "must lie in [1, 8]");
+  if (!(o.margin >= 0 && o.margin <= 1000)) throw InputError("--margin", "must lie in [0, 1000] mm");
+  if (!(o.viewing_distance > 0 && o.viewing_distance <= 10000))
+    throw InputError("--viewing-distance", "must be a positive number of mm (at most 10 m)");
+  if (!o.frame.empty()) c.frame = parse_frame(o.frame);
+  if (!o.tool_colours.empty()) {
+    c.tool_colours = parse_tool_colours(o.tool_colours);
+    render::filament_style(*c.tool_colours, "--tool-colours");  // two equally light colours: refused now
+  }
+  if (o.sag_ratio && !(*o.sag_ratio > 0 && *o.sag_ratio <= 100))
+    throw InputError("--sag-ratio", "must lie in (0, 100]: mm of overhang per mm of sag (the paper's 1.6)");
+  if (!(o.filament_diameter > 0 && o.filament_diameter <= 10))
+    throw InputError("--filament-diameter", "must be a positive number of mm (at most 10)");
+  c.load = mesh_options.load_options();
+  mesh_options.tone_options();  // its errors now, not after the work
+  if (!c.gcode_input) c.setup = print_setup(o.settings, mesh_options, o.slicing, o.no_hatching);
+  c.metrics = o.compare ? (o.metrics.empty() ? metrics_path(o.output) : o.metrics) : std::string();
+  check_outputs_writable(o, c.metrics);
+  return c;
+}
+
+using Warnings = std::vector<std::pair<std::string, std::string>>;    // (file, text)
+using JsonFields = std::vector<std::pair<std::string, std::string>>;  // (key, JSON value)
+
+// The print as beads, and what it was made with.
+struct PrintInput {
+  std::vector<render::Bead> beads;
+  std::optional<render::GcodeRead> gcode;  // a G-code input (its beads moved to `beads`)
+  settings::Settings settings;
+  std::array<render::Rgb, 2> colours{};  // of T0 and T1
+  bool older_hatch3d = false;            // an older hatch3d file: it names its black extruder, no tone model
+  std::string mesh_path;                 // the textured mesh, where one is read
+};
+
+// The textured mesh: the target drawn, or the mesh input sliced.
+struct TargetMesh {
+  mesh::TexturedMesh mesh;
+  texture::MeshTones tones;
+  texture::ToneOptions tone_source;  // how its tones were read (the default where none is read)
+};
+
+// What the line on stderr at the end tells.
+struct PreviewResult {
+  Warnings warnings;
+  render::Camera camera;
   bool have_print = false;
   std::size_t bead_count = 0;
-  double max_slope = 80;
-  std::string mesh_path;
-  render::Camera camera;
   std::optional<render::Comparison> comparison;
-  render::Shading shading;
-  shading.supersampling = o.supersampling;
-  {
-    ProgressBar bar(mesh_options.quiet);
-    shading.progress = bar.callback();
-    std::vector<render::Bead> beads;
-    std::optional<render::GcodeRead> gcode;
-    settings::Settings settings;
-    std::array<render::Rgb, 2> colours{};  // of T0 and T1
-    bool older_hatch3d = false;
-    const bool want_mesh = o.texture_only || o.compare;
-    if (gcode_input) {
-      render::GcodeOptions go;
-      go.filament_diameter = o.filament_diameter;
-      go.progress = bar.callback();
-      gcode = render::read_gcode(mesh_options.path, go);
-      clock.lap("read G-code");
-      for (const auto& w : gcode->warnings) warnings.emplace_back(mesh_options.path, w);
-      settings = settings_of(*gcode, mesh_options.path);
-      apply_tone_options(mesh_options, settings);  // how to read the mesh's tones, as given
-      colours = render::tool_colours(*gcode);
-      const auto said = [&](const char* key) {
-        return std::any_of(gcode->settings.begin(), gcode->settings.end(), [&](const auto& kv) { return kv.first == key; });
-      };
-      older_hatch3d = (gcode->black_tool >= 0 || gcode->white_tool >= 0) && !said("tone_model");
-      beads = std::move(gcode->beads);
-      if (want_mesh) {
-        mesh_path = !o.mesh.empty() ? o.mesh : resolve_source(gcode->source, mesh_options.path);
-        if (mesh_path.empty()) {
-          throw InputError(mesh_options.path, "names no mesh (no ;Source: line): give the textured mesh with --mesh FILE");
-        }
-      }
-    } else {
-      settings = setup->settings;
-      mesh_path = mesh_options.path;
-      colours = {settings.colour("extruder0.colour"), settings.colour("extruder1.colour")};
-    }
+};
+
+// The work of a preview once its options are checked: read or plan the print, draw it and/or
+// its target with one camera, compare, write.
+class PreviewRun {
+ public:
+  PreviewRun(const MeshOptions& mesh_options, const PreviewOptions& o, const CheckedOptions& c, ProgressBar& bar,
+             StageClock& clock, PreviewResult& result)
+      : mesh_options_(mesh_options), o_(o), c_(c), bar_(bar), clock_(clock), result_(result) {
+    shading_.supersampling = o.supersampling;
+    shading_.progress = bar.callback();
+  }
+
+  void run() {
+    const bool want_mesh = o_.texture_only || o_.compare;
+    PrintInput in = c_.gcode_input ? read_gcode_input(want_mesh) : mesh_input();
     // Each filament in its colour (--tool-colours over what the settings say); the darker
     // prints the black layers.
-    const std::array<render::Rgb, 2> colours_drawn = tool_colours ? *tool_colours : colours;
-    render::BeadStyle style = render::filament_style(colours_drawn, tool_colours ? "--tool-colours" : mesh_options.path);
-    style.show_support = o.show_tower;
-    style.sag = !o.no_sag;
-    // The material's sag model, as the hatching used it; linear even where sag_table is set.
-    style.sag_ratio = o.sag_ratio ? *o.sag_ratio : settings.number("sag_ratio");
-    if (settings::find_setting("max_slope")) max_slope = settings.number("max_slope");
+    const std::array<render::Rgb, 2> colours_drawn = c_.tool_colours ? *c_.tool_colours : in.colours;
+    const render::BeadStyle style = bead_style(colours_drawn, in.settings);
+    double max_slope = 80;
+    if (settings::find_setting("max_slope")) max_slope = in.settings.number("max_slope");
 
-    mesh::TexturedMesh m;
-    texture::MeshTones tones;
-    texture::ToneOptions tone_source;
-    if (want_mesh || !gcode_input) {
-      MeshOptions mo = mesh_options;
-      mo.path = mesh_path;
-      tone_source = pipeline::tone_options(settings);
-      LoadedMesh loaded = load_with_tones(mo, load, tone_source, bar.callback());
-      m = std::move(loaded.mesh);
-      tones = std::move(loaded.tones);
-      clock.lap("load mesh");
-      for (const auto& w : m.report.warnings) warnings.emplace_back(mesh_path, w);
-      for (const auto& w : tones.warnings) warnings.emplace_back(mesh_path, w);
-    }
-    if (!gcode_input && !o.texture_only) {
-      slice::SliceOptions s = setup->slicing;
-      s.progress = bar.callback();
-      const slice::Slicer slicer(m, s);
-      if (slicer.layer_count() == 0) throw InputError(mesh_options.path, "the mesh has no layers to print (is it flat?)");
-      slice::SliceReport report;
-      const tone::ToneMap tone_map(pipeline::tone_settings(settings, tone_source.source));
-      pipeline::plan_layers(m, tones, tone_map, slicer, *setup, [&](toolpath::LayerPlan&& plan) { render::append_plan_beads(plan, beads); },
-                  {}, report, bar.callback());
-      for (const auto& w : report.diagnostics) warnings.emplace_back(mesh_path, w);
-      clock.lap("slice, hatch and toolpaths");
-      if (beads.empty()) throw InputError(mesh_options.path, "nothing to print: no layer has a bead");
-    }
-    bead_count = beads.size();
+    TargetMesh target_mesh;
+    if (want_mesh || !c_.gcode_input) target_mesh = load_target_mesh(in);
+    if (!c_.gcode_input && !o_.texture_only) plan_mesh_beads(target_mesh, in);
+    result_.bead_count = in.beads.size();
 
-    // A G-code of another slicer has no transform: its part is centred over the mesh.
-    const bool draw_print = !o.texture_only;
-    render::Box part = render::bead_box(beads, o.show_tower);
-    if (draw_print && empty(part)) throw InputError(mesh_options.path, "no bead of the part to show (only prime tower and skirt: try --show-tower)");
-    if (o.compare && gcode_input) {
-      const render::Box model = render::mesh_box(m);
-      const render::Box printed = render::bead_box(beads, false);
-      if (!gcode->transformed && !empty(printed)) {
-        const double dx = (model.min[0] + model.max[0] - printed.min[0] - printed.max[0]) / 2;
-        const double dy = (model.min[1] + model.max[1] - printed.min[1] - printed.max[1]) / 2;
-        for (auto& b : beads) b.from[0] += dx, b.to[0] += dx, b.from[1] += dy, b.to[1] += dy;
-        warnings.emplace_back(mesh_options.path, "the G-code has no hatch3d settings: its part was centred over the mesh in x and y");
-        part = render::bead_box(beads, o.show_tower);
-      } else if (!empty(printed)) {
-        double worst = 0;
-        for (int a = 0; a < 3; ++a)
-          worst = std::max({worst, std::abs(printed.min[a] - model.min[a]), std::abs(printed.max[a] - model.max[a])});
-        if (worst > 1) {
-          char text[200];
-          std::snprintf(text, sizeof text,
-                        "the print's extent differs from the mesh's by up to %.1f mm: was it sliced with other --unit, "
-                        "--scale, --up or placement options?",
-                        worst);
-          warnings.emplace_back(mesh_options.path, text);
-        }
-      }
-    }
-    if (frame) {
-      camera = render::make_camera(view, ppm, *frame);
-    } else {
-      render::Box box = draw_print ? part : render::mesh_box(m);
-      if (want_mesh) box = render::unite(box, render::mesh_box(m));
-      camera = render::make_camera(view, ppm, render::grow(box, o.margin));
-    }
+    const bool draw_print = !o_.texture_only;
+    render::Box part = render::bead_box(in.beads, o_.show_tower);
+    if (draw_print && empty(part)) throw InputError(mesh_options_.path, "no bead of the part to show (only prime tower and skirt: try --show-tower)");
+    if (o_.compare && c_.gcode_input) place_print_over_mesh(target_mesh.mesh, in, part);
+    result_.camera = preview_camera(draw_print, want_mesh, part, target_mesh.mesh);
+
+    render::Render print, target;
     if (draw_print) {
-      print = render::render_beads(beads, camera, style, shading);
-      have_print = true;
-      clock.lap("render print");
+      print = render::render_beads(in.beads, result_.camera, style, shading_);
+      result_.have_print = true;
+      clock_.lap("render print");
     }
     // The target: the texture as these two filaments can show it, under the print's tone model.
-    const tone::ToneMap target_tone(preview_tone(settings, style, tone_source.source, older_hatch3d));
+    const tone::ToneMap target_tone(preview_tone(in.settings, style, target_mesh.tone_source.source, in.older_hatch3d));
     if (want_mesh) {
-      target = render::render_mesh(m, tones, target_tone, camera, shading);
-      clock.lap("render target");
+      target = render::render_mesh(target_mesh.mesh, target_mesh.tones, target_tone, result_.camera, shading_);
+      clock_.lap("render target");
     }
-    if (o.compare) {
-      render::EyeModel eye;
-      eye.viewing_distance_mm = o.viewing_distance;
-      const int diagonal = static_cast<int>(std::ceil(std::hypot(camera.width, camera.height)));
-      const render::BlurKernel kernel = render::eye_kernel(eye, ppm, diagonal);
-      comparison = render::compare_renders(target, print, kernel, max_slope);
-      clock.lap("compare");
-      std::vector<std::pair<std::string, std::string>> extra = {
-          {"input", json_text(mesh_options.path)},
-          {"mesh", json_text(mesh_path)},
-          {"view", nlohmann::json({{"azimuth_deg", view.azimuth_deg}, {"elevation_deg", view.elevation_deg}}).dump()},
-          {"px_per_mm", json_number(ppm)},
-          {"width_px", std::to_string(camera.width)},
-          {"height_px", std::to_string(camera.height)},
-          {"viewing_distance_mm", json_number(o.viewing_distance)},
-          {"eye_kernel", nlohmann::json({{"a_mm", kernel.a_mm}, {"radius_px", kernel.radius_px}}).dump()},
-          {"max_slope_deg", json_number(max_slope)},
-          {"tone", tone_json(target_tone, colours_drawn, style)},
-          {"sag_ratio", style.sag ? json_number(style.sag_ratio) : "null"}};
-      if (!gcode_input) extra.emplace_back("hatching", setup->hatched ? "true" : "false");
-      const std::string text = render::comparison_json(*comparison, extra);
-      write_file_atomically(metrics, [&](std::ostream& out) { out << text; });
-      render::write_png(o.output, render::comparison_image(target, print, *comparison, shading.background));
+    if (o_.compare) {
+      compare_and_write(target, print, in.mesh_path, max_slope, target_tone, colours_drawn, style);
     } else {
-      const render::Render& shown = have_print ? print : target;
-      if (!o.lightness.empty()) render::write_png(o.lightness, render::lightness_image(shown));
-      render::write_png(o.output, render::shaded_image(shown));
+      write_picture(result_.have_print ? print : target);
     }
-    clock.lap("write");
+    clock_.lap("write");
   }
-  if (!mesh_options.quiet) {
-    for (const auto& [file, w] : warnings) std::cerr << "warning: " << file << ": " << w << "\n";
-    std::cerr << o.output << ": " << camera.width << " x " << camera.height << " px";
-    if (have_print) std::cerr << ", " << bead_count << " beads";
-    if (comparison && comparison->lightness.all.mae) {
-      // The physical error: what the eye sees of the print against the target, in L*.
-      const render::ToneStats& l = comparison->lightness.all;
-      char text[200];
-      std::snprintf(text, sizeof text, ", tone error %.1f L* (print %.1f, target %.1f)", 100 * *l.mae, 100 * *l.print_mean,
-                    100 * *l.target_mean);
-      std::cerr << text;
-      if (l.correlation) {
-        std::snprintf(text, sizeof text, ", correlation %.3f", *l.correlation);
-        std::cerr << text;
+
+ private:
+  // A G-code input read back as a printer moves, with its own settings; the mesh it names is
+  // needed only where the target is drawn.
+  PrintInput read_gcode_input(bool want_mesh) {
+    PrintInput in;
+    render::GcodeOptions go;
+    go.filament_diameter = o_.filament_diameter;
+    go.progress = bar_.callback();
+    in.gcode = render::read_gcode(mesh_options_.path, go);
+    clock_.lap("read G-code");
+    for (const auto& w : in.gcode->warnings) result_.warnings.emplace_back(mesh_options_.path, w);
+    in.settings = settings_of(*in.gcode, mesh_options_.path);
+    apply_tone_options(mesh_options_, in.settings);  // how to read the mesh's tones, as given
+    in.colours = render::tool_colours(*in.gcode);
+    const auto said = [&](const char* key) {
+      return std::any_of(in.gcode->settings.begin(), in.gcode->settings.end(), [&](const auto& kv) { return kv.first == key; });
+    };
+    in.older_hatch3d = (in.gcode->black_tool >= 0 || in.gcode->white_tool >= 0) && !said("tone_model");
+    in.beads = std::move(in.gcode->beads);
+    if (want_mesh) {
+      in.mesh_path = !o_.mesh.empty() ? o_.mesh : resolve_source(in.gcode->source, mesh_options_.path);
+      if (in.mesh_path.empty()) {
+        throw InputError(mesh_options_.path, "names no mesh (no ;Source: line): give the textured mesh with --mesh FILE");
       }
-      std::cerr << " (" << metrics << ")";
     }
-    std::cerr << "\n";
+    return in;
   }
+
+  // A mesh input: the settings it is sliced with, its beads planned later.
+  PrintInput mesh_input() const {
+    PrintInput in;
+    in.settings = c_.setup->settings;
+    in.mesh_path = mesh_options_.path;
+    in.colours = {in.settings.colour("extruder0.colour"), in.settings.colour("extruder1.colour")};
+    return in;
+  }
+
+  // How the beads are drawn: the filaments' colours, the tower or not, the sag.
+  render::BeadStyle bead_style(const std::array<render::Rgb, 2>& colours_drawn,
+                               const settings::Settings& settings) const {
+    render::BeadStyle style =
+        render::filament_style(colours_drawn, c_.tool_colours ? "--tool-colours" : mesh_options_.path);
+    style.show_support = o_.show_tower;
+    style.sag = !o_.no_sag;
+    // The material's sag model, as the hatching used it; linear even where sag_table is set.
+    style.sag_ratio = o_.sag_ratio ? *o_.sag_ratio : settings.number("sag_ratio");
+    return style;
+  }
+
+  // The textured mesh and its tones, read as the print's settings say.
+  TargetMesh load_target_mesh(const PrintInput& in) {
+    TargetMesh t;
+    MeshOptions mo = mesh_options_;
+    mo.path = in.mesh_path;
+    t.tone_source = pipeline::tone_options(in.settings);
+    LoadedMesh loaded = load_with_tones(mo, c_.load, t.tone_source, bar_.callback());
+    t.mesh = std::move(loaded.mesh);
+    t.tones = std::move(loaded.tones);
+    clock_.lap("load mesh");
+    for (const auto& w : t.mesh.report.warnings) result_.warnings.emplace_back(in.mesh_path, w);
+    for (const auto& w : t.tones.warnings) result_.warnings.emplace_back(in.mesh_path, w);
+    return t;
+  }
+
+  // A mesh input's print: sliced, hatched and planned in memory as `slice` would, as beads.
+  void plan_mesh_beads(const TargetMesh& t, PrintInput& in) {
+    const pipeline::PrintSetup& setup = *c_.setup;
+    slice::SliceOptions s = setup.slicing;
+    s.progress = bar_.callback();
+    const slice::Slicer slicer(t.mesh, s);
+    if (slicer.layer_count() == 0) throw InputError(mesh_options_.path, "the mesh has no layers to print (is it flat?)");
+    slice::SliceReport report;
+    const tone::ToneMap tone_map(pipeline::tone_settings(in.settings, t.tone_source.source));
+    pipeline::plan_layers(t.mesh, t.tones, tone_map, slicer, setup,
+                          [&](toolpath::LayerPlan&& plan) { render::append_plan_beads(plan, in.beads); }, {}, report,
+                          bar_.callback());
+    for (const auto& w : report.diagnostics) result_.warnings.emplace_back(in.mesh_path, w);
+    clock_.lap("slice, hatch and toolpaths");
+    if (in.beads.empty()) throw InputError(mesh_options_.path, "nothing to print: no layer has a bead");
+  }
+
+  // --compare of a G-code: a G-code of another slicer has no transform, so its part is centred
+  // over the mesh (and `part` follows); a hatch3d one well off the mesh is warned of.
+  void place_print_over_mesh(const mesh::TexturedMesh& m, PrintInput& in, render::Box& part) {
+    const render::Box model = render::mesh_box(m);
+    const render::Box printed = render::bead_box(in.beads, false);
+    if (!in.gcode->transformed && !empty(printed)) {
+      const double dx = (model.min[0] + model.max[0] - printed.min[0] - printed.max[0]) / 2;
+      const double dy = (model.min[1] + model.max[1] - printed.min[1] - printed.max[1]) / 2;
+      for (auto& b : in.beads) b.from[0] += dx, b.to[0] += dx, b.from[1] += dy, b.to[1] += dy;
+      result_.warnings.emplace_back(mesh_options_.path, "the G-code has no hatch3d settings: its part was centred over the mesh in x and y");
+      part = render::bead_box(in.beads, o_.show_tower);
+    } else if (!empty(printed)) {
+      double worst = 0;
+      for (int a = 0; a < 3; ++a)
+        worst = std::max({worst, std::abs(printed.min[a] - model.min[a]), std::abs(printed.max[a] - model.max[a])});
+      if (worst > 1) {
+        char text[200];
+        std::snprintf(text, sizeof text,
+                      "the print's extent differs from the mesh's by up to %.1f mm: was it sliced with other --unit, "
+                      "--scale, --up or placement options?",
+                      worst);
+        result_.warnings.emplace_back(mesh_options_.path, text);
+      }
+    }
+  }
+
+  // --frame, or the box of what is drawn (the part, the mesh or both) with --margin around it.
+  render::Camera preview_camera(bool draw_print, bool want_mesh, const render::Box& part,
+                                const mesh::TexturedMesh& m) const {
+    if (c_.frame) return render::make_camera(c_.view, c_.ppm, *c_.frame);
+    render::Box box = draw_print ? part : render::mesh_box(m);
+    if (want_mesh) box = render::unite(box, render::mesh_box(m));
+    return render::make_camera(c_.view, c_.ppm, render::grow(box, o_.margin));
+  }
+
+  // The eye's blur at --viewing-distance, reaching at most across the picture.
+  render::BlurKernel eye_blur() const {
+    render::EyeModel eye;
+    eye.viewing_distance_mm = o_.viewing_distance;
+    const int diagonal = static_cast<int>(std::ceil(std::hypot(result_.camera.width, result_.camera.height)));
+    return render::eye_kernel(eye, c_.ppm, diagonal);
+  }
+
+  // --compare: both renders as the eye sees them, compared; the metrics JSON and target | print |
+  // tone error.
+  void compare_and_write(const render::Render& target, const render::Render& print, const std::string& mesh_path,
+                         double max_slope, const tone::ToneMap& target_tone,
+                         const std::array<render::Rgb, 2>& colours_drawn, const render::BeadStyle& style) {
+    const render::BlurKernel kernel = eye_blur();
+    result_.comparison = render::compare_renders(target, print, kernel, max_slope);
+    clock_.lap("compare");
+    const std::string text = render::comparison_json(
+        *result_.comparison, metrics_fields(mesh_path, kernel, max_slope, target_tone, colours_drawn, style));
+    write_file_atomically(c_.metrics, [&](std::ostream& out) { out << text; });
+    render::write_png(o_.output, render::comparison_image(target, print, *result_.comparison, shading_.background));
+  }
+
+  // The picture drawn (print or target), and with --lightness its lightness.
+  void write_picture(const render::Render& shown) const {
+    if (!o_.lightness.empty()) render::write_png(o_.lightness, render::lightness_image(shown));
+    render::write_png(o_.output, render::shaded_image(shown));
+  }
+
+  // The metrics JSON's fields before the comparison's own: what was compared, and how.
+  JsonFields metrics_fields(const std::string& mesh_path, const render::BlurKernel& kernel, double max_slope,
+                            const tone::ToneMap& target_tone, const std::array<render::Rgb, 2>& colours_drawn,
+                            const render::BeadStyle& style) const {
+    const render::Camera& camera = result_.camera;
+    JsonFields extra = {
+        {"input", json_text(mesh_options_.path)},
+        {"mesh", json_text(mesh_path)},
+        {"view", nlohmann::json({{"azimuth_deg", c_.view.azimuth_deg}, {"elevation_deg", c_.view.elevation_deg}}).dump()},
+        {"px_per_mm", json_number(c_.ppm)},
+        {"width_px", std::to_string(camera.width)},
+        {"height_px", std::to_string(camera.height)},
+        {"viewing_distance_mm", json_number(o_.viewing_distance)},
+        {"eye_kernel", nlohmann::json({{"a_mm", kernel.a_mm}, {"radius_px", kernel.radius_px}}).dump()},
+        {"max_slope_deg", json_number(max_slope)},
+        {"tone", tone_json(target_tone, colours_drawn, style)},
+        {"sag_ratio", style.sag ? json_number(style.sag_ratio) : "null"}};
+    if (!c_.gcode_input) extra.emplace_back("hatching", c_.setup->hatched ? "true" : "false");
+    return extra;
+  }
+
+  const MeshOptions& mesh_options_;
+  const PreviewOptions& o_;
+  const CheckedOptions& c_;
+  ProgressBar& bar_;
+  StageClock& clock_;
+  PreviewResult& result_;
+  render::Shading shading_;
+};
+
+// The warnings, then one line: the picture's size, the beads drawn and the tone error.
+void print_summary(const PreviewOptions& o, const std::string& metrics, const PreviewResult& r) {
+  for (const auto& [file, w] : r.warnings) std::cerr << "warning: " << file << ": " << w << "\n";
+  std::cerr << o.output << ": " << r.camera.width << " x " << r.camera.height << " px";
+  if (r.have_print) std::cerr << ", " << r.bead_count << " beads";
+  if (r.comparison && r.comparison->lightness.all.mae) {
+    // The physical error: what the eye sees of the print against the target, in L*.
+    const render::ToneStats& l = r.comparison->lightness.all;
+    char text[200];
+    std::snprintf(text, sizeof text, ", tone error %.1f L* (print %.1f, target %.1f)", 100 * *l.mae, 100 * *l.print_mean,
+                  100 * *l.target_mean);
+    std::cerr << text;
+    if (l.correlation) {
+      std::snprintf(text, sizeof text, ", correlation %.3f", *l.correlation);
+      std::cerr << text;
+    }
+    std::cerr << " (" << metrics << ")";
+  }
+  std::cerr << "\n";
+}
+
+int run_preview(const MeshOptions& mesh_options, const PreviewOptions& o) {
+  const CheckedOptions checked = check_options(mesh_options, o);
+  StageClock clock;
+  PreviewResult result;
+  {
+    ProgressBar bar(mesh_options.quiet);  // erased before the summary is printed
+    PreviewRun(mesh_options, o, checked, bar, clock, result).run();
+  }
+  if (!mesh_options.quiet) print_summary(o, checked.metrics, result);
   if (o.timings) print_timings(clock.laps());
   return 0;
 }
