@@ -63,6 +63,9 @@ add_dependencies(test_study hatch3d)
 target_compile_options(test_geometry PRIVATE -Wno-maybe-uninitialized)  # inside Boost.Geometry
 # Rules a mutation run (scripts/mutate) found unpinned: unit level, and end to end through the CLI.
 hatch3d_test(test_pinned_rules SOURCES test_pinned_rules.cpp gcode_moves.h LIBS hatch3d_hatch hatch3d_toolpath hatch3d_gcode)
+# The prime tower against the part: placement, a place given by hand, no room (end to end).
+hatch3d_test(test_cli_tower SOURCES test_cli_tower.cpp cli_run.h gcode_moves.h obj_text.h LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_tower hatch3d)
 hatch3d_test(test_pinned_cli SOURCES test_pinned_cli.cpp cli_run.h gcode_moves.h gcoder.h obj_text.h LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_pinned_cli hatch3d)
 target_compile_definitions(test_pinned_cli PRIVATE HATCH3D_PRINTRUN_PATH="${HATCH3D_PRINTRUN_DIR}"

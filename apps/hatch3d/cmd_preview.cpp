@@ -401,7 +401,8 @@ class PreviewRun {
 
   // A mesh input's print: sliced, hatched and planned in memory as `slice` would, as beads.
   void plan_mesh_beads(const TargetMesh& t, PrintInput& in) {
-    const pipeline::PrintSetup& setup = *c_.setup;
+    pipeline::PrintSetup setup = *c_.setup;
+    (void)pipeline::place_prime_tower(setup, t.mesh, mesh_options_.path);  // where `slice` would put it
     slice::SliceOptions s = setup.slicing;
     s.progress = bar_.callback();
     const slice::Slicer slicer(t.mesh, s);

@@ -56,7 +56,7 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
   // The report's folder is checked now: a report that cannot be written after the G-code was
   // renamed into place would leave a file behind an error.
   if (!o.report.empty()) check_can_write(o.report);
-  const pipeline::PrintSetup setup = print_setup(o.settings, mesh_options, o.slicing, o.no_hatching);
+  pipeline::PrintSetup setup = print_setup(o.settings, mesh_options, o.slicing, o.no_hatching);
   const settings::Settings& settings = setup.settings;
   const toolpath::ToolpathSettings& planning = setup.planning;
   const bool hatched = setup.hatched;
@@ -72,6 +72,7 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
   pipeline::PlanTotals totals;
   gcode::EmitSummary summary;
   std::optional<gcode::EmitSummary> plain_summary;
+  pipeline::TowerPlacement tower;
   {
     ProgressBar bar(mesh_options.quiet);
     LoadedMesh loaded = load_with_tones(mesh_options, load, tone, bar.callback());
@@ -79,6 +80,7 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
     tones = std::move(loaded.tones);
     clock.lap("load");
     pipeline::check_model_fits(m, setup.printer, mesh_options.path);
+    tower = pipeline::place_prime_tower(setup, m, mesh_options.path);
     slice::SliceOptions s = setup.slicing;
     s.progress = bar.callback();
     // The shared part of slicing (planes, normals, faces per layer); the layers come a window at
@@ -112,9 +114,14 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
   print_warnings(mesh_options, m.report.warnings);
   print_warnings(mesh_options, tones.warnings);
   print_warnings(mesh_options, slice_report.diagnostics);
+  if (tower.moved && !mesh_options.quiet) {
+    std::cerr << "note: prime tower at the " << tower.where << " of the bed, centred at (" << settings::format_number(tower.on_bed[0])
+              << ", " << settings::format_number(tower.on_bed[1]) << "): the part is in the way of the usual place\n";
+  }
 
   if (!o.report.empty()) {
     nlohmann::json r;
+    if (planning.prime_tower) r["prime_tower"] = {{"x_mm", tower.on_bed[0]}, {"y_mm", tower.on_bed[1]}, {"placed", tower.where}};
     r["file"] = mesh_options.path;
     r["gcode"] = o.output;
     r["profile"] = settings.profile_name();

@@ -208,6 +208,7 @@ int run_case(const CaseOptions& o) {
     // metre-scale file read as millimetres has ~10,000 layers of metre-long outlines: minutes of
     // hatching for a print that cannot be made). The slice stage above still studies it.
     pipeline::check_model_fits(m, setup.printer, o.name);
+    (void)pipeline::place_prime_tower(setup, m, o.name);
     const texture::ToneOptions tone = pipeline::tone_options(setup.settings);
     const texture::MeshTones tones = texture::prepare_tones(m, tone);
     const tone::ToneMap tone_map(pipeline::tone_settings(setup.settings, tone.source));

@@ -79,6 +79,26 @@ PrintSetup print_setup(settings::Settings s);
 // InputError(path, reason).
 void check_model_fits(const mesh::TexturedMesh& mesh, const gcode::Machine& printer, const std::string& path);
 
+// The convex hull of the mesh's vertices seen from above (x, y), in the layers' frame: every
+// layer's outlines lie inside it, and every ooze shield inside it grown by the shield's distance.
+std::vector<std::array<double, 2>> part_footprint(const mesh::TexturedMesh& mesh);
+// How far the prime tower keeps from that footprint: skirt_distance, plus the shield's distance
+// and a line width with an ooze shield.
+double prime_tower_clearance(const toolpath::ToolpathSettings& planning);
+
+struct TowerPlacement {
+  std::array<double, 2> on_bed{};  // the tower's centre, bed coordinates
+  std::string where;               // "given", or the place auto chose: "back right", "front left", "back" ...
+  bool moved = false;              // auto chose another place than its usual (25 mm inside the back right)
+};
+// Puts the prime tower where it keeps prime_tower_clearance from the part on every layer (from
+// every triangle's shadow; with an ooze shield, from part_footprint) and stays on the bed, and sets setup.planning's tower position. With prime_tower_x and _y auto:
+// the first place that is clear of the bed's four corners (back right, back left, front right,
+// front left; 25 mm in, then as close to the edge as the tower's skirt allows), then the middles
+// of its edges; none clear: InputError(path, reason). A position given is only checked: too
+// close, InputError naming the setting. Without a tower nothing changes.
+TowerPlacement place_prime_tower(PrintSetup& setup, const mesh::TexturedMesh& mesh, const std::string& path);
+
 // ---- Tones on outlines --------------------------------------------------------------------
 
 // The texture's tone at fraction t along an outline segment (its UV interpolated between the

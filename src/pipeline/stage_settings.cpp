@@ -12,35 +12,18 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "internal/setting_checks.h"
 
 namespace hatch3d::pipeline {
 namespace {
 
 using settings::Settings;
 
-// Numbers in messages as settings write them ("0.4", not "0.400000").
-std::string num(double v) { return settings::format_number(v); }
-
-// The origin to name for a problem between several settings: the first one that was changed
-// from its default (that is what the user did), else the first key.
-std::string blame(const Settings& s, std::initializer_list<const char*> keys) {
-  for (const char* key : keys) {
-    if (s.origins().count(key)) return s.origin(key);
-  }
-  return *keys.begin();
-}
-
-std::string extruder_key(int index, const std::string& name) { return "extruder" + std::to_string(index) + "." + name; }
-
-struct BedRange {
-  double min_x, max_x, min_y, max_y;
-};
-
-BedRange bed_range(const Settings& s) {
-  const double w = s.number("machine_width"), d = s.number("machine_depth");
-  if (s.flag("machine_origin_at_center")) return {-w / 2, w / 2, -d / 2, d / 2};
-  return {0, w, 0, d};
-}
+using detail::BedRange;
+using detail::bed_range;
+using detail::blame;
+using detail::extruder_key;
+using detail::num;
 
 gcode::Extruder extruder(const Settings& s, int index) { return gcode::extruder_settings_table(index).read(s); }
 
