@@ -52,6 +52,44 @@ TEST(Cli, InfoOptionsChangeUnitsAndAxes) {
   EXPECT_EQ(j["placement"]["file_up"], "y");
 }
 
+// The orientation and size options every command that reads a mesh takes: --up with any signed
+// axis, --rotate X,Y,Z, --fit and --height (a model from a modeller or a scan, the right way up
+// and the right size without working out a scale); what they did is in info's placement.
+TEST(Cli, OrientationAndSizeOptions) {
+  const std::string path = test::project_data("samples/can/can.obj");
+  const CliRun plain = run("info " + quoted(path));
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  const auto p = nlohmann::json::parse(plain.out)["bbox_mm"]["size"];
+  const CliRun turned = run("info --up -x --rotate 0,0,90 --height 30 " + quoted(path));
+  ASSERT_EQ(turned.code, 0) << turned.err;
+  const auto j = nlohmann::json::parse(turned.out);
+  EXPECT_NEAR(j["bbox_mm"]["size"][2].get<double>(), 30.0, 1e-9);
+  EXPECT_EQ(j["placement"]["file_up"], "-x");
+  EXPECT_EQ(j["placement"]["rotate_deg"][2].get<double>(), 90.0);
+  // -x up, then a quarter turn about z: the file's x is the height, its z runs along x, its y along y.
+  const double k = 30.0 / p[0].get<double>();
+  EXPECT_NEAR(j["bbox_mm"]["size"][0].get<double>(), k * p[1].get<double>(), 1e-9);
+  EXPECT_NEAR(j["bbox_mm"]["size"][1].get<double>(), k * p[2].get<double>(), 1e-9);
+  const CliRun fit = run("slice -q --fit 25 " + quoted(path) + " -o " + quoted(test::out_dir("_fit") + ".gcode") +
+                         " --report " + quoted(test::out_dir("_fit") + ".json"));
+  ASSERT_EQ(fit.code, 0) << fit.err;
+  // A model smaller than three layers prints, with a warning saying so and what to do.
+  const CliRun tiny = run("slice --height 0.25 " + quoted(test::project_data("samples/cube/cube.obj")) + " -o " +
+                          quoted(test::out_dir("_tiny") + ".gcode"));
+  EXPECT_EQ(tiny.code, 0) << tiny.err;
+  EXPECT_NE(tiny.err.find("the model is only 0.25 mm tall, under three 0.1 mm layers"), std::string::npos) << tiny.err;
+  EXPECT_NE(tiny.err.find("--fit or --height"), std::string::npos) << tiny.err;
+  // Refused with the option named, nothing done: two sizes, a malformed turn, an unknown axis.
+  for (const auto& [args, option] : std::vector<std::pair<std::string, std::string>>{
+           {"--fit 50 --scale 2", "--fit"}, {"--fit 50 --height 20", "--fit"}, {"--height -3", "--height"},
+           {"--rotate 1,2", "--rotate"}, {"--rotate 1,2,x", "--rotate"}, {"--rotate 1,2,3,4", "--rotate"}, {"--up w", "--up"}}) {
+    const CliRun r = run("info " + args + " " + quoted(path));
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_EQ(r.err.rfind("error: " + option + ": ", 0), 0u) << args << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << args;
+  }
+}
+
 TEST(Cli, MissingTextureIsAWarningNotAFailure) {
   const std::string obj = test::write_temp("notex.obj", "mtllib notex.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl a\nf 1/1 2/1 3/1\n");
   test::write_temp("notex.mtl", "newmtl a\nKd 0.2 0.2 0.2\nmap_Kd missing.png\n");
@@ -125,7 +163,7 @@ TEST(Cli, BadInputsGiveOneLineAndExitCode2) {
 
 TEST(Cli, AbsurdSettingsGiveExitCode2) {
   const std::string path = quoted(test::project_data("samples/cube/cube.obj"));
-  for (const char* args : {"--scale -3", "--scale abc", "--unit furlong", "--up x", "--tone-source hue",
+  for (const char* args : {"--scale -3", "--scale abc", "--unit furlong", "--up w", "--up +-x", "--tone-source hue",
                                   "--default-grey 7", "--no-such-option"}) {
     SCOPED_TRACE(args);
     const CliRun r = run(std::string("info ") + args + " " + path);

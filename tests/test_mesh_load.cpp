@@ -152,6 +152,125 @@ TEST(MeshLoad, YUpBecomesZUpAndModelStandsOnThePlate) {
   EXPECT_DOUBLE_EQ(k.report.bbox_mm[1][2], 3.0);
 }
 
+// Every up axis is a proper quarter or half turn: the file's axis ends up as the height, the
+// box's other sides as the file has them, faces still outward (positive volume), and the file's
+// +axis end on top (a marker vertex: a tip on the box's +axis face).
+TEST(MeshLoad, EachUpAxisTurnsThatAxisUpExactlyAndKeepsTheFacesOutward) {
+  // A box 1 (x) by 2 (y) by 3 (z) with a pyramid tip on its +x face at (1.5, 1, 1.5).
+  std::string obj;
+  for (int i = 0; i < 8; ++i) {
+    obj += "v " + std::to_string((i & 1) ? 1 : 0) + " " + std::to_string((i & 2) ? 2 : 0) + " " +
+           std::to_string((i & 4) ? 3 : 0) + "\n";
+  }
+  obj += "v 1.5 1 1.5\n";
+  // The +x face (vertices 2 4 8 6) replaced by four triangles to the tip (9).
+  obj += "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 9\nf 4 8 9\nf 8 6 9\nf 6 2 9\n";
+  const std::string path = test::write_temp("axes.obj", obj);
+  struct Case {
+    mesh::UpAxis up;
+    double height;  // the file's extent along that axis (with the tip on +x)
+    bool tip_on_top;
+  };
+  for (const Case c : {Case{mesh::UpAxis::x, 1.5, true}, Case{mesh::UpAxis::neg_x, 1.5, false}, Case{mesh::UpAxis::y, 2, false},
+                       Case{mesh::UpAxis::neg_y, 2, false}, Case{mesh::UpAxis::z, 3, false}, Case{mesh::UpAxis::neg_z, 3, false}}) {
+    mesh::LoadOptions o;
+    o.up = c.up;
+    const auto m = load_mesh(path, o);
+    const auto& [lo, hi] = m.report.bbox_mm;
+    EXPECT_EQ(hi[2] - lo[2], c.height) << mesh::to_string(c.up);
+    EXPECT_EQ(lo[2], 0.0);
+    EXPECT_TRUE(m.report.outward) << mesh::to_string(c.up);
+    ASSERT_TRUE(m.report.volume_mm3);
+    EXPECT_NEAR(*m.report.volume_mm3, 6.0 + 2.0 * 3.0 * 0.5 / 3.0, 1e-12) << mesh::to_string(c.up);
+    EXPECT_EQ(m.report.up, c.up);
+    // The tip is the only vertex at the top with up = x, and at the bottom with up = -x.
+    std::size_t at_top = 0, at_bottom = 0;
+    for (const auto& p : m.positions) at_top += p[2] == hi[2], at_bottom += p[2] == lo[2];
+    if (c.up == mesh::UpAxis::x) {
+      EXPECT_EQ(at_top, 1u);
+    }
+    if (c.up == mesh::UpAxis::neg_x) {
+      EXPECT_EQ(at_bottom, 1u);
+    }
+  }
+  EXPECT_EQ(mesh::parse_up_axis("-Y"), mesh::UpAxis::neg_y);
+  EXPECT_THROW(mesh::parse_up_axis("w"), InputError);
+}
+
+// --rotate: quarter turns are exact (the same coordinates, bit for bit, as the matching --up),
+// any angle keeps the volume and the faces outward, and the turns are about X, then Y, then Z.
+TEST(MeshLoad, RotateTurnsAboutTheCentreQuarterTurnsExactly) {
+  const std::string path = project_data("samples/can/can.obj");
+  mesh::LoadOptions up_y;
+  up_y.up = mesh::UpAxis::y;
+  mesh::LoadOptions turned;
+  turned.up = mesh::UpAxis::z;
+  turned.rotate_deg = {90, 0, 0};
+  const auto a = load_mesh(path, up_y);
+  const auto b = load_mesh(path, turned);
+  ASSERT_EQ(a.positions.size(), b.positions.size());
+  for (std::size_t i = 0; i < a.positions.size(); ++i) ASSERT_EQ(a.positions[i], b.positions[i]) << i;
+  const auto plain = load_mesh(path);
+  for (const std::array<double, 3> deg : {std::array<double, 3>{30, 0, 0}, {0, 45, 0}, {10, 20, 30}, {-90, 180, 270}}) {
+    mesh::LoadOptions o;
+    o.rotate_deg = deg;
+    const auto m = load_mesh(path, o);
+    EXPECT_TRUE(m.report.outward);
+    EXPECT_NEAR(*m.report.volume_mm3, *plain.report.volume_mm3, 1e-9 * *plain.report.volume_mm3);
+    EXPECT_EQ(m.report.rotate_deg, deg);
+  }
+  // About X then Y: (0, 90, 0) after (90, 0, 0) takes the file's y to x: a box 1 x 2 x 3 becomes 2 wide.
+  const std::string box = test::write_temp("box123.obj", [] {
+    std::string obj;
+    for (int i = 0; i < 8; ++i)
+      obj += "v " + std::to_string((i & 1) ? 1 : 0) + " " + std::to_string((i & 2) ? 2 : 0) + " " + std::to_string((i & 4) ? 3 : 0) + "\n";
+    return obj + "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+  }());
+  mesh::LoadOptions xy;
+  xy.rotate_deg = {90, 90, 0};
+  const auto t = load_mesh(box, xy);
+  EXPECT_EQ(t.report.bbox_mm[1][0] - t.report.bbox_mm[0][0], 2.0);  // y -> z (about X), then z -> x (about Y)
+  EXPECT_EQ(t.report.bbox_mm[1][1] - t.report.bbox_mm[0][1], 3.0);
+  EXPECT_EQ(t.report.bbox_mm[1][2] - t.report.bbox_mm[0][2], 1.0);
+}
+
+// --fit and --height scale to a size after the turns; the box says so to the last bit a
+// product can (one multiplication per coordinate).
+TEST(MeshLoad, FitAndHeightScaleToTheSizeAsked) {
+  const std::string path = project_data("samples/can/can.obj");
+  mesh::LoadOptions fit;
+  fit.fit_mm = 50;
+  const auto f = load_mesh(path, fit);
+  const auto& [flo, fhi] = f.report.bbox_mm;
+  EXPECT_NEAR(std::max({fhi[0] - flo[0], fhi[1] - flo[1], fhi[2] - flo[2]}), 50.0, 1e-12);
+  mesh::LoadOptions height;
+  height.height_mm = 12.5;
+  height.rotate_deg = {90, 0, 0};
+  const auto h = load_mesh(path, height);
+  EXPECT_NEAR(h.report.bbox_mm[1][2] - h.report.bbox_mm[0][2], 12.5, 1e-12);
+  mesh::LoadOptions both;
+  both.fit_mm = 10;
+  both.height_mm = 10;
+  EXPECT_THROW(load_mesh(path, both), InputError);
+  // A flat model has no height to scale to.
+  const std::string flat = test::write_temp("flat.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  mesh::LoadOptions tall;
+  tall.height_mm = 10;
+  try {
+    load_mesh(flat, tall);
+    ADD_FAILURE() << "a flat model was scaled to a height";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), "--height");
+  }
+}
+
+// AC3D is Y up by its specification: `auto` turns it.
+TEST(MeshLoad, Ac3dIsYUp) {
+  const std::string ac = shared_data("textured/earth_sphere/AC/SphereWithLight.ac");
+  HATCH3D_REQUIRE_SHARED(ac);
+  EXPECT_EQ(load_mesh(ac).report.up, mesh::UpAxis::y);
+}
+
 TEST(MeshLoad, GltfIsMetresAndYUpAndHasRepeatingUvs) {
   for (const char* file : {"textured/box_gltf/BoxTextured.gltf", "textured/box_gltf/BoxTextured.glb"}) {
     const std::string path = shared_data(file);

@@ -70,6 +70,7 @@ ordered_json info_json(const mesh::TexturedMesh& m, const texture::MeshTones& to
   j["bbox_mm"] = {{"min", vec(lo)}, {"max", vec(hi)}, {"size", vec({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]})}};
   j["placement"] = {{"file_unit", mesh::to_string(r.unit)},
                     {"file_up", mesh::to_string(r.up)},
+                    {"rotate_deg", vec(r.rotate_deg)},
                     {"scale_to_mm", r.scale_to_mm},
                     {"translation_mm", vec(r.translation_mm)}};
   j["file_counts"] = {{"vertices", r.file_vertices}, {"faces", r.file_faces}, {"triangles", r.file_triangles},

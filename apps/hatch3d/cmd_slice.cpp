@@ -73,6 +73,7 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
   gcode::EmitSummary summary;
   std::optional<gcode::EmitSummary> plain_summary;
   pipeline::TowerPlacement tower;
+  std::vector<std::string> size_warnings;
   {
     ProgressBar bar(mesh_options.quiet);
     LoadedMesh loaded = load_with_tones(mesh_options, load, tone, bar.callback());
@@ -80,6 +81,7 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
     tones = std::move(loaded.tones);
     clock.lap("load");
     pipeline::check_model_fits(m, setup.printer, mesh_options.path);
+    size_warnings = pipeline::size_warnings(m, setup);
     tower = pipeline::place_prime_tower(setup, m, mesh_options.path);
     slice::SliceOptions s = setup.slicing;
     s.progress = bar.callback();
@@ -114,6 +116,7 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
   print_warnings(mesh_options, m.report.warnings);
   print_warnings(mesh_options, tones.warnings);
   print_warnings(mesh_options, slice_report.diagnostics);
+  print_warnings(mesh_options, size_warnings);
   if (tower.moved && !mesh_options.quiet) {
     std::cerr << "note: prime tower at the " << tower.where << " of the bed, centred at (" << settings::format_number(tower.on_bed[0])
               << ", " << settings::format_number(tower.on_bed[1]) << "): the part is in the way of the usual place\n";
@@ -170,7 +173,7 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
     for (const auto& [stage, seconds] : clock.laps()) runtime[stage] = seconds;
     r["runtime_s"] = runtime;
     nlohmann::json warnings = nlohmann::json::array();
-    for (const auto* list : {&m.report.warnings, &tones.warnings, &slice_report.diagnostics})
+    for (const auto* list : {&m.report.warnings, &tones.warnings, &slice_report.diagnostics, &size_warnings})
       for (const auto& w : *list) warnings.push_back(w);
     r["warnings"] = warnings;
     write_file_atomically(o.report, [&](std::ostream& out) { out << r.dump(2) << "\n"; });

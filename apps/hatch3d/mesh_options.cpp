@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "apps/hatch3d/mesh_options.h"
 
+#include <array>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <iostream>
 
@@ -16,7 +18,18 @@ void add_mesh_options(CLI::App& command, MeshOptions& o, bool self_intersection_
   command.add_option("--unit", o.unit, "Unit of the file's coordinates: mm, cm, m, in, auto (glTF: m, else mm)")
       ->capture_default_str();
   command.add_option("--scale", o.scale, "Extra scale factor applied after the unit")->capture_default_str();
-  command.add_option("--up", o.up, "The file's up axis: y, z, auto (glTF and COLLADA: y, else z)")->capture_default_str();
+  command.add_option("--fit", o.fit, "Scale so that the longest side is this many mm (after --up and --rotate; instead of --scale)")
+      ->type_name("MM");
+  command.add_option("--height", o.height, "Scale so that the height is this many mm (after --up and --rotate; instead of --scale)")
+      ->type_name("MM");
+  command.add_option("--up", o.up,
+                     "The file's up axis, turned to +z: x, y, z, -x, -y, -z, auto (glTF, COLLADA, AC3D: y, else z; Blender and "
+                     "Maya write OBJ with y up)")
+      ->capture_default_str();
+  command.add_option("--rotate", o.rotate,
+                     "Then turn the model about its centre by X,Y,Z degrees about the x, y and z axes, in that order "
+                     "(quarter turns exact), before it is placed")
+      ->type_name("X,Y,Z");
   command.add_flag("--no-center", o.no_center, "Keep x and y as in the file (default: centre on x = y = 0)");
   command.add_flag("--no-place", o.no_place, "Keep z as in the file (default: min z = 0, on the build plate)");
   command.add_flag("--no-repair", o.no_repair, "Report problems but do not remove duplicate or zero-area faces or reorient");
@@ -38,6 +51,29 @@ mesh::LoadOptions MeshOptions::load_options() const {
   lo.up = mesh::parse_up_axis(up);
   if (!(scale > 0) || !std::isfinite(scale)) throw InputError("--scale", "must be a positive finite number");
   lo.scale = scale;
+  const int sizes = (scale != 1.0) + fit.has_value() + height.has_value();
+  if (sizes > 1) throw InputError(fit ? "--fit" : "--height", "give one of --scale, --fit and --height");
+  if (fit && !(*fit > 0 && std::isfinite(*fit))) throw InputError("--fit", "must be a positive number of mm");
+  if (height && !(*height > 0 && std::isfinite(*height))) throw InputError("--height", "must be a positive number of mm");
+  lo.fit_mm = fit.value_or(0);
+  lo.height_mm = height.value_or(0);
+  if (!rotate.empty()) {
+    std::array<double, 3> degrees{};
+    std::size_t at = 0;
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t comma = rotate.find(',', at);
+      const std::string part = rotate.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+      char* end = nullptr;
+      degrees[static_cast<std::size_t>(k)] = std::strtod(part.c_str(), &end);
+      const bool last = k == 2;
+      if (part.empty() || end != part.c_str() + part.size() || !std::isfinite(degrees[static_cast<std::size_t>(k)]) ||
+          (last != (comma == std::string::npos))) {
+        throw InputError("--rotate", "expected X,Y,Z in degrees (e.g. 90,0,0), got '" + rotate + "'");
+      }
+      at = comma + 1;
+    }
+    lo.rotate_deg = degrees;
+  }
   lo.center = !no_center;
   lo.place_on_plate = !no_place;
   lo.repair = !no_repair;

@@ -18,7 +18,9 @@ struct MeshOptions {
   std::string path;
   std::string unit = "auto";
   std::string up = "auto";
+  std::string rotate;  // "X,Y,Z" degrees; empty: none
   double scale = 1.0;
+  std::optional<double> fit, height;  // mm: longest side, or height, instead of --scale
   bool no_center = false;
   bool no_place = false;
   bool no_repair = false;

@@ -309,6 +309,7 @@ FileConventions import_assimp(const std::string& path, TexturedMesh& out) {
   if (ext == "gltf" || ext == "glb") return FileConventions{Unit::m, UpAxis::y};
   if (ext == "dae") return FileConventions{Unit::m, UpAxis::y};  // assimp applies <unit> to metres
   if (ext == "fbx") return FileConventions{Unit::mm, UpAxis::y};
+  if (ext == "ac" || ext == "ac3d" || ext == "acc") return FileConventions{Unit::mm, UpAxis::y};  // AC3D: Y up by its spec
   return FileConventions{Unit::mm, UpAxis::z};
 }
 

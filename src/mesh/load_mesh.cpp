@@ -107,10 +107,16 @@ Unit parse_unit(const std::string& text) {
 }
 
 UpAxis parse_up_axis(const std::string& text) {
-  if (text == "y" || text == "Y") return UpAxis::y;
-  if (text == "z" || text == "Z") return UpAxis::z;
-  if (text == "auto") return UpAxis::automatic;
-  throw InputError("--up", "unknown up axis '" + text + "' (expected y, z or auto)");
+  std::string t;
+  for (char c : text) t += static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+  if (t == "x" || t == "+x") return UpAxis::x;
+  if (t == "-x") return UpAxis::neg_x;
+  if (t == "y" || t == "+y") return UpAxis::y;
+  if (t == "-y") return UpAxis::neg_y;
+  if (t == "z" || t == "+z") return UpAxis::z;
+  if (t == "-z") return UpAxis::neg_z;
+  if (t == "auto") return UpAxis::automatic;
+  throw InputError("--up", "unknown up axis '" + text + "' (expected x, y, z, -x, -y, -z or auto)");
 }
 
 const char* to_string(Unit unit) {
@@ -125,8 +131,12 @@ const char* to_string(Unit unit) {
 
 const char* to_string(UpAxis up) {
   switch (up) {
+    case UpAxis::x: return "x";
+    case UpAxis::neg_x: return "-x";
     case UpAxis::y: return "y";
+    case UpAxis::neg_y: return "-y";
     case UpAxis::z: return "z";
+    case UpAxis::neg_z: return "-z";
     default: return "auto";
   }
 }

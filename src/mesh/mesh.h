@@ -43,12 +43,19 @@ struct Material {
 };
 
 enum class Unit { automatic, mm, cm, m, in };
-enum class UpAxis { automatic, y, z };
+// The file's axis that points up; it is turned to +Z (a proper rotation: faces keep their sides).
+enum class UpAxis { automatic, x, neg_x, y, neg_y, z, neg_z };
 
 struct LoadOptions {
   Unit unit = Unit::automatic;  // automatic: metres for glTF (the spec says so), else mm
   double scale = 1.0;           // applied after the unit conversion
-  UpAxis up = UpAxis::automatic;  // automatic: Y for glTF (the spec says so), else Z
+  UpAxis up = UpAxis::automatic;  // automatic: Y for glTF, COLLADA, AC3D (their specs say so), else Z
+  // Then turned about the model's centre by rotate_deg[0] about X, then [1] about Y, then [2]
+  // about Z (degrees, right-handed; multiples of 90 exact).
+  std::array<double, 3> rotate_deg{0, 0, 0};
+  // Instead of `scale`: the factor that makes the longest side (fit_mm) or the height (height_mm)
+  // that many mm, after the turns; 0: not used. At most one of scale != 1, fit_mm, height_mm.
+  double fit_mm = 0, height_mm = 0;
   bool place_on_plate = true;   // translate so that min z = 0
   bool center = true;           // translate so that the bounding box is centred on x = y = 0
   bool repair = true;           // remove degenerate and duplicate faces, orient outward
@@ -64,7 +71,8 @@ struct MeshReport {
   std::size_t file_triangles = 0;  // triangles after triangulating the file's polygons
   Unit unit = Unit::mm;            // the unit the file was read in
   UpAxis up = UpAxis::z;           // the file's up axis (turned to Z)
-  double scale_to_mm = 1.0;        // factor applied to the file's coordinates
+  std::array<double, 3> rotate_deg{0, 0, 0};  // then the turns about X, Y, Z
+  double scale_to_mm = 1.0;        // factor applied to the file's coordinates (unit, and scale, fit or height)
   Vec3 translation_mm{};           // then added to place the model (centre, plate)
   std::size_t triangles_removed = 0;  // by repairs (degenerate, duplicate, needle)
   std::size_t triangles_added = 0;    // by repairs (needle neighbours split in two)

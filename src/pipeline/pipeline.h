@@ -78,6 +78,9 @@ PrintSetup print_setup(settings::Settings s);
 // against the build volume, nozzle offsets and all, comes when the G-code is written). Throws
 // InputError(path, reason).
 void check_model_fits(const mesh::TexturedMesh& mesh, const gcode::Machine& printer, const std::string& path);
+// Warnings for a model too small to print as meant: under three layers tall, or under three line
+// widths across (a file in metres read as mm, say), each with what to do.
+std::vector<std::string> size_warnings(const mesh::TexturedMesh& mesh, const PrintSetup& setup);
 
 // The convex hull of the mesh's vertices seen from above (x, y), in the layers' frame: every
 // layer's outlines lie inside it, and every ooze shield inside it grown by the shield's distance.
