@@ -143,3 +143,44 @@ TEST(CliSlice, HelpListsTheCommand) {
 
 }  // namespace
 }  // namespace hatch3d
+
+namespace hatch3d {
+namespace {
+
+// An open surface leaves an open outline on every layer it crosses: one warning says how many,
+// on which layers and the widest gap (not one line per layer), and the report lists every one.
+TEST(CliSlice, SkippedOutlinesAreOneWarningWithACountAndTheReportListsEach) {
+  std::ostringstream obj;
+  // A closed box 10 x 10 x 3 mm at x = -15 and, at x = +15, the same box without its +y side.
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (int box = 0; box < 2; ++box) {
+    const double cx = box == 0 ? -15 : 15;
+    for (int i = 0; i < 8; ++i)
+      obj << "v " << cx + ((i & 1) ? 5 : -5) << " " << ((i & 2) ? 5 : -5) << " " << ((i & 4) ? 3 : 0) << "\n";
+    for (int q = 0; q < 6; ++q) {
+      if (box == 1 && q == 3) continue;  // the +y side
+      obj << "f";
+      for (int k = 0; k < 4; ++k) obj << " " << 8 * box + quads[q][k] + 1;
+      obj << "\n";
+    }
+  }
+  const std::string dir = test::out_dir("_skipped");
+  std::filesystem::create_directories(dir);
+  const std::string mesh = dir + "/half_open.obj", gcode = dir + "/half_open.gcode", report = dir + "/half_open.json";
+  std::ofstream(mesh) << obj.str();
+  const CliRun r = run("slice " + quoted(mesh) + " -o " + quoted(gcode) + " --report " + quoted(report) +
+                       " --set layer_height=0.2 --set first_layer_height=0.2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::size_t lines = 0;
+  std::istringstream err(r.err);
+  for (std::string line; std::getline(err, line);) lines += line.find("open outline") != std::string::npos;
+  EXPECT_EQ(lines, 1u) << r.err;
+  EXPECT_NE(r.err.find("15 open outlines skipped on 15 layers (0 to 14), the widest gap 10 mm"), std::string::npos) << r.err;
+  const auto j = nlohmann::json::parse(slurp(report));
+  ASSERT_EQ(j["skipped_outlines"].size(), 15u);
+  for (const auto& s : j["skipped_outlines"]) EXPECT_NEAR(s["gap_mm"].get<double>(), 10.0, 1e-9);
+  EXPECT_EQ(j["warnings"].size(), 1u) << j["warnings"].dump();
+}
+
+}  // namespace
+}  // namespace hatch3d

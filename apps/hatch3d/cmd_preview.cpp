@@ -412,7 +412,7 @@ class PreviewRun {
     pipeline::plan_layers(t.mesh, t.tones, tone_map, slicer, setup,
                           [&](toolpath::LayerPlan&& plan) { render::append_plan_beads(plan, in.beads); }, {}, report,
                           bar_.callback());
-    for (const auto& w : report.diagnostics) result_.warnings.emplace_back(in.mesh_path, w);
+    for (const auto& w : slice::warning_summary(report)) result_.warnings.emplace_back(in.mesh_path, w);
     clock_.lap("slice, hatch and toolpaths");
     if (in.beads.empty()) throw InputError(mesh_options_.path, "nothing to print: no layer has a bead");
   }

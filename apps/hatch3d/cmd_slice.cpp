@@ -115,7 +115,8 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
   const std::size_t hatched_skin_segments = totals.hatched_skin_segments, clamped = totals.clamped_segments;
   print_warnings(mesh_options, m.report.warnings);
   print_warnings(mesh_options, tones.warnings);
-  print_warnings(mesh_options, slice_report.diagnostics);
+  const std::vector<std::string> slice_warnings = slice::warning_summary(slice_report);
+  print_warnings(mesh_options, slice_warnings);
   print_warnings(mesh_options, size_warnings);
   if (tower.moved && !mesh_options.quiet) {
     std::cerr << "note: prime tower at the " << tower.where << " of the bed, centred at (" << settings::format_number(tower.on_bed[0])
@@ -173,9 +174,14 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
     for (const auto& [stage, seconds] : clock.laps()) runtime[stage] = seconds;
     r["runtime_s"] = runtime;
     nlohmann::json warnings = nlohmann::json::array();
-    for (const auto* list : {&m.report.warnings, &tones.warnings, &slice_report.diagnostics, &size_warnings})
+    const std::vector<std::string>* lists[] = {&m.report.warnings, &tones.warnings, &slice_warnings, &size_warnings};
+    for (const std::vector<std::string>* list : lists)
       for (const auto& w : *list) warnings.push_back(w);
     r["warnings"] = warnings;
+    nlohmann::json skipped = nlohmann::json::array();  // every one, where the warning counts them
+    for (const slice::SkippedOutline& s : slice_report.skipped)
+      skipped.push_back({{"layer", s.layer}, {"z_mm", s.z}, {"points", s.points}, {"gap_mm", s.gap_mm}});
+    r["skipped_outlines"] = skipped;
     write_file_atomically(o.report, [&](std::ostream& out) { out << r.dump(2) << "\n"; });
   }
   if (!mesh_options.quiet) {

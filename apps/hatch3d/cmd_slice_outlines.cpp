@@ -64,7 +64,7 @@ int run_slice_outlines(const MeshOptions& mesh_options, const SliceOutlinesOptio
   }
   print_warnings(mesh_options, m.report.warnings);
   print_warnings(mesh_options, tones.warnings);
-  print_warnings(mesh_options, stack.report.diagnostics);
+  print_warnings(mesh_options, slice::warning_summary(stack.report));
   if (o.timings) {
     print_timings(m.report.timings_s);
     print_timings(stack.report.timings_s);

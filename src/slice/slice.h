@@ -93,6 +93,14 @@ struct Layer {
   bool resolved = false;             // outlines crossed: replaced by their positive-winding union
 };
 
+// An open outline left out of a layer (its ends further apart than max_gap).
+struct SkippedOutline {
+  std::size_t layer = 0;
+  double z = 0;
+  std::size_t points = 0;
+  double gap_mm = 0;
+};
+
 struct SliceReport {
   std::size_t layers = 0;
   std::size_t loops = 0;
@@ -101,9 +109,15 @@ struct SliceReport {
   std::size_t skipped_open = 0;     // open outlines left out
   std::size_t vertices_on_planes = 0;  // crossings exactly at a mesh vertex
   std::size_t resolved_layers = 0;     // layers whose outlines crossed and were united
-  std::vector<std::string> diagnostics;
+  std::vector<std::string> diagnostics;  // one line per skipped outline, the first 100
+  std::vector<SkippedOutline> skipped;   // every skipped outline
   std::vector<std::pair<std::string, double>> timings_s;
 };
+
+// What a person needs to read of a report: one line per kind of problem, with its count, where
+// and the worst case (the skipped outlines: how many, on how many layers, the widest gap);
+// `report.skipped` keeps the whole list.
+std::vector<std::string> warning_summary(const SliceReport& report);
 
 struct LayerStack {
   std::vector<Layer> layers;

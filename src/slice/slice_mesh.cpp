@@ -14,6 +14,7 @@
 #include <memory>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 
 #include <CGAL/Box_intersection_d/Box_with_handle_d.h>
 #include <CGAL/box_intersection_d.h>
@@ -506,12 +507,40 @@ void add_to_report(const Layer& layer, SliceReport& r) {
   r.skipped_open += layer.skipped.size();
   r.resolved_layers += layer.resolved ? 1 : 0;
   for (const OpenOutline& s : layer.skipped) {
+    r.skipped.push_back({layer.index, layer.z, s.points, s.gap_mm});
     if (r.diagnostics.size() < 100) {
       r.diagnostics.push_back("layer " + std::to_string(layer.index) + " (z " + std::to_string(layer.z) +
                               " mm): open outline of " + std::to_string(s.points) + " points with a gap of " +
                               std::to_string(s.gap_mm) + " mm skipped");
     }
   }
+}
+
+std::vector<std::string> warning_summary(const SliceReport& r) {
+  std::vector<std::string> out;
+  if (r.skipped.empty()) return out;
+  const SkippedOutline* widest = &r.skipped[0];
+  std::size_t layers = 0, first = r.skipped[0].layer, last = first, previous = static_cast<std::size_t>(-1);
+  for (const SkippedOutline& s : r.skipped) {
+    if (s.gap_mm > widest->gap_mm) widest = &s;
+    if (s.layer != previous) ++layers;
+    previous = s.layer;
+    first = std::min(first, s.layer), last = std::max(last, s.layer);
+  }
+  const auto mm = [](double v) {
+    std::ostringstream t;
+    t << std::round(v * 1000) / 1000;
+    return t.str();
+  };
+  std::ostringstream line;
+  line << r.skipped.size() << " open outline" << (r.skipped.size() == 1 ? "" : "s") << " skipped on " << layers << " layer"
+       << (layers == 1 ? "" : "s");
+  if (layers > 1) line << " (" << first << " to " << last << ")";
+  line << ", the widest gap " << mm(widest->gap_mm) << " mm (layer " << widest->layer << ", z " << mm(widest->z) << " mm, "
+       << widest->points << " points): the surface has holes there; gaps up to max_gap are closed, wider ones are "
+       << "left out";
+  out.push_back(line.str());
+  return out;
 }
 
 LayerStack slice_mesh(const mesh::TexturedMesh& m, const SliceOptions& options) {
