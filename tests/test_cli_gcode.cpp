@@ -21,6 +21,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -1228,6 +1229,57 @@ TEST(CliGcode, PrintOffTheBedFailsAfterPlanningAndKeepsTheEarlierFile) {
   fs::create_directories(dir);
   expect_refused(plaque_args("--profile generic-dual-marlin --set object_x=110 --set prime_tower=false --set skirt_loops=0"),
                  dir + "/out.gcode", dir, false);
+}
+
+}  // namespace
+}  // namespace hatch3d
+
+namespace hatch3d {
+namespace {
+
+// The tool that prints each layer, from ;LAYER:n to the last T before its first extrusion.
+std::vector<int> tools_by_layer(const std::string& gcode) {
+  std::vector<int> tools;
+  std::istringstream in(gcode);
+  int tool = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(";LAYER:", 0) == 0) tools.push_back(-1);
+    if (line.size() >= 2 && line[0] == 'T' && std::isdigit(static_cast<unsigned char>(line[1]))) tool = line[1] - '0';
+    if (!tools.empty() && tools.back() < 0 && line.rfind("G1 ", 0) == 0 && line.find(" E") != std::string::npos) tools.back() = tool;
+  }
+  return tools;
+}
+
+// --black-extruder N: the tool N prints the black layers (the first, by default), its colour and
+// material are the darker filament's, and the summary line says which tool holds which colour;
+// naming the extruder that already holds black changes nothing.
+TEST(CliGcode, BlackExtruderPutsTheDarkFilamentOnThatTool) {
+  const std::string mesh = test::project_data("samples/cube/cube.obj");
+  const std::string dir = test::out_dir("_black_extruder");
+  std::filesystem::create_directories(dir);
+  const auto slice = [&](const std::string& name, const std::string& options) {
+    const test::CliRun r = test::run_cli("slice " + test::quoted(mesh) + " -o " + test::quoted(dir + "/" + name + ".gcode") +
+                                         " --set layer_height=0.3 --set first_layer_height=0.3 " + options);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return std::make_pair(r, test::slurp(dir + "/" + name + ".gcode"));
+  };
+  const auto [plain_run, plain] = slice("plain", "");
+  const auto [one_run, one] = slice("one", "--black-extruder 1");
+  const auto [zero_run, zero] = slice("zero", "--black-extruder 0");
+  const std::vector<int> by_default = tools_by_layer(plain), swapped = tools_by_layer(one);
+  ASSERT_GE(by_default.size(), 4u);
+  ASSERT_EQ(by_default.size(), swapped.size());
+  EXPECT_EQ(by_default[0], 0);  // the first layer is black, on the tool with the dark filament
+  for (std::size_t i = 0; i < by_default.size(); ++i) EXPECT_EQ(swapped[i], 1 - by_default[i]) << "layer " << i;
+  EXPECT_NE(one.find(";SETTING extruder1.colour = #333333"), std::string::npos);
+  EXPECT_NE(one.find(";SETTING extruder1.material = black PLA"), std::string::npos);
+  EXPECT_NE(one_run.err.find("T0 white "), std::string::npos) << one_run.err;
+  EXPECT_NE(one_run.err.find("T1 black "), std::string::npos) << one_run.err;
+  EXPECT_EQ(tools_by_layer(zero), by_default);
+  const test::CliRun bad = test::run_cli("slice " + test::quoted(mesh) + " -o " + test::quoted(dir + "/bad.gcode") + " --black-extruder 2");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.err.rfind("error: --black-extruder: ", 0), 0u) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/bad.gcode"));
 }
 
 }  // namespace

@@ -188,8 +188,10 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
     const double minutes = summary.time_s / 60.0;
     std::cerr << o.output << ": " << summary.layers << " layers, " << summary.tool_changes << " tool changes, about "
               << static_cast<long>(std::lround(minutes)) << " min";
-    for (std::size_t e = 0; e < summary.filament_mm.size(); ++e)
-      std::cerr << ", T" << e << " " << std::lround(summary.filament_mm[e]) << " mm";
+    for (std::size_t e = 0; e < summary.filament_mm.size(); ++e) {
+      const bool black = static_cast<int>(e) == filament.dark_extruder, white = static_cast<int>(e) == filament.light_extruder;
+      std::cerr << ", T" << e << (black ? " black " : white ? " white " : " ") << std::lround(summary.filament_mm[e]) << " mm";
+    }
     if (clamped > 0) std::cerr << ", " << clamped << " skin segments at a speed limit";
     std::cerr << "\n";
   }

@@ -18,6 +18,10 @@ void add_settings_options(CLI::App& command, SettingsOptions& o) {
   // One value per --set, so a positional argument after it is not taken as a second value.
   command.add_option("--set", o.overrides, "Set one setting, key=value (repeatable; after the profile)")
       ->allow_extra_args(false);
+  command.add_option("--black-extruder", o.black_extruder,
+                     "The extruder (0 or 1) that holds the black (darker) filament: the other holds the white; when the "
+                     "profile has them the other way round, the two extruders' colour, material and temperatures change places")
+      ->type_name("N");
 }
 
 std::string option_name(const std::string& key) {
@@ -59,7 +63,11 @@ void apply_setting_option(settings::Settings& s, const std::string& key, const s
   if (value) s.set(key, *value, option_name(key));
 }
 
-settings::Settings read_settings(const SettingsOptions& o) { return pipeline::read_settings(o.profile, o.overrides); }
+settings::Settings read_settings(const SettingsOptions& o) {
+  settings::Settings s = pipeline::read_settings(o.profile, o.overrides);
+  if (o.black_extruder) pipeline::put_black_on(s, *o.black_extruder, "--black-extruder");
+  return s;
+}
 
 pipeline::PrintSetup print_setup(const SettingsOptions& options, const MeshOptions& mesh_options,
                                  const SliceCliOptions& slicing, bool no_hatching) {

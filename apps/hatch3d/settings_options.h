@@ -18,9 +18,10 @@ namespace hatch3d::cli {
 struct SettingsOptions {
   std::string profile;                 // a file, or the name of a shipped profile
   std::vector<std::string> overrides;  // "key=value", applied in order after the profile
+  std::optional<int> black_extruder;   // --black-extruder N: N holds the darker filament
 };
 
-// --profile FILE|NAME and --set key=value (repeatable).
+// --profile FILE|NAME, --set key=value (repeatable) and --black-extruder N.
 void add_settings_options(CLI::App& command, SettingsOptions& options);
 
 // Command-line options that are settings are declared by the setting's key alone: the option's
@@ -37,7 +38,7 @@ CLI::Option* add_setting_option(CLI::App& command, const std::string& key, T& st
 // A given option's value into `settings` as --set would put it (over the profile and --set), an
 // error naming the option as typed.
 void apply_setting_option(settings::Settings& settings, const std::string& key, const std::optional<std::string>& value);
-// The defaults, then the profile, then the overrides. Throws InputError.
+// The defaults, then the profile, then the overrides, then --black-extruder. Throws InputError.
 settings::Settings read_settings(const SettingsOptions& options);
 
 // The settings from the options (the profile, --set, then the mesh's tone options, the slicing

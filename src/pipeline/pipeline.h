@@ -54,6 +54,11 @@ struct Filaments {
   colour::Srgb dark = tone::kDefaultDark, light = tone::kDefaultLight;
 };
 Filaments filaments(const settings::Settings& s);
+// Makes `extruder` (0 or 1) the one with the darker filament: when the other holds it, the two
+// extruders' filament settings change places (colour, material and the material's three
+// temperatures), each recorded with `origin` as where it was set. Throws InputError(origin, ...)
+// for another extruder number.
+void put_black_on(settings::Settings& s, int extruder, const std::string& origin);
 // The tone model (tone_model, tone_range, the filaments' colours) for tones of `source`.
 tone::ToneSettings tone_settings(const settings::Settings& s, texture::ToneSource source);
 gcode::Machine machine(const settings::Settings& s);

@@ -70,6 +70,17 @@ Filaments filaments(const Settings& s) {
   return f;
 }
 
+void put_black_on(Settings& s, int extruder, const std::string& origin) {
+  if (extruder != 0 && extruder != 1) throw InputError(origin, "the extruder holding black is 0 or 1, not " + std::to_string(extruder));
+  if (filaments(s).dark_extruder == extruder) return;
+  for (const char* name : {"colour", "material", "print_temperature", "initial_temperature", "standby_temperature"}) {
+    const std::string a = extruder_key(0, name), b = extruder_key(1, name);
+    const std::string va = s.value_text(a), vb = s.value_text(b);
+    s.set(a, vb, origin);
+    s.set(b, va, origin);
+  }
+}
+
 tone::ToneSettings tone_settings(const Settings& s, texture::ToneSource source) {
   tone::ToneSettings t = tone::settings_table().read(s);
   const Filaments f = filaments(s);
