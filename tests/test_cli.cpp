@@ -90,6 +90,32 @@ TEST(Cli, OrientationAndSizeOptions) {
   }
 }
 
+// A mesh with UVs and no image to read (an OBJ without its MTL): a warning that says so and what
+// to do; --texture IMG gives every such face the image; a missing image or a mesh without UVs is
+// refused, naming --texture.
+TEST(Cli, UvsWithoutAnImageWarnAndTextureGivesOne) {
+  const std::string obj = test::write_temp("uv_only.obj",
+                                           "v 0 0 0\nv 10 0 0\nv 0 10 0\nv 0 0 10\nvt 0 0\nvt 1 0\nvt 0 1\n"
+                                           "f 1/1 3/3 2/2\nf 1/1 2/2 4/3\nf 2/2 3/3 4/1\nf 3/3 1/1 4/2\n");
+  const CliRun bare = run("info " + quoted(obj));
+  ASSERT_EQ(bare.code, 0) << bare.err;
+  EXPECT_NE(bare.err.find("4 of 4 faces have UVs but no material or image to read"), std::string::npos) << bare.err;
+  EXPECT_NE(bare.err.find("--texture IMG"), std::string::npos) << bare.err;
+  EXPECT_EQ(nlohmann::json::parse(bare.out)["tone_from"]["default_grey"].get<int>(), 4);
+  const std::string png = test::project_data("samples/cube/cube.png");
+  const CliRun given = run("info --texture " + quoted(png) + " " + quoted(obj));
+  ASSERT_EQ(given.code, 0) << given.err;
+  EXPECT_EQ(given.err, "");
+  EXPECT_EQ(nlohmann::json::parse(given.out)["tone_from"]["texture"].get<int>(), 4);
+  const CliRun missing = run("info --texture /nonexistent.png " + quoted(obj));
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_EQ(missing.err.rfind("error: --texture: /nonexistent.png: no such file", 0), 0u) << missing.err;
+  const std::string no_uv = test::write_temp("no_uv.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n");
+  const CliRun nothing = run("info --texture " + quoted(png) + " " + quoted(no_uv));
+  EXPECT_EQ(nothing.code, 2);
+  EXPECT_EQ(nothing.err.rfind("error: --texture: the mesh has no UVs", 0), 0u) << nothing.err;
+}
+
 TEST(Cli, MissingTextureIsAWarningNotAFailure) {
   const std::string obj = test::write_temp("notex.obj", "mtllib notex.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl a\nf 1/1 2/1 3/1\n");
   test::write_temp("notex.mtl", "newmtl a\nKd 0.2 0.2 0.2\nmap_Kd missing.png\n");

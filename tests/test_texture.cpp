@@ -826,11 +826,14 @@ TEST(PrepareTones, BaseColourAndDefaultGrey) {
   TexturedMesh m = two_triangles();
   m.materials = {{"clay", {0.2, 0.4, 0.6, 1}, -1}};
   m.triangle_material = {0, -1};
-  m.has_uv = {1, 1};  // UVs without a texture do not matter
+  m.has_uv = {1, 1};  // UVs without a texture: the coloured face is as meant, the grey one is warned of
   ToneOptions options;
   options.default_grey = 0.3;
   const MeshTones tones = prepare_tones(m, options);
-  EXPECT_TRUE(tones.warnings.empty());
+  ASSERT_EQ(tones.warnings.size(), 1u);
+  EXPECT_EQ(tones.warnings[0].rfind("1 of 2 faces have UVs but no material or image to read", 0), 0u) << tones.warnings[0];
+  m.has_uv = {1, 0};  // without UVs nothing was expected of the grey face
+  EXPECT_TRUE(prepare_tones(m, options).warnings.empty());
   EXPECT_EQ(tones.origin[0], ToneOrigin::base_color);
   EXPECT_EQ(tones.origin[1], ToneOrigin::default_grey);
   EXPECT_EQ(tones.stats.from_base_color, 1u);

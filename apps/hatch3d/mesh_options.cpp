@@ -42,6 +42,9 @@ void add_mesh_options(CLI::App& command, MeshOptions& o, bool self_intersection_
   }
   add_setting_option(command, "tone_source", o.tone_source);
   add_setting_option(command, "default_grey", o.default_grey);
+  command.add_option("--texture", o.texture,
+                     "An image for the faces that have UVs but no texture in the file (an OBJ without its MTL, a PLY)")
+      ->type_name("IMG");
   command.add_flag("-q,--quiet", o.quiet, "Print no warnings or progress");
 }
 
@@ -102,6 +105,7 @@ LoadedMesh load_with_tones(const MeshOptions& options, const mesh::LoadOptions& 
   with_progress.progress = progress;
   LoadedMesh loaded;
   loaded.mesh = mesh::load_mesh(options.path, with_progress);
+  if (!options.texture.empty()) mesh::use_texture(loaded.mesh, options.texture, "--texture");
   if (progress) progress("reading textures", 1.0);
   loaded.tones = texture::prepare_tones(loaded.mesh, tone);
   return loaded;

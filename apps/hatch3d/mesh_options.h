@@ -19,6 +19,7 @@ struct MeshOptions {
   std::string unit = "auto";
   std::string up = "auto";
   std::string rotate;  // "X,Y,Z" degrees; empty: none
+  std::string texture;  // --texture IMG: the image for faces with UVs and no textured material
   double scale = 1.0;
   std::optional<double> fit, height;  // mm: longest side, or height, instead of --scale
   bool no_center = false;

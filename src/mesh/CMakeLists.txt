@@ -12,7 +12,8 @@ add_library(hatch3d_mesh STATIC
   is_oriented_manifold.cpp
   check_and_repair.cpp
   build_surface_mesh.cpp
-  opposite_corners.cpp)
+  opposite_corners.cpp
+  use_texture.cpp)
 hatch3d_public_headers(hatch3d_mesh mesh mesh.h)
 include(CGAL_TBB_support)
 target_link_libraries(hatch3d_mesh

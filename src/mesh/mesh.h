@@ -131,6 +131,11 @@ std::vector<std::uint32_t> opposite_corners(const TexturedMesh& mesh);
 // Loads, welds, triangulates, places and validates `path`. Throws InputError.
 TexturedMesh load_mesh(const std::string& path, const LoadOptions& options = {});
 
+// Gives every face that has UVs but no textured material the image at `image_path` (a new
+// material, white, with that texture); returns how many faces. Throws InputError(origin, reason)
+// when the file is missing or the mesh has no UVs.
+std::size_t use_texture(TexturedMesh& mesh, const std::string& image_path, const std::string& origin);
+
 // Parses "mm", "cm", "m", "in", "auto" / "y", "z", "auto"; throws InputError(setting, reason).
 Unit parse_unit(const std::string& text);
 UpAxis parse_up_axis(const std::string& text);

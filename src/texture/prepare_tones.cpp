@@ -142,6 +142,20 @@ MeshTones prepare_tones(const mesh::TexturedMesh& mesh, const ToneOptions& optio
     }
     tones.origin[t] = origin;
   }
+  // UVs with nothing to read them from and no colour either (an OBJ without its MTL): the whole
+  // part would print in default_grey without a word. A texture named but unreadable has its own
+  // warning above; faces with a material colour are taken as meant.
+  bool texture_named = false;
+  for (const mesh::Material& material : mesh.materials) texture_named = texture_named || material.texture >= 0;
+  std::size_t grey_with_uv = 0;
+  for (std::size_t t = 0; t < n_triangles; ++t) {
+    grey_with_uv += t < mesh.has_uv.size() && mesh.has_uv[t] && tones.origin[t] == ToneOrigin::default_grey;
+  }
+  if (!texture_named && grey_with_uv > 0) {
+    tones.warnings.push_back(std::to_string(grey_with_uv) + " of " + std::to_string(n_triangles) +
+                             " faces have UVs but no material or image to read: they print in default_grey; give the "
+                             "image with --texture IMG");
+  }
   return tones;
 }
 
