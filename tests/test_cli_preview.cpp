@@ -620,6 +620,16 @@ TEST(CliPreview, BadInputsGiveOneLineExitTwoAndNoFile) {
   expect_refused(test::quoted(empty), empty, dir);
   expect_refused(test::quoted(nan), nan, dir);
   expect_refused(test::quoted(orphan) + " --compare", orphan, dir);
+  // A G-code whose ;Source: mesh is gone (sliced elsewhere, or moved): the mesh is named, and
+  // the error says what to give.
+  const std::string gone_mesh = inputs + "/gone.obj", gone = inputs + "/gone.gcode";
+  fs::copy_file(test::project_data("samples/cube/cube.obj"), gone_mesh, fs::copy_options::overwrite_existing);
+  ASSERT_EQ(test::run_cli("slice -q " + test::quoted(gone_mesh) + " -o " + test::quoted(gone) +
+                          " --set layer_height=0.3 --set first_layer_height=0.3").code, 0);
+  fs::remove(gone_mesh);
+  expect_refused(test::quoted(gone) + " --compare", gone_mesh, dir);
+  EXPECT_NE(test::run_cli("preview " + test::quoted(gone) + " --compare -o " + test::quoted(dir + "/g.png")).err.find("--mesh FILE"),
+            std::string::npos);
   expect_refused(test::quoted(orphan) + " --profile ultimaker3", "--profile", dir);
   expect_refused(plaque + " --view sideways", "--view", dir);
   expect_refused(plaque + " --view 0,100", "--view", dir);

@@ -359,6 +359,12 @@ class PreviewRun {
       if (in.mesh_path.empty()) {
         throw InputError(mesh_options_.path, "names no mesh (no ;Source: line): give the textured mesh with --mesh FILE");
       }
+      std::error_code ec;
+      if (o_.mesh.empty() && !std::filesystem::exists(in.mesh_path, ec)) {
+        // Neither from here nor beside the G-code: the file was sliced elsewhere, or moved.
+        throw InputError(in.mesh_path, "no such file (the mesh the G-code's ;Source: line names, looked for from here and "
+                                       "beside the G-code): give the textured mesh with --mesh FILE");
+      }
     }
     return in;
   }
