@@ -632,6 +632,17 @@ TEST(CliPreview, BadInputsGiveOneLineExitTwoAndNoFile) {
             std::string::npos);
   expect_refused(test::quoted(orphan) + " --profile ultimaker3", "--profile", dir);
   expect_refused(plaque + " --view sideways", "--view", dir);
+  // A PNG under another format's name: refused, naming the .png to use.
+  {
+    const test::CliRun jpg = test::run_cli("preview " + plaque + " -o " + test::quoted(dir + "/picture.JPG"));
+    EXPECT_EQ(jpg.code, 2);
+    EXPECT_EQ(jpg.err.rfind("error: -o: " + dir + "/picture.JPG: preview writes PNG pictures, not jpg; name the file " + dir +
+                                "/picture.png",
+                            0),
+              0u)
+        << jpg.err;
+    EXPECT_FALSE(fs::exists(dir + "/picture.JPG"));
+  }
   expect_refused(plaque + " --view 0,100", "--view", dir);
   expect_refused(plaque + " --px-per-mm 0", "--px-per-mm", dir);
   expect_refused(plaque + " --px-per-mm nan", "--px-per-mm", dir);

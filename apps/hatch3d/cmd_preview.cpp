@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cctype>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -216,7 +217,23 @@ double pixels_per_mm(const PreviewOptions& o) {
 }
 
 // Every file to be written can be, and the metrics do not overwrite the picture.
+// A picture named as another format than the PNG written would mislead every program that opens
+// it by its name: refused, with the name to use.
+void check_png_name(const std::string& path, const std::string& option) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const char* other : {".jpg", ".jpeg", ".jpe", ".tif", ".tiff", ".bmp", ".gif", ".webp", ".exr", ".tga", ".pgm", ".ppm",
+                            ".pnm", ".svg", ".pdf", ".hdr", ".jxl", ".avif", ".heic"}) {
+    if (ext == other) {
+      throw InputError(option, path + ": preview writes PNG pictures, not " + ext.substr(1) + "; name the file " +
+                                   std::filesystem::path(path).replace_extension(".png").string());
+    }
+  }
+}
+
 void check_outputs_writable(const PreviewOptions& o, const std::string& metrics) {
+  check_png_name(o.output, "-o");
+  if (!o.lightness.empty()) check_png_name(o.lightness, "--lightness");
   check_can_write(o.output);
   if (!metrics.empty()) {
     check_can_write(metrics);
