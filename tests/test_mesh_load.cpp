@@ -264,6 +264,17 @@ TEST(MeshLoad, FitAndHeightScaleToTheSizeAsked) {
   }
 }
 
+// What assimp logs of skeletons and animations (the grail's "[SMD/VTA] Bone index overflow" on
+// every command) does not concern the printed mesh and is not passed on as a warning.
+TEST(MeshLoad, AssimpsWordsOnBonesAreNotWarnings) {
+  const std::string grail = shared_data("textured/holy_grail/holy_grailref.smd");
+  HATCH3D_REQUIRE_SHARED(grail);
+  for (const std::string& w : load_mesh(grail).report.warnings) {
+    EXPECT_EQ(w.find("Bone"), std::string::npos) << w;
+    EXPECT_EQ(w.find("SMD/VTA"), std::string::npos) << w;
+  }
+}
+
 // AC3D is Y up by its specification: `auto` turns it.
 TEST(MeshLoad, Ac3dIsYUp) {
   const std::string ac = shared_data("textured/earth_sphere/AC/SphereWithLight.ac");

@@ -102,6 +102,15 @@ bool says_index_out_of_range(const std::string& line) {
          line.find("outside the allowed range") != std::string::npos;
 }
 
+bool about_animation_only(const std::string& line) {
+  std::string lower;
+  for (char c : line) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const char* word : {"bone", "skeleton", "animation", "[smd/vta]"}) {
+    if (lower.find(word) != std::string::npos) return true;
+  }
+  return false;
+}
+
 void reserve(TexturedMesh& m, std::size_t triangles) {
   if (triangles <= m.triangles.capacity()) return;
   m.triangles.reserve(triangles);
@@ -283,9 +292,12 @@ FileConventions import_assimp(const std::string& path, TexturedMesh& out) {
     reason = reason.substr(0, reason.find('\n'));
     throw InputError(path, "cannot read: " + reason);
   }
+  std::set<std::string> said;
   for (const std::string& line : log.lines) {
     if (says_index_out_of_range(line)) throw InputError(path, "indices out of range: " + line);
-    out.report.warnings.push_back(line);
+    // Skeletons and animations are not printed: what assimp says of them does not concern the mesh.
+    if (about_animation_only(line)) continue;
+    if (said.insert(line).second) out.report.warnings.push_back(line);  // each line once
   }
   if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mRootNode == nullptr) {
     throw InputError(path, "no faces (the file holds no complete mesh)");
