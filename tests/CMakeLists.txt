@@ -35,7 +35,7 @@ add_dependencies(test_cli_slice hatch3d)
 hatch3d_test(test_cli_hatch SOURCES test_cli_hatch.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_hatch hatch3d)
 hatch3d_test(test_slice SOURCES test_slice.cpp slice_checks.h LIBS hatch3d_slice hatch3d_polygon CGAL::CGAL)
-hatch3d_test(test_toolpath SOURCES test_toolpath.cpp LIBS hatch3d_toolpath)
+hatch3d_test(test_toolpath SOURCES test_toolpath.cpp hatched_prism.h LIBS hatch3d_toolpath)
 hatch3d_test(test_settings SOURCES test_settings.cpp LIBS hatch3d_pipeline nlohmann_json::nlohmann_json)
 add_dependencies(test_settings hatch3d)
 hatch3d_test(test_toolpath_lines SOURCES test_toolpath_lines.cpp LIBS hatch3d_toolpath hatch3d_polygon)
@@ -62,7 +62,7 @@ hatch3d_test(test_study SOURCES test_study.cpp cli_run.h LIBS hatch3d_study)
 add_dependencies(test_study hatch3d)
 target_compile_options(test_geometry PRIVATE -Wno-maybe-uninitialized)  # inside Boost.Geometry
 # Rules a mutation run (scripts/mutate) found unpinned: unit level, and end to end through the CLI.
-hatch3d_test(test_pinned_rules SOURCES test_pinned_rules.cpp gcode_moves.h LIBS hatch3d_hatch hatch3d_toolpath hatch3d_gcode)
+hatch3d_test(test_pinned_rules SOURCES test_pinned_rules.cpp gcode_moves.h hatched_prism.h LIBS hatch3d_hatch hatch3d_toolpath hatch3d_gcode)
 # The prime tower against the part: placement, a place given by hand, no room (end to end).
 hatch3d_test(test_cli_tower SOURCES test_cli_tower.cpp cli_run.h gcode_moves.h obj_text.h LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_tower hatch3d)

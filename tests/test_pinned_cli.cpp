@@ -167,6 +167,18 @@ TEST(PinnedEndToEnd, Eq2SlopesFacingUpAndDownShowTheToneInTheirLayersBands) {
   EXPECT_NEAR(white_down / all_down, L, 0.005) << "white share of the bands facing down";
 }
 
+// hatch-outlines of a real model of ../shared/data with 0.2 mm layers, the paper's tone model, a
+// uniform tone 0.8 and eq. 2 alone (plus `options`): its hatched.json.
+nlohmann::json hatched_real_model(const std::string& mesh, const std::string& name, const char* scale, const std::string& options) {
+  const std::string dir = test::out_dir(std::string("_") + (name.c_str() + 9));
+  const test::CliRun r = test::run_cli("hatch-outlines -q " + test::quoted(mesh) + " -o " + test::quoted(dir) + " --scale " + scale +
+                                       " --set layer_height=0.2 --set first_layer_height=0.2"
+                                       " --set tone_model=paper --set default_grey=0.8 --set hatch_blend=sum"
+                                       " --set vertical_hatching=false" + options);
+  EXPECT_EQ(r.code, 0) << r.err;
+  return r.code == 0 ? nlohmann::json::parse(test::slurp(dir + "/hatched.json")) : nlohmann::json();
+}
+
 // Real models without texture (every face the default grey), of ../shared/data: hatched for a
 // light tone with eq. 2 alone, every white layer is pushed out and every black one pulled in,
 // wherever the surface faces: hatched.json's offsets of white layers never fall below C, those of
@@ -177,13 +189,8 @@ TEST(PinnedEndToEnd, Eq2UniformlyLightRealModelsPushWhiteLayersOutOnOverhangsToo
     SCOPED_TRACE(name);
     const std::string mesh = test::shared_data(name);
     HATCH3D_REQUIRE_SHARED(mesh);
-    const std::string dir = test::out_dir(std::string("_") + (name + 9));
-    const test::CliRun r = test::run_cli("hatch-outlines -q " + test::quoted(mesh) + " -o " + test::quoted(dir) + " --scale " + scale +
-                                         " --set layer_height=0.2 --set first_layer_height=0.2"
-                                         " --set tone_model=paper --set default_grey=0.8 --set hatch_blend=sum"
-                                         " --set vertical_hatching=false");
-    ASSERT_EQ(r.code, 0) << r.err;
-    const auto j = nlohmann::json::parse(test::slurp(dir + "/hatched.json"));
+    const auto j = hatched_real_model(mesh, name, scale, "");
+    ASSERT_FALSE(j.is_null());
     const double c = j["settings"]["static_offset_mm"].get<double>();
     std::size_t layers = 0;
     for (const auto& l : j["layers"]) {
@@ -238,13 +245,8 @@ TEST(PinnedEndToEnd, Eq2RealModelsOffsetsStayWithinTheMaxSlopeBound) {
     SCOPED_TRACE(name);
     const std::string mesh = test::shared_data(name);
     HATCH3D_REQUIRE_SHARED(mesh);
-    const std::string dir = test::out_dir(std::string("_") + (name + 9));
-    const test::CliRun r = test::run_cli("hatch-outlines -q " + test::quoted(mesh) + " -o " + test::quoted(dir) + " --scale " + scale +
-                                         " --set layer_height=0.2 --set first_layer_height=0.2"
-                                         " --set tone_model=paper --set default_grey=0.8 --set hatch_blend=sum"
-                                         " --set vertical_hatching=false --set diagonal_weight=1 --set max_slope=60");
-    ASSERT_EQ(r.code, 0) << r.err;
-    const auto j = nlohmann::json::parse(test::slurp(dir + "/hatched.json"));
+    const auto j = hatched_real_model(mesh, name, scale, " --set diagonal_weight=1 --set max_slope=60");
+    ASSERT_FALSE(j.is_null());
     const double c = j["settings"]["static_offset_mm"].get<double>();
     const double bound = 0.5 * (2 * 0.8 - 1) * 0.2 * std::tan(60 * kPi / 180);
     double widest = 0;

@@ -27,6 +27,7 @@
 #include "gcode/gcode.h"
 #include "gcode_moves.h"
 #include "hatch/hatch.h"
+#include "hatched_prism.h"
 #include "toolpath/toolpath.h"
 
 namespace hatch3d {
@@ -139,18 +140,7 @@ TEST(PinnedFoldBack, ARoundingFoldBackInAStraightEdgeLeavesItsOffsetStraight) {
 
 // ---- Eq. 4: the width of a segment from the tone over that segment ----
 
-std::vector<hatch::HatchedLayer> prism(const std::vector<hatch::Region>& regions, std::size_t count) {
-  std::vector<hatch::HatchedLayer> layers(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    layers[i].index = i;
-    layers[i].z_bottom = 0.1 * static_cast<double>(i);
-    layers[i].z_top = layers[i].z_bottom + 0.1;
-    layers[i].z = layers[i].z_bottom + 0.05;
-    layers[i].colour = i % 2 == 0 ? hatch::Colour::black : hatch::Colour::white;
-    layers[i].regions = regions;
-  }
-  return layers;
-}
+using test::prism;
 
 // A 20 mm square whose top and bottom show a tone rising linearly from 0.1 to 0.9 along x.
 // Eq. 4 gives each segment the tone averaged over it: over a linear ramp, the mean of the

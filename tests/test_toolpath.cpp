@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include "core/error.h"
+#include "hatched_prism.h"
 #include "toolpath/toolpath.h"
 
 namespace hatch3d::toolpath {
@@ -20,19 +21,7 @@ hatch::Region square(double cx, double cy, double side) {
   return {{{cx - h, cy - h}, {cx + h, cy - h}, {cx + h, cy + h}, {cx - h, cy + h}}, {}};
 }
 
-// A prism of `count` layers of 0.1 mm whose every layer is `regions`, colours by parity.
-std::vector<hatch::HatchedLayer> prism(const std::vector<hatch::Region>& regions, std::size_t count) {
-  std::vector<hatch::HatchedLayer> layers(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    layers[i].index = i;
-    layers[i].z_bottom = 0.1 * static_cast<double>(i);
-    layers[i].z_top = layers[i].z_bottom + 0.1;
-    layers[i].z = layers[i].z_bottom + 0.05;
-    layers[i].colour = i % 2 == 0 ? hatch::Colour::black : hatch::Colour::white;
-    layers[i].regions = regions;
-  }
-  return layers;
-}
+using test::prism;
 
 double ring_area(const std::vector<Vec2>& p) {
   double a = 0;

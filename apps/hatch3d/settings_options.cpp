@@ -30,9 +30,18 @@ std::string option_name(const std::string& key) {
   return name;
 }
 
-std::string setting_help(const std::string& key) {
+namespace {
+
+const settings::SettingInfo& info_of(const std::string& key) {
   const settings::SettingInfo* info = settings::find_setting(key);
   if (info == nullptr) throw std::logic_error("no setting " + key + " for an option");
+  return *info;
+}
+
+}  // namespace
+
+std::string setting_help(const std::string& key) {
+  const settings::SettingInfo* info = &info_of(key);
   std::string meaning = info->meaning;
   // A sentence starts with a capital, unless it starts with a key (hatch_blend ...).
   const std::string first_word = meaning.substr(0, meaning.find(' '));
@@ -46,8 +55,7 @@ std::string setting_help(const std::string& key) {
 }
 
 std::string setting_value_name(const std::string& key) {
-  const settings::SettingInfo* info = settings::find_setting(key);
-  if (info == nullptr) throw std::logic_error("no setting " + key + " for an option");
+  const settings::SettingInfo* info = &info_of(key);
   if (info->or_auto) return "NUMBER|" + info->auto_word;
   switch (info->type) {
     case settings::Type::number: return "NUMBER";

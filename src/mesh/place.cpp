@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/setting_table.h"
 #include "internal/import.h"
 
 namespace hatch3d::mesh::detail {
@@ -90,13 +91,6 @@ Box used_box(const TexturedMesh& mesh, const std::vector<std::uint8_t>& used) {
   return b;
 }
 
-std::string mm_text(double v) {
-  std::string t = std::to_string(v);
-  while (!t.empty() && t.back() == '0') t.pop_back();
-  if (!t.empty() && t.back() == '.') t.pop_back();
-  return t;
-}
-
 }  // namespace
 
 void require_finite_positions(const TexturedMesh& mesh) {
@@ -155,7 +149,7 @@ void place(TexturedMesh& mesh, const FileConventions& file, const LoadOptions& o
     const char* option = options.fit_mm > 0 ? "--fit" : "--height";
     if (!(side > 0) || !std::isfinite(side)) {
       throw InputError(option, std::string("the model has no ") + (options.fit_mm > 0 ? "size" : "height") + " to scale to " +
-                                   mm_text(options.fit_mm > 0 ? options.fit_mm : options.height_mm) + " mm");
+                                   settings::format_number(options.fit_mm > 0 ? options.fit_mm : options.height_mm) + " mm");
     }
     const double to_size = (options.fit_mm > 0 ? options.fit_mm : options.height_mm) / side;
     for (Vec3& p : mesh.positions) p = {p[0] * to_size, p[1] * to_size, p[2] * to_size};

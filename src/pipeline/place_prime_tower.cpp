@@ -42,7 +42,8 @@ double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
 // the other); else the least distance from a corner of one to an edge of the other, a construction
 // in double (a clearance in mm, not a topological decision).
 double distance_between(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
-  const auto edges = [](const std::vector<Vec2>& ring) { return ring.size() < 2 ? ring.size() : ring.size() == 2 ? 1 : ring.size(); };
+  // A segment has one edge, a point one of length 0.
+  const auto edges = [](const std::vector<Vec2>& ring) { return ring.size() == 2 ? std::size_t{1} : ring.size(); };
   for (std::size_t i = 0; i < edges(a); ++i) {
     for (std::size_t j = 0; j < edges(b); ++j) {
       if (polygon::segments_meet(a[i], a[(i + 1) % a.size()], b[j], b[(j + 1) % b.size()])) return 0;
@@ -51,12 +52,9 @@ double distance_between(const std::vector<Vec2>& a, const std::vector<Vec2>& b) 
   if (a.size() >= 3 && !b.empty() && polygon::locate(a, b[0]) != polygon::Location::outside) return 0;
   if (b.size() >= 3 && !a.empty() && polygon::locate(b, a[0]) != polygon::Location::outside) return 0;
   double d = std::numeric_limits<double>::infinity();
-  const auto from_corners = [&d](const std::vector<Vec2>& corners, const std::vector<Vec2>& ring) {
+  const auto from_corners = [&](const std::vector<Vec2>& corners, const std::vector<Vec2>& ring) {
     for (const Vec2& p : corners) {
-      if (ring.size() == 1) d = std::min(d, std::hypot(p[0] - ring[0][0], p[1] - ring[0][1]));
-      for (std::size_t j = 0; ring.size() >= 2 && j < (ring.size() == 2 ? 1 : ring.size()); ++j) {
-        d = std::min(d, distance_to_segment(p, ring[j], ring[(j + 1) % ring.size()]));
-      }
+      for (std::size_t j = 0; j < edges(ring); ++j) d = std::min(d, distance_to_segment(p, ring[j], ring[(j + 1) % ring.size()]));
     }
   };
   from_corners(a, b);
@@ -120,7 +118,8 @@ TowerPlacement place_prime_tower(PrintSetup& setup, const mesh::TexturedMesh& me
   const std::array<double, 2> asked = prime_tower_on_bed(s);
   TowerPlacement placed{{asked[0], asked[1]}, "given", false};
   if (!t.prime_tower) return placed;
-  const std::vector<Vec2> footprint = part_footprint(mesh);
+  // The hull only where a shield needs it (it costs a sort of every vertex).
+  const std::vector<Vec2> footprint = t.ooze_shield ? part_footprint(mesh) : std::vector<Vec2>{};
   const double half = t.prime_tower_size / 2, clearance = prime_tower_clearance(t);
   // Compared in the layers' frame, where the part's vertices are.
   const auto gap_at = [&](const Vec2& on_bed) {
@@ -170,11 +169,8 @@ TowerPlacement place_prime_tower(PrintSetup& setup, const mesh::TexturedMesh& me
     set(c.on_bed);
     return {c.on_bed, c.where, k != 0};
   }
-  double lo_x = std::numeric_limits<double>::infinity(), hi_x = -lo_x, lo_y = lo_x, hi_y = -lo_x;
-  for (const Vec2& p : footprint) {
-    lo_x = std::min(lo_x, p[0] + origin[0]), hi_x = std::max(hi_x, p[0] + origin[0]);
-    lo_y = std::min(lo_y, p[1] + origin[1]), hi_y = std::max(hi_y, p[1] + origin[1]);
-  }
+  const auto& [lo, hi] = mesh.report.bbox_mm;  // the part's box, layers' frame
+  const double lo_x = lo[0] + origin[0], hi_x = hi[0] + origin[0], lo_y = lo[1] + origin[1], hi_y = hi[1] + origin[1];
   std::ostringstream reason;
   reason << "no room on the bed for the " << num(t.prime_tower_size) << " mm prime tower " << num(clearance)
          << " mm clear of the part (x " << num(std::round(lo_x)) << ".." << num(std::round(hi_x)) << ", y "
