@@ -339,7 +339,7 @@ std::string temp_gcode_path() {
 void BM_Emit(benchmark::State& state) {
   const std::string path = temp_gcode_path();
   gcode::JobInfo job;
-  job.source = g_setup.path;
+  job.sources = {{g_setup.path, ""}};
   std::size_t lines = 0, bytes = 0;
   for (auto _ : state) {
     state.PauseTiming();

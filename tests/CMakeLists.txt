@@ -66,6 +66,10 @@ hatch3d_test(test_pinned_rules SOURCES test_pinned_rules.cpp gcode_moves.h hatch
 # The prime tower against the part: placement, a place given by hand, no room (end to end).
 hatch3d_test(test_cli_tower SOURCES test_cli_tower.cpp cli_run.h gcode_moves.h obj_text.h LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_tower hatch3d)
+# Several models on one plate: arrangement, merging and the placement record, then end to end.
+hatch3d_test(test_plate SOURCES test_plate.cpp obj_text.h LIBS hatch3d_pipeline hatch3d_mesh)
+hatch3d_test(test_cli_plate SOURCES test_cli_plate.cpp cli_run.h gcode_moves.h obj_text.h LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_plate hatch3d)
 hatch3d_test(test_pinned_cli SOURCES test_pinned_cli.cpp cli_run.h gcode_moves.h gcoder.h obj_text.h LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_pinned_cli hatch3d)
 target_compile_definitions(test_pinned_cli PRIVATE HATCH3D_PRINTRUN_PATH="${HATCH3D_PRINTRUN_DIR}"

@@ -256,7 +256,7 @@ TEST(Gcode, MarlinHeaderAndTimeElapsedMatchTheSummary) {
   const auto layers = tower(alternating(6));
   const std::string file = temp_file("marlin.gcode");
   gcode::JobInfo job;
-  job.source = "tower.obj";
+  job.sources = {{"tower.obj", ""}};
   job.settings = {"layer_height = 0.2", "wall_count = 2"};
   const EmitSummary s = gcode::write_gcode(file, layers, m, job);
   const nlohmann::json g = test::read_gcode(file);

@@ -25,6 +25,7 @@
 #include "apps/hatch3d/commands.h"
 #include "apps/hatch3d/stage_clock.h"
 #include "apps/hatch3d/mesh_options.h"
+#include "apps/hatch3d/plate.h"
 #include "apps/hatch3d/progress_bar.h"
 #include "apps/hatch3d/settings_options.h"
 #include "core/atomic_file.h"
@@ -115,17 +116,6 @@ settings::Settings settings_of(const render::GcodeRead& g, const std::string& wh
     }
   }
   return s;
-}
-
-// A ;Source: path as written at slicing time: relative to where slice ran, or failing that to
-// the G-code's folder.
-std::string resolve_source(const std::string& source, const std::string& gcode) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (source.empty() || fs::path(source).is_absolute() || fs::exists(source, ec)) return source;
-  const fs::path beside = fs::path(gcode).parent_path() / source;
-  if (fs::exists(beside, ec)) return beside.string();
-  return source;
 }
 
 // --tool-colours C0,C1: exactly two colours, of T0 and T1.
@@ -282,6 +272,9 @@ struct PrintInput {
   std::array<render::Rgb, 2> colours{};  // of T0 and T1
   bool older_hatch3d = false;            // an older hatch3d file: it names its black extruder, no tone model
   std::string mesh_path;                 // the textured mesh, where one is read
+  // A G-code that records how slice placed its models: each (path, placement), the plate rebuilt
+  // from them (then mesh_path is the first).
+  std::vector<std::pair<std::string, std::string>> recorded;
 };
 
 // The textured mesh: the target drawn, or the mesh input sliced.
@@ -372,15 +365,27 @@ class PreviewRun {
     in.older_hatch3d = (in.gcode->black_tool >= 0 || in.gcode->white_tool >= 0) && !said("tone_model");
     in.beads = std::move(in.gcode->beads);
     if (want_mesh) {
+      const auto& sources = in.gcode->sources;
+      const bool placed = !sources.empty() && std::all_of(sources.begin(), sources.end(), [](const auto& s) { return !s.second.empty(); });
+      if (!o_.mesh.empty() && sources.size() > 1) {
+        throw InputError("--mesh", "the G-code holds " + std::to_string(sources.size()) +
+                                       " models (;Source: lines) and --mesh names one: leave out --mesh, with the models "
+                                       "where slice read them or beside the G-code");
+      }
       in.mesh_path = !o_.mesh.empty() ? o_.mesh : resolve_source(in.gcode->source, mesh_options_.path);
       if (in.mesh_path.empty()) {
         throw InputError(mesh_options_.path, "names no mesh (no ;Source: line): give the textured mesh with --mesh FILE");
       }
-      std::error_code ec;
-      if (o_.mesh.empty() && !std::filesystem::exists(in.mesh_path, ec)) {
-        // Neither from here nor beside the G-code: the file was sliced elsewhere, or moved.
-        throw InputError(in.mesh_path, "no such file (the mesh the G-code's ;Source: line names, looked for from here and "
-                                       "beside the G-code): give the textured mesh with --mesh FILE");
+      for (const auto& [source, placement] : sources) {
+        const std::string path = resolve_source(source, mesh_options_.path);
+        std::error_code ec;
+        if (o_.mesh.empty() && !std::filesystem::exists(path, ec)) {
+          // Neither from here nor beside the G-code: the file was sliced elsewhere, or moved.
+          throw InputError(path, "no such file (the mesh the G-code's ;Source: line names, looked for from here and "
+                                 "beside the G-code): give the textured mesh with --mesh FILE");
+        }
+        // The models as slice placed them, whatever mesh options this command was given.
+        if (placed) in.recorded.emplace_back(o_.mesh.empty() ? path : o_.mesh, placement);
       }
     }
     return in;
@@ -410,15 +415,22 @@ class PreviewRun {
   // The textured mesh and its tones, read as the print's settings say.
   TargetMesh load_target_mesh(const PrintInput& in) {
     TargetMesh t;
-    MeshOptions mo = mesh_options_;
-    mo.path = in.mesh_path;
     t.tone_source = pipeline::tone_options(in.settings);
-    LoadedMesh loaded = load_with_tones(mo, c_.load, t.tone_source, bar_.callback());
-    t.mesh = std::move(loaded.mesh);
-    t.tones = std::move(loaded.tones);
+    if (!in.recorded.empty()) {
+      Plate plate = load_recorded_plate(in.recorded, mesh_options_.path, c_.load, t.tone_source, bar_.callback());
+      t.mesh = std::move(plate.mesh);
+      t.tones = std::move(plate.tones);
+      for (const auto& [path, line] : plate.warnings) result_.warnings.emplace_back(path, line);
+    } else {
+      MeshOptions mo = mesh_options_;
+      mo.path = in.mesh_path;
+      LoadedMesh loaded = load_with_tones(mo, c_.load, t.tone_source, bar_.callback());
+      t.mesh = std::move(loaded.mesh);
+      t.tones = std::move(loaded.tones);
+      for (const auto& w : t.mesh.report.warnings) result_.warnings.emplace_back(in.mesh_path, w);
+    }
     clock_.lap("load mesh");
-    for (const auto& w : t.mesh.report.warnings) result_.warnings.emplace_back(in.mesh_path, w);
-    for (const auto& w : t.tones.warnings) result_.warnings.emplace_back(in.mesh_path, w);
+    for (const auto& w : t.tones.warnings) result_.warnings.emplace_back(t.mesh.source_path, w);
     return t;
   }
 
@@ -451,7 +463,27 @@ class PreviewRun {
       for (auto& b : in.beads) b.from[0] += dx, b.to[0] += dx, b.from[1] += dy, b.to[1] += dy;
       result_.warnings.emplace_back(mesh_options_.path, "the G-code has no hatch3d settings: its part was centred over the mesh in x and y");
       part = render::bead_box(in.beads, o_.show_tower);
-    } else if (!empty(printed)) {
+    }
+    if (!empty(printed)) {
+      // Boxes sharing less than half of the larger one: the comparison would compare two things
+      // (a model sliced with --scale 2 against the same model unscaled, say).
+      const render::Box now = render::bead_box(in.beads, false);
+      double shared = 1, larger = 1;
+      for (int a = 0; a < 3; ++a) {
+        shared *= std::max(0.0, std::min(now.max[a], model.max[a]) - std::max(now.min[a], model.min[a]));
+        const double p = now.max[a] - now.min[a], q = model.max[a] - model.min[a];
+        larger *= std::max(p, q);
+      }
+      if (!(shared >= 0.5 * larger)) {
+        char text[320];
+        std::snprintf(text, sizeof text,
+                      "the print and the mesh do not line up (their boxes share %.0f%% of the larger): is it the mesh that "
+                      "was sliced, with the same --unit, --scale, --fit, --up and --rotate? Give those, or the mesh with --mesh",
+                      larger > 0 ? 100 * shared / larger : 0.0);
+        throw InputError(in.recorded.empty() ? mesh_options_.path : in.mesh_path, text);
+      }
+    }
+    if (in.gcode->transformed && !empty(printed)) {
       double worst = 0;
       for (int a = 0; a < 3; ++a)
         worst = std::max({worst, std::abs(printed.min[a] - model.min[a]), std::abs(printed.max[a] - model.max[a])});

@@ -17,6 +17,7 @@
 #include "apps/hatch3d/commands.h"
 #include "apps/hatch3d/stage_clock.h"
 #include "apps/hatch3d/mesh_options.h"
+#include "apps/hatch3d/plate.h"
 #include "apps/hatch3d/progress_bar.h"
 #include "apps/hatch3d/settings_options.h"
 #include "core/atomic_file.h"
@@ -50,7 +51,8 @@ nlohmann::json summary_json(const gcode::EmitSummary& s) {
           {"retractions", s.retractions}};
 }
 
-int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
+int run_slice(const std::vector<MeshOptions>& parts, const SliceCommandOptions& o) {
+  const MeshOptions& mesh_options = parts.front();  // the options every model shares, and the first one's path
   // Every setting is checked before the (possibly long) load and before any file is touched.
   if (o.output.empty()) throw InputError("-o", "an output G-code file is required");
   // The report's folder is checked now: a report that cannot be written after the G-code was
@@ -60,39 +62,35 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
   const settings::Settings& settings = setup.settings;
   const toolpath::ToolpathSettings& planning = setup.planning;
   const bool hatched = setup.hatched;
-  const mesh::LoadOptions load = mesh_options.load_options();
   const texture::ToneOptions tone = pipeline::tone_options(settings);
   const tone::ToneMap tone_map(pipeline::tone_settings(settings, tone.source));
   const pipeline::Filaments filament = pipeline::filaments(settings);
 
   StageClock clock;
-  mesh::TexturedMesh m;
-  texture::MeshTones tones;
+  Plate plate;
+  const mesh::TexturedMesh& m = plate.mesh;
+  const texture::MeshTones& tones = plate.tones;
   slice::SliceReport slice_report;
   pipeline::PlanTotals totals;
   gcode::EmitSummary summary;
   std::optional<gcode::EmitSummary> plain_summary;
   pipeline::TowerPlacement tower;
-  std::vector<std::string> size_warnings;
   {
     ProgressBar bar(mesh_options.quiet);
-    LoadedMesh loaded = load_with_tones(mesh_options, load, tone, bar.callback());
-    m = std::move(loaded.mesh);
-    tones = std::move(loaded.tones);
+    for (const MeshOptions& part : parts) part.load_options();  // every model's option errors before the first load
+    plate = load_plate(parts, setup, tone, bar.callback());
     clock.lap("load");
-    pipeline::check_model_fits(m, setup.printer, mesh_options.path);
-    size_warnings = pipeline::size_warnings(m, setup);
-    tower = pipeline::place_prime_tower(setup, m, mesh_options.path);
+    tower = pipeline::place_prime_tower(setup, m, m.source_path);
     slice::SliceOptions s = setup.slicing;
     s.progress = bar.callback();
     // The shared part of slicing (planes, normals, faces per layer); the layers come a window at
     // a time in plan_layers.
     const slice::Slicer slicer(m, s);
     clock.lap("slice setup");
-    if (slicer.layer_count() == 0) throw InputError(mesh_options.path, "the mesh has no layers to print (is it flat?)");
+    if (slicer.layer_count() == 0) throw InputError(m.source_path, "the mesh has no layers to print (is it flat?)");
 
     gcode::JobInfo job;
-    job.source = mesh_options.path;
+    job.sources = plate.sources;
     for (const auto& [key, value] : settings.values()) {
       std::string line = key + " = ";
       for (const char c : value) line += c == '\n' ? std::string("\\n") : std::string(1, c);  // one comment line each
@@ -113,11 +111,15 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
     clock.lap("gcode");
   }
   const std::size_t hatched_skin_segments = totals.hatched_skin_segments, clamped = totals.clamped_segments;
-  print_warnings(mesh_options, m.report.warnings);
-  print_warnings(mesh_options, tones.warnings);
+  // Each model's own warnings name it; the tones' and the layers' name the plate.
+  for (const auto& [path, line] : plate.warnings) {
+    if (!mesh_options.quiet) std::cerr << "warning: " << path << ": " << line << "\n";
+  }
+  MeshOptions plate_options = mesh_options;
+  plate_options.path = m.source_path;
+  print_warnings(plate_options, tones.warnings);
   const std::vector<std::string> slice_warnings = slice::warning_summary(slice_report);
-  print_warnings(mesh_options, slice_warnings);
-  print_warnings(mesh_options, size_warnings);
+  print_warnings(plate_options, slice_warnings);
   if (tower.moved && !mesh_options.quiet) {
     std::cerr << "note: prime tower at the " << tower.where << " of the bed, centred at (" << settings::format_number(tower.on_bed[0])
               << ", " << settings::format_number(tower.on_bed[1]) << "): the part is in the way of the usual place\n";
@@ -126,7 +128,12 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
   if (!o.report.empty()) {
     nlohmann::json r;
     if (planning.prime_tower) r["prime_tower"] = {{"x_mm", tower.on_bed[0]}, {"y_mm", tower.on_bed[1]}, {"placed", tower.where}};
-    r["file"] = mesh_options.path;
+    r["file"] = m.source_path;
+    if (parts.size() > 1) {
+      nlohmann::json files = nlohmann::json::array();
+      for (const gcode::SourceFile& source : plate.sources) files.push_back({{"file", source.path}, {"placement", source.placement}});
+      r["files"] = files;
+    }
     r["gcode"] = o.output;
     r["profile"] = settings.profile_name();
     r["hatching"] = hatched;
@@ -174,8 +181,8 @@ int run_slice(const MeshOptions& mesh_options, const SliceCommandOptions& o) {
     for (const auto& [stage, seconds] : clock.laps()) runtime[stage] = seconds;
     r["runtime_s"] = runtime;
     nlohmann::json warnings = nlohmann::json::array();
-    const std::vector<std::string>* lists[] = {&m.report.warnings, &tones.warnings, &slice_warnings, &size_warnings};
-    for (const std::vector<std::string>* list : lists)
+    for (const auto& [path, line] : plate.warnings) warnings.push_back(parts.size() > 1 ? path + ": " + line : line);
+    for (const std::vector<std::string>* list : {&tones.warnings, &slice_warnings})
       for (const auto& w : *list) warnings.push_back(w);
     r["warnings"] = warnings;
     nlohmann::json skipped = nlohmann::json::array();  // every one, where the warning counts them
@@ -208,15 +215,15 @@ Command add_slice_command(CLI::App& app) {
   // The whole-mesh self-intersection test costs more than the rest of the load on big meshes;
   // slicing needs only each layer's exact crossing test, which runs when the mesh is not known
   // to be free of self-intersections.
-  add_mesh_options(*sub, *mesh, /*self_intersection_test=*/false);
+  add_mesh_options(*sub, *mesh, /*self_intersection_test=*/false, /*several=*/true);
   sub->add_option("-o,--output", o->output, "Output G-code file")->required();
   add_settings_options(*sub, o->settings);
   add_slice_options(*sub, o->slicing);
   sub->add_option("--report", o->report, "Also write a JSON report: filament, times (with and without hatching), settings");
   sub->add_flag("--no-hatching", o->no_hatching, "Plain outlines and skins (no eq. 1-5): a reference print");
   sub->add_flag("--timings", o->timings, "Print the wall time of each stage on stderr");
-  return {sub, [mesh, o]() -> int {
-            return run_reporting_errors_for(mesh->path, [&]() { return run_slice(*mesh, *o); });
+  return {sub, [sub, mesh, o]() -> int {
+            return run_reporting_errors_for(mesh->path, [&]() { return run_slice(part_options(*sub, *mesh), *o); });
           }};
 }
 

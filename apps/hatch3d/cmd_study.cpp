@@ -226,7 +226,7 @@ int run_case(const CaseOptions& o) {
     const slice::Slicer slicer(m, setup.slicing);
     if (slicer.layer_count() == 0) throw InputError(o.name, "the mesh has no layers to print (is it flat?)");
     gcode::JobInfo job;
-    job.source = o.name;
+    job.sources = {{o.name, ""}};
     std::optional<gcode::GcodeWriter> writer;
     if (last == study::Stage::gcode) writer.emplace(gcode_path, setup.printer, job, slicer.layer_count());
     std::optional<study::Broken> plan_broken;

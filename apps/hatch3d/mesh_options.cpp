@@ -6,15 +6,18 @@
 #include <cstdlib>
 #include <cstdio>
 #include <iostream>
+#include <map>
+#include <algorithm>
 
 #include "apps/hatch3d/settings_options.h"
 #include "core/error.h"
 
 namespace hatch3d::cli {
 
-void add_mesh_options(CLI::App& command, MeshOptions& o, bool self_intersection_test) {
-  o.self_intersections_by_default = self_intersection_test;
-  command.add_option("MESH", o.path, "Mesh file: OBJ(+MTL), glTF (.gltf/.glb), PLY, STL, 3MF, OFF, ...")->required();
+namespace {
+
+// The options of kPartOptions, bound to `o`.
+void add_part_options(CLI::App& command, MeshOptions& o) {
   command.add_option("--unit", o.unit, "Unit of the file's coordinates: mm, cm, m, in, auto (glTF: m, else mm)")
       ->capture_default_str();
   command.add_option("--scale", o.scale, "Extra scale factor applied after the unit")->capture_default_str();
@@ -30,9 +33,35 @@ void add_mesh_options(CLI::App& command, MeshOptions& o, bool self_intersection_
                      "Then turn the model about its centre by X,Y,Z degrees about the x, y and z axes, in that order "
                      "(quarter turns exact), before it is placed")
       ->type_name("X,Y,Z");
+  command.add_option("--texture", o.texture,
+                     "An image for the faces that have UVs but no texture in the file (an OBJ without its MTL, a PLY)")
+      ->type_name("IMG");
+  command.add_flag("--no-repair", o.no_repair, "Report problems but do not remove duplicate or zero-area faces or reorient");
+}
+
+}  // namespace
+
+void add_mesh_options(CLI::App& command, MeshOptions& o, bool self_intersection_test, bool several) {
+  o.self_intersections_by_default = self_intersection_test;
+  if (several) {
+    command
+        .add_option("MESH", o.paths,
+                    "Mesh files: OBJ(+MTL), glTF (.gltf/.glb), PLY, STL, 3MF, OFF, ...; several are arranged side by side on "
+                    "the plate, and the options that shape a model (--unit, --scale, --fit, --height, --up, --rotate, "
+                    "--texture, --no-repair) given after a file apply to that file only")
+        ->required()
+        ->each([&o](const std::string& path) {
+          if (o.path.empty()) o.path = path;
+        });
+  } else {
+    command.add_option("MESH", o.path, "Mesh file: OBJ(+MTL), glTF (.gltf/.glb), PLY, STL, 3MF, OFF, ...")->required();
+  }
+  add_part_options(command, o);
+  if (several) {
+    for (const char* name : kPartOptions) command.get_option(name)->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  }
   command.add_flag("--no-center", o.no_center, "Keep x and y as in the file (default: centre on x = y = 0)");
   command.add_flag("--no-place", o.no_place, "Keep z as in the file (default: min z = 0, on the build plate)");
-  command.add_flag("--no-repair", o.no_repair, "Report problems but do not remove duplicate or zero-area faces or reorient");
   if (self_intersection_test) {
     command.add_flag("--no-self-intersections", o.no_self_intersections, "Skip the self-intersection test (faster)");
   } else {
@@ -42,10 +71,45 @@ void add_mesh_options(CLI::App& command, MeshOptions& o, bool self_intersection_
   }
   add_setting_option(command, "tone_source", o.tone_source);
   add_setting_option(command, "default_grey", o.default_grey);
-  command.add_option("--texture", o.texture,
-                     "An image for the faces that have UVs but no texture in the file (an OBJ without its MTL, a PLY)")
-      ->type_name("IMG");
   command.add_flag("-q,--quiet", o.quiet, "Print no warnings or progress");
+}
+
+std::vector<MeshOptions> part_options(const CLI::App& command, const MeshOptions& parsed) {
+  // Replays, per model, the part options as the user gave them, in order: those before the first
+  // MESH, then the model's own. CLI11 keeps each option's values in order and the order of every
+  // value parsed, so the k-th time an option appears in parse_order() is its k-th result.
+  const CLI::Option* mesh_option = command.get_option("MESH");
+  std::vector<std::vector<std::string>> args(1);  // [0]: before the first MESH
+  std::map<const CLI::Option*, std::size_t> seen;
+  for (const CLI::Option* option : command.parse_order()) {
+    const std::size_t k = seen[option]++;
+    if (option == mesh_option) {
+      args.emplace_back();
+      continue;
+    }
+    const std::string name = option->get_name();
+    if (std::find(std::begin(kPartOptions), std::end(kPartOptions), name) == std::end(kPartOptions)) continue;
+    if (option->get_type_size() == 0) args.back().push_back(name);  // a flag
+    else if (k < option->results().size()) args.back().push_back(name + "=" + option->results()[k]);
+  }
+  std::vector<MeshOptions> parts;
+  const MeshOptions defaults;
+  for (std::size_t p = 0; p < parsed.paths.size(); ++p) {
+    MeshOptions part = parsed;
+    part.path = parsed.paths[p];
+    part.paths = {};
+    part.unit = defaults.unit, part.up = defaults.up, part.rotate = defaults.rotate, part.texture = defaults.texture;
+    part.scale = defaults.scale, part.fit = defaults.fit, part.height = defaults.height, part.no_repair = defaults.no_repair;
+    CLI::App replay;
+    add_part_options(replay, part);
+    for (const char* name : kPartOptions) replay.get_option(name)->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    std::vector<std::string> given = args[0];
+    if (p + 1 < args.size()) given.insert(given.end(), args[p + 1].begin(), args[p + 1].end());
+    std::reverse(given.begin(), given.end());  // CLI11 takes the arguments last first
+    replay.parse(given);
+    parts.push_back(std::move(part));
+  }
+  return parts;
 }
 
 mesh::LoadOptions MeshOptions::load_options() const {
@@ -81,6 +145,7 @@ mesh::LoadOptions MeshOptions::load_options() const {
   lo.place_on_plate = !no_place;
   lo.repair = !no_repair;
   lo.check_self_intersections = self_intersections_by_default ? !no_self_intersections : self_intersections;
+  lo.texture = texture;
   return lo;
 }
 
@@ -105,7 +170,6 @@ LoadedMesh load_with_tones(const MeshOptions& options, const mesh::LoadOptions& 
   with_progress.progress = progress;
   LoadedMesh loaded;
   loaded.mesh = mesh::load_mesh(options.path, with_progress);
-  if (!options.texture.empty()) mesh::use_texture(loaded.mesh, options.texture, "--texture");
   if (progress) progress("reading textures", 1.0);
   loaded.tones = texture::prepare_tones(loaded.mesh, tone);
   return loaded;

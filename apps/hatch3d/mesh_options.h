@@ -16,6 +16,7 @@ namespace hatch3d::cli {
 
 struct MeshOptions {
   std::string path;
+  std::vector<std::string> paths;  // commands that take several (slice): every MESH, in order
   std::string unit = "auto";
   std::string up = "auto";
   std::string rotate;  // "X,Y,Z" degrees; empty: none
@@ -45,7 +46,19 @@ void apply_tone_options(const MeshOptions& options, settings::Settings& settings
 
 // `self_intersection_test`: whether the whole-mesh self-intersection test runs unless
 // --no-self-intersections says not (true), or only when --self-intersections asks (false).
-void add_mesh_options(CLI::App& command, MeshOptions& options, bool self_intersection_test = true);
+// `several`: MESH... takes one file or more (into options.paths, the first also into path), and
+// the options that shape one model (kPartOptions) may be given once per model.
+void add_mesh_options(CLI::App& command, MeshOptions& options, bool self_intersection_test = true, bool several = false);
+
+// The options that shape one model: given before the first MESH they apply to every model, after
+// a MESH to that model only (the last one given wins).
+inline constexpr const char* kPartOptions[] = {"--unit", "--scale", "--fit", "--height", "--up", "--rotate", "--texture",
+                                               "--no-repair"};
+
+// Each MESH's options, after `command` (set up with several = true) has parsed: `parsed` with
+// that model's path and its part options (kPartOptions) as given before the first MESH and after
+// its own.
+std::vector<MeshOptions> part_options(const CLI::App& command, const MeshOptions& parsed);
 
 struct LoadedMesh {
   mesh::TexturedMesh mesh;

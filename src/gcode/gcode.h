@@ -81,8 +81,14 @@ struct EmitSummary {
   std::size_t retractions = 0;
 };
 
+// A mesh file the print was sliced from, and how it was placed (mesh::placement_text; empty:
+// not recorded), for the header's ";Source:" and ";Placement:" lines.
+struct SourceFile {
+  std::string path, placement;
+};
+
 struct JobInfo {
-  std::string source;                  // the mesh file, for the header
+  std::vector<SourceFile> sources;     // the mesh files, in order
   std::vector<std::string> settings;   // "key = value" lines, written as comments at the end
   ProgressCallback progress;
 };

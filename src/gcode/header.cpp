@@ -43,8 +43,11 @@ std::string slice_uuid(const BodyDigest& body) {
 
 std::string make_header(const BodyDigest& body, const Machine& m, const JobInfo& job, const EmitSummary& s,
                         const BodyInfo& info) {
-  const std::string generated = std::string(";Generated with hatch3d ") + HATCH3D_VERSION + "\n" +
-                                (job.source.empty() ? "" : ";Source: " + one_line(job.source) + "\n");
+  std::string generated = std::string(";Generated with hatch3d ") + HATCH3D_VERSION + "\n";
+  for (const SourceFile& source : job.sources) {
+    generated += ";Source: " + one_line(source.path) + "\n";
+    if (!source.placement.empty()) generated += ";Placement: " + one_line(source.placement) + "\n";
+  }
   const long long seconds = std::llround(s.time_s);
   std::string h;
   if (m.flavour == Flavour::marlin) {

@@ -34,6 +34,17 @@ const settings::Table<Machine>& settings_table() {
       place.meaning = std::string(axis[0] == 'x' ? "X" : "Y") + " of the object's centre relative to the bed's centre";
       t.derived(place);
     }
+    {
+      settings::SettingInfo spacing;  // the pipeline arranges several models with it (arrange_parts)
+      spacing.key = "part_spacing";
+      spacing.type = settings::Type::number;
+      spacing.unit = "mm";
+      spacing.default_value = "10";
+      spacing.min = 0;
+      spacing.max = 500;
+      spacing.meaning = "gap between the models' boxes when several share the plate (slice A B ...)";
+      t.derived(spacing);
+    }
     t.number("acceleration", &M::acceleration, "mm/s^2", 1, 100000, "acceleration of printing and travel moves (for the time estimate)");
     t.number("jerk", &M::jerk, "mm/s", 0, 1000, "largest instant speed change at a corner (classic jerk)");
     t.number("max_speed_xy", &M::max_speed_xy, "mm/s", 1, 2000, "fastest X/Y speed the machine allows");

@@ -13,7 +13,10 @@ add_library(hatch3d_mesh STATIC
   check_and_repair.cpp
   build_surface_mesh.cpp
   opposite_corners.cpp
-  use_texture.cpp)
+  use_texture.cpp
+  move_on_plate.cpp
+  merge_meshes.cpp
+  placement_text.cpp)
 hatch3d_public_headers(hatch3d_mesh mesh mesh.h)
 include(CGAL_TBB_support)
 target_link_libraries(hatch3d_mesh

@@ -94,6 +94,8 @@ TexturedMesh load_mesh(const std::string& path, const LoadOptions& options) {
   timer.mark("needles", "building the surface", 0.60);
   detail::check_and_repair(mesh, options);  // also fills mesh.opposite_corner
   compute_bbox(mesh);
+  if (!options.texture.empty()) use_texture(mesh, options.texture, "--texture");
+  move_on_plate(mesh, options.plate_offset_mm);
   return mesh;
 }
 

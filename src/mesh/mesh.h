@@ -60,6 +60,11 @@ struct LoadOptions {
   bool center = true;           // translate so that the bounding box is centred on x = y = 0
   bool repair = true;           // remove degenerate and duplicate faces, orient outward
   bool check_self_intersections = true;  // costs O(n log n) box intersection; off for speed
+  // An image for the faces with UVs and no texture (use_texture, blamed on "--texture"); empty: none.
+  std::string texture;
+  // Last, the whole mesh moved by this in x and y (move_on_plate): its place when several models
+  // share the plate.
+  Vec2 plate_offset_mm{0, 0};
   ProgressCallback progress;             // told the step names as loading proceeds
 };
 
@@ -135,6 +140,25 @@ TexturedMesh load_mesh(const std::string& path, const LoadOptions& options = {})
 // material, white, with that texture); returns how many faces. Throws InputError(origin, reason)
 // when the file is missing or the mesh has no UVs.
 std::size_t use_texture(TexturedMesh& mesh, const std::string& image_path, const std::string& origin);
+
+// Moves every vertex by (offset, 0), and the report's box and translation with it.
+void move_on_plate(TexturedMesh& mesh, const Vec2& offset);
+
+// Several meshes as one, in order: each part's vertices, triangles (indices renumbered), UVs,
+// materials and textures, its file parts numbered after the parts before it; vertex colours NaN
+// for a part without any when another has them. The report sums the counts and joins the boxes;
+// each part's warnings, repairs and timings stay in its own report (the merged one has none),
+// and the merged mesh's source_path joins the parts' with " + ".
+TexturedMesh merge_meshes(std::vector<TexturedMesh> parts);
+
+// What shapes a loaded mesh, as one line of text that parse_placement reads back to the same
+// options (numbers to 17 digits, so the mesh comes out bit for bit the same):
+// "unit=auto up=auto rotate=0,0,0 scale=1 fit=0 height=0 center=1 plate=1 repair=1 at=0,0
+// texture=PATH" (the texture last: the rest of the line; empty: none). The G-code records it,
+// so that preview reloads the mesh as slice placed it.
+std::string placement_text(const LoadOptions& options);
+// Fills those fields of `options` from such a line; throws InputError(where, reason).
+void parse_placement(const std::string& text, LoadOptions& options, const std::string& where);
 
 // Parses "mm", "cm", "m", "in", "auto" / "y", "z", "auto"; throws InputError(setting, reason).
 Unit parse_unit(const std::string& text);

@@ -107,6 +107,19 @@ struct TowerPlacement {
 // close, InputError naming the setting. Without a tower nothing changes.
 TowerPlacement place_prime_tower(PrintSetup& setup, const mesh::TexturedMesh& mesh, const std::string& path);
 
+// ---- Several models on one plate ---------------------------------------------------------
+
+// A part's extent seen from above, as loaded: {min x, min y}, {max x, max y} (mm).
+using PartBox = std::array<std::array<double, 2>, 2>;
+// Where each part goes when several share the plate: rows of parts, part_spacing between their
+// boxes, the deepest first; of the row widths that fit the bed, the one that keeps the group
+// squarest on it (leaving its corners free for the prime tower), the group centred where one model
+// would be (object_x, object_y). Returns each part's move in x and y (mesh::move_on_plate), in
+// the layers' frame. The group keeps the skirt's (and ooze shield's) room from the bed's edges.
+// Throws InputError(where, reason) when the parts do not fit side by side.
+std::vector<std::array<double, 2>> arrange_parts(const std::vector<PartBox>& boxes, const PrintSetup& setup,
+                                                 const std::string& where);
+
 // ---- Tones on outlines --------------------------------------------------------------------
 
 // The texture's tone at fraction t along an outline segment (its UV interpolated between the

@@ -130,13 +130,23 @@ struct Parser {
       out.settings.emplace_back(key, value);
       settings[key] = value;
     }
-    for (std::size_t at = all.find(";Source: "); at != std::string_view::npos; at = all.find(";Source: ", at + 1)) {
+    // The header's ;Source: lines, each perhaps followed by its ;Placement: line; they come before
+    // the first move, so the search stops there.
+    const std::size_t first_move = std::min(all.find("\nG1 "), all.find("\nG0 "));
+    for (std::size_t at = all.find(";Source: "); at < first_move; at = all.find(";Source: ", at + 1)) {
       if (at != 0 && all[at - 1] != '\n') continue;
       std::size_t end = all.find('\n', at);
       if (end == std::string_view::npos) end = all.size();
-      out.source = std::string(trim(all.substr(at + 9, end - at - 9)));
-      break;
+      std::string placement;
+      constexpr std::string_view kPlacement = ";Placement: ";
+      if (end < all.size() && all.substr(end + 1, kPlacement.size()) == kPlacement) {
+        std::size_t next = all.find('\n', end + 1);
+        if (next == std::string_view::npos) next = all.size();
+        placement = std::string(trim(all.substr(end + 1 + kPlacement.size(), next - end - 1 - kPlacement.size())));
+      }
+      out.sources.emplace_back(std::string(trim(all.substr(at + 9, end - at - 9))), placement);
     }
+    if (!out.sources.empty()) out.source = out.sources.front().first;
   }
 
   // The transform our writer applied: bed = model + origin - nozzle offset of the tool (when

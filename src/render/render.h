@@ -71,7 +71,10 @@ struct GcodeOptions {
 // What a G-code file holds, as a G-code reader sees it.
 struct GcodeRead {
   std::vector<Bead> beads;  // in file order
-  std::string source;       // the ";Source: MESH" line's mesh, empty if none
+  std::string source;       // the first ";Source: MESH" line's mesh, empty if none
+  // Every ";Source:" line's mesh, each with the ";Placement:" line after it (empty if none): the
+  // models of the plate, in order.
+  std::vector<std::pair<std::string, std::string>> sources;
   std::vector<std::pair<std::string, std::string>> settings;  // ";SETTING key = value" lines, in order
   bool transformed = false;        // the machine transform was undone (hatch3d's settings were found)
   std::array<double, 2> origin{};  // bed position of the model's (0, 0) that was subtracted
