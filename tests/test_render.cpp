@@ -950,12 +950,15 @@ TEST(RenderCompare, PrintLighterByATenthHasThatErrorAndStillCorrelates) {
             c.lightness.all.pixels);
   // The error map (third panel) is red where the print is lighter: 0.1 of the full 0.25.
   const render::Image image = render::comparison_image(t, p, c, render::Shading{}.background);
-  const int gap = std::max(4, t.width / 50);
+  const render::ComparisonLayout layout = render::comparison_layout(t.width, t.height);
+  ASSERT_EQ(image.width, layout.width);
+  ASSERT_EQ(image.height, layout.height);
+  const auto [ex, ey] = layout.panel[2];
   std::size_t reddish = 0, compared = 0;
   for (int y = 0; y < t.height; ++y) {
     for (int x = 0; x < t.width; ++x) {
       if (!c.compared[at(t, x, y)]) continue;
-      const std::uint8_t* e = &image.pixels[3 * (static_cast<std::size_t>(y) * image.width + 2 * (t.width + gap) + x)];
+      const std::uint8_t* e = &image.pixels[3 * (static_cast<std::size_t>(ey + y) * image.width + ex + x)];
       ++compared;
       // 0.1 of the way to the full colour at 0.25: (235, 165, 163).
       reddish += std::abs(e[0] - 235) <= 3 && std::abs(e[1] - 165) <= 8 && std::abs(e[2] - 163) <= 8;
@@ -963,6 +966,24 @@ TEST(RenderCompare, PrintLighterByATenthHasThatErrorAndStillCorrelates) {
   }
   ASSERT_GT(compared, 1000u);
   EXPECT_GT(reddish, 0.95 * compared);
+  // Each panel is labelled above (ink in the strip over it), and the scale under the error panel
+  // runs from the darker colour through white to the lighter one.
+  const auto pixel = [&](int x, int y) { return &image.pixels[3 * (static_cast<std::size_t>(y) * image.width + x)]; };
+  for (const auto& [px, py] : layout.panel) {
+    std::size_t ink = 0;
+    for (int y = 0; y < py; ++y)
+      for (int x = px; x < px + t.width; ++x) ink += pixel(x, y)[0] < 60;
+    EXPECT_GT(ink, 20u) << "no label over the panel at x " << px;
+  }
+  const int bar_y = layout.scale_bar_top + layout.text_scale;
+  const std::uint8_t* left = pixel(ex + t.width / 10 + 1, bar_y);
+  const std::uint8_t* middle = pixel(ex + t.width / 2, bar_y);
+  const std::uint8_t* right = pixel(ex + t.width - t.width / 10 - 2, bar_y);
+  EXPECT_GT(left[2], 180);
+  EXPECT_LT(left[0], 60);
+  EXPECT_GT(middle[0] + middle[1] + middle[2], 3 * 240);
+  EXPECT_GT(right[0], 180);
+  EXPECT_LT(right[2], 60);
   // A flat print has no correlation to report.
   Render flat = t;
   for (float& v : flat.luminance) v = 0.2f;

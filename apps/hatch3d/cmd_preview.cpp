@@ -526,7 +526,17 @@ class PreviewRun {
     const std::string text = render::comparison_json(
         *result_.comparison, metrics_fields(mesh_path, kernel, max_slope, target_tone, colours_drawn, style));
     write_file_atomically(c_.metrics, [&](std::ostream& out) { out << text; });
-    render::write_png(o_.output, render::comparison_image(target, print, *result_.comparison, shading_.background));
+    render::write_png(o_.output, render::comparison_image(target, print, *result_.comparison, shading_.background, caption()));
+  }
+
+  // What the comparison's picture says of how it was seen: the view, and the eye's distance
+  // (the blur), since both change the tones compared.
+  std::string caption() const {
+    const render::View& v = result_.camera.view;
+    const std::string named = o_.view.find(',') == std::string::npos ? o_.view + " " : "";
+    return "VIEW " + named + "FROM AZIMUTH " + settings::format_number(std::round(v.azimuth_deg * 10) / 10) + ", ELEVATION " +
+           settings::format_number(std::round(v.elevation_deg * 10) / 10) + ", EYE AT " +
+           settings::format_number(o_.viewing_distance) + " MM";
   }
 
   // The picture drawn (print or target), and with --lightness its lightness.

@@ -28,6 +28,7 @@ add_library(hatch3d_render STATIC
   shaded_image.cpp
   lightness_image.cpp
   comparison_image.cpp
+  draw_text.cpp
   write_png.cpp
   internal/raster.h
   internal/fft.h

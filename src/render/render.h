@@ -295,11 +295,31 @@ struct Image {
 Image shaded_image(const Render& render);
 // L*/100 of the albedo luminance as grey (x 255), alpha = coverage.
 Image lightness_image(const Render& render);
-// target | print | tone error, side by side with gaps of the background colour. The error map is
-// the L*/100 print seen minus target seen: white where they agree, red where the print is
-// lighter, blue where darker, full colour at 0.25 (25 L*); grey where only one covers, background
-// where neither.
-Image comparison_image(const Render& target, const Render& print, const Comparison& comparison, const Rgb& background);
+// Labels on pictures: a 3 x 5 pixel font of our own (capitals, digits and - / . , ( ) : + * = %;
+// lower case is drawn as capitals, other characters as spaces), each font pixel scale x scale
+// picture pixels, 4 font pixels per character. RGB images only; drawn clipped to the image.
+int text_width(const std::string& text, int scale);
+void draw_text(Image& image, int x, int y, const std::string& text, int scale, const std::array<std::uint8_t, 3>& rgb);
+// Fills [x0, x1) x [y0, y1), clipped to the image.
+void fill_rect(Image& image, int x0, int y0, int x1, int y1, const std::array<std::uint8_t, 3>& rgb);
+
+// Where comparison_image puts things, for panels of `width` x `height` pixels: the picture's
+// size, each panel's top-left corner (target, print, tone error), and the font scale of its labels.
+struct ComparisonLayout {
+  int width = 0, height = 0;
+  std::array<std::array<int, 2>, 3> panel{};
+  int text_scale = 2;
+  int scale_bar_top = 0;  // the error colours' scale bar, under the error panel
+};
+ComparisonLayout comparison_layout(int width, int height);
+
+// target | print | tone error, side by side with gaps of the background colour, each labelled
+// above; under the error panel a scale of its colours (-25 to +25 L*), under the others
+// `caption` (what the view is, say). The error map is the L*/100 print seen minus target seen:
+// white where they agree, red where the print is lighter, blue where darker, full colour at 0.25
+// (25 L*); grey where only one covers, background where neither.
+Image comparison_image(const Render& target, const Render& print, const Comparison& comparison, const Rgb& background,
+                       const std::string& caption = "");
 
 // Writes an 8-bit sRGB PNG (with an sRGB chunk) through a temporary renamed over `path`.
 // Throws InputError(path, reason).

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // A raster bar chart of non-ok results by perturbation and by stage, stacked by result, one bar
-// per arithmetic when the study ran both, with a legend and a 3 x 5 pixel font of our own
-// (scaled), written with the render stage's PNG writer.
+// per arithmetic when the study ran both, with a legend in the render stage's 3 x 5 pixel font,
+// written with its PNG writer.
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -15,52 +15,19 @@
 namespace hatch3d::study {
 namespace {
 
-// Rows top to bottom, 3 bits each (bit 2 the left column).
-struct Glyph {
-  char c;
-  std::uint8_t rows[5];
-};
-constexpr Glyph kFont[] = {
-    {'A', {2, 5, 7, 5, 5}}, {'B', {6, 5, 6, 5, 6}}, {'C', {3, 4, 4, 4, 3}}, {'D', {6, 5, 5, 5, 6}},
-    {'E', {7, 4, 6, 4, 7}}, {'F', {7, 4, 6, 4, 4}}, {'G', {3, 4, 5, 5, 3}}, {'H', {5, 5, 7, 5, 5}},
-    {'I', {7, 2, 2, 2, 7}}, {'J', {1, 1, 1, 5, 2}}, {'K', {5, 5, 6, 5, 5}}, {'L', {4, 4, 4, 4, 7}},
-    {'M', {5, 7, 7, 5, 5}}, {'N', {6, 5, 5, 5, 5}}, {'O', {2, 5, 5, 5, 2}}, {'P', {6, 5, 6, 4, 4}},
-    {'Q', {2, 5, 5, 6, 3}}, {'R', {6, 5, 6, 5, 5}}, {'S', {3, 4, 2, 1, 6}}, {'T', {7, 2, 2, 2, 2}},
-    {'U', {5, 5, 5, 5, 7}}, {'V', {5, 5, 5, 5, 2}}, {'W', {5, 5, 7, 7, 5}}, {'X', {5, 5, 2, 5, 5}},
-    {'Y', {5, 5, 2, 2, 2}}, {'Z', {7, 1, 2, 4, 7}}, {'0', {7, 5, 5, 5, 7}}, {'1', {2, 6, 2, 2, 7}},
-    {'2', {6, 1, 2, 4, 7}}, {'3', {6, 1, 2, 1, 6}}, {'4', {5, 5, 7, 1, 1}}, {'5', {7, 4, 6, 1, 6}},
-    {'6', {3, 4, 7, 5, 7}}, {'7', {7, 1, 2, 2, 2}}, {'8', {7, 5, 7, 5, 7}}, {'9', {7, 5, 7, 1, 6}},
-    {'-', {0, 0, 7, 0, 0}}, {'/', {1, 1, 2, 4, 4}}, {'.', {0, 0, 0, 0, 2}}, {'(', {1, 2, 2, 2, 1}},
-    {')', {4, 2, 2, 2, 4}}, {',', {0, 0, 0, 2, 4}},
-};
-constexpr int kScale = 2, kAdvance = 4 * kScale;
+constexpr int kScale = 2;  // of the render stage's 3 x 5 font
 
 using Rgb = std::array<std::uint8_t, 3>;
 // Colours of the non-ok results, diagnostic .. out-of-memory.
 constexpr Rgb kColours[kResultCount] = {{0, 0, 0}, {150, 150, 150}, {230, 159, 0}, {213, 94, 0}, {0, 114, 178}, {204, 121, 167}};
 
 struct Canvas {
-  Picture p;
-  void fill(int x0, int y0, int x1, int y1, const Rgb& c) {
-    for (int y = std::max(0, y0); y < std::min(p.height, y1); ++y)
-      for (int x = std::max(0, x0); x < std::min(p.width, x1); ++x)
-        for (int k = 0; k < 3; ++k) p.rgb[(std::size_t(y) * std::size_t(p.width) + std::size_t(x)) * 3 + std::size_t(k)] = c[std::size_t(k)];
-  }
-  void text(int x, int y, const std::string& s, const Rgb& c) {
-    for (const char raw : s) {
-      const char ch = static_cast<char>(std::toupper(static_cast<unsigned char>(raw)));
-      for (const Glyph& g : kFont) {
-        if (g.c != ch) continue;
-        for (int row = 0; row < 5; ++row)
-          for (int col = 0; col < 3; ++col)
-            if (g.rows[row] & (4 >> col)) fill(x + col * kScale, y + row * kScale, x + (col + 1) * kScale, y + (row + 1) * kScale, c);
-      }
-      x += kAdvance;
-    }
-  }
+  render::Image p;
+  void fill(int x0, int y0, int x1, int y1, const Rgb& c) { render::fill_rect(p, x0, y0, x1, y1, c); }
+  void text(int x, int y, const std::string& s, const Rgb& c) { render::draw_text(p, x, y, s, kScale, c); }
 };
 
-int text_width(const std::string& s) { return static_cast<int>(s.size()) * kAdvance; }
+int text_width(const std::string& s) { return render::text_width(s, kScale); }
 
 using Counts = std::array<std::size_t, kResultCount>;
 
@@ -175,7 +142,7 @@ Picture bar_chart(const std::vector<CaseResult>& results) {
   Canvas c;
   c.p.width = kLeft + std::max(width, 200) + kRight;
   c.p.height = 2 * (30 + kPlotHeight + 44) + 40;
-  c.p.rgb.assign(std::size_t(c.p.width) * std::size_t(c.p.height) * 3, 255);
+  c.p.pixels.assign(std::size_t(c.p.width) * std::size_t(c.p.height) * 3, 255);
   const std::string cases = " (" + std::to_string(results.size()) + " cases" +
                             (both ? ", exact and double arithmetic" : arithmetic_present[1] ? ", double arithmetic" : "") + ")";
   int top = 15;
@@ -188,7 +155,7 @@ Picture bar_chart(const std::vector<CaseResult>& results) {
     c.text(c.p.width - kRight + 40, ly, to_string(static_cast<Result>(r)), ink);
     ly += 20;
   }
-  return c.p;
+  return Picture{c.p.width, c.p.height, std::move(c.p.pixels)};
 }
 
 void write_bar_chart(const std::vector<CaseResult>& results, const std::string& path) {
