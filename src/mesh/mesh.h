@@ -152,7 +152,8 @@ void move_on_plate(TexturedMesh& mesh, const Vec2& offset);
 TexturedMesh merge_meshes(std::vector<TexturedMesh> parts);
 
 // What shapes a loaded mesh, as one line of text that parse_placement reads back to the same
-// options (numbers to 17 digits, so the mesh comes out bit for bit the same):
+// options (each number the shortest text that reads back to it, so the mesh comes out bit for
+// bit the same):
 // "unit=auto up=auto rotate=0,0,0 scale=1 fit=0 height=0 center=1 plate=1 repair=1 at=0,0
 // texture=PATH" (the texture last: the rest of the line; empty: none). The G-code records it,
 // so that preview reloads the mesh as slice placed it.

@@ -2,23 +2,19 @@
 // The options that shape a loaded mesh as one line of text and back: the G-code keeps it, so
 // that a preview of the G-code reloads every model as slice placed it, whatever options the
 // preview is given.
-#include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
 #include "core/error.h"
+#include "core/setting_table.h"
 #include "mesh/mesh.h"
 
 namespace hatch3d::mesh {
 namespace {
 
-// 17 significant digits: every double reads back to itself.
-std::string exact(double v) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
-}
+// The shortest text that reads back to the same double (settings' own number format).
+std::string exact(double v) { return settings::format_number(v); }
 
 std::vector<double> numbers(const std::string& text, std::size_t count, const std::string& key, const std::string& where) {
   std::vector<double> out;
