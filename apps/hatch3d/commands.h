@@ -25,6 +25,7 @@ Command add_slice_command(CLI::App& app);
 Command add_settings_command(CLI::App& app);
 Command add_preview_command(CLI::App& app);
 Command add_study_command(CLI::App& app);
-Command add_study_case_command(CLI::App& app);  // hidden: one case of a study, in a child
+Command add_study_case_command(CLI::App& app);
+Command add_calibrate_command(CLI::App& app);  // hidden: one case of a study, in a child
 
 }  // namespace hatch3d::cli

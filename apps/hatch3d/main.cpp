@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
                                                        hatch3d::cli::add_settings_command(app),
                                                        hatch3d::cli::add_preview_command(app),
                                                        hatch3d::cli::add_study_command(app),
-                                                       hatch3d::cli::add_study_case_command(app)};
+                                                       hatch3d::cli::add_study_case_command(app),
+                                                       hatch3d::cli::add_calibrate_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

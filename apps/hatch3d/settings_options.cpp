@@ -22,6 +22,7 @@ void add_settings_options(CLI::App& command, SettingsOptions& o) {
                      "The extruder (0 or 1) that holds the black (darker) filament: the other holds the white; when the "
                      "profile has them the other way round, the two extruders' colour, material and temperatures change places")
       ->type_name("N");
+  add_setting_option(command, "calibration", o.calibration)->type_name("TONE.JSON");
 }
 
 std::string option_name(const std::string& key) {
@@ -74,6 +75,7 @@ void apply_setting_option(settings::Settings& s, const std::string& key, const s
 settings::Settings read_settings(const SettingsOptions& o) {
   settings::Settings s = pipeline::read_settings(o.profile, o.overrides);
   if (o.black_extruder) pipeline::put_black_on(s, *o.black_extruder, "--black-extruder");
+  apply_setting_option(s, "calibration", o.calibration);
   return s;
 }
 

@@ -19,6 +19,7 @@ struct SettingsOptions {
   std::string profile;                 // a file, or the name of a shipped profile
   std::vector<std::string> overrides;  // "key=value", applied in order after the profile
   std::optional<int> black_extruder;   // --black-extruder N: N holds the darker filament
+  std::optional<std::string> calibration;  // --calibration tone.json: the setting calibration
 };
 
 // --profile FILE|NAME, --set key=value (repeatable) and --black-extruder N.

@@ -15,8 +15,22 @@ hatch::LightnessAt outline_tone(const mesh::TexturedMesh& mesh, const texture::M
   };
 }
 
+tone::Surface surface_of_triangle(const mesh::TexturedMesh& m, std::uint32_t t) {
+  const auto& [a, b, c] = m.triangles[t];
+  const mesh::Vec3 &p = m.positions[a], &q = m.positions[b], &r = m.positions[c];
+  const double u[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]}, v[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
+  return tone::surface_of_normal({u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]});
+}
+
 hatch::LightnessAt white_share_on_outlines(const mesh::TexturedMesh& m, const texture::MeshTones& tones,
                                            const tone::ToneMap& tone_map) {
+  if (tone_map.calibrated()) {
+    // Each point asks for the share that shows its target on its own face's slope and facing.
+    return [tone_of = outline_tone(m, tones), &tone_map, &m](const slice::OutlineSegment& s, double t) {
+      const double tone = tone_of(s, t);
+      return s.triangle == slice::kNone ? tone_map.white_share(tone) : tone_map.white_share(tone, surface_of_triangle(m, s.triangle));
+    };
+  }
   return [tone_of = outline_tone(m, tones), &tone_map](const slice::OutlineSegment& s, double t) {
     return tone_map.white_share(tone_of(s, t));
   };

@@ -125,7 +125,10 @@ std::vector<std::array<double, 2>> arrange_parts(const std::vector<PartBox>& box
 // The texture's tone at fraction t along an outline segment (its UV interpolated between the
 // segment's end UVs, in the segment's own face); 0.5 on a segment that closes a gap (no face).
 hatch::LightnessAt outline_tone(const mesh::TexturedMesh& mesh, const texture::MeshTones& tones);
-// The white share wanted there: that tone through the tone model.
+// The slope and facing of a mesh triangle, for the calibration's curves.
+tone::Surface surface_of_triangle(const mesh::TexturedMesh& mesh, std::uint32_t triangle);
+// The white share wanted there: that tone through the tone model (with a calibration, for the
+// surface of the segment's face).
 hatch::LightnessAt white_share_on_outlines(const mesh::TexturedMesh& mesh, const texture::MeshTones& tones,
                                            const tone::ToneMap& tone_map);
 

@@ -18,7 +18,9 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
   const toolpath::SkinLightness skin = [&](double x, double y, double z, bool upward) -> std::optional<double> {
     const texture::SurfaceHit hit = probe.first_hit(x, y, z, upward);
     if (hit.triangle == texture::kNoTriangle) return std::nullopt;
-    return tone_map.white_share(texture::tone_at(tones, m, hit.triangle, hit.barycentric));
+    const double tone = texture::tone_at(tones, m, hit.triangle, hit.barycentric);
+    // A skin is horizontal hatching: with a calibration, the curves of the face it sees.
+    return tone_map.calibrated() ? tone_map.white_share(tone, surface_of_triangle(m, hit.triangle)) : tone_map.white_share(tone);
   };
   const toolpath::ToolpathSettings& planning = setup.planning;
   toolpath::ToolpathSettings plain_planning = planning;

@@ -15,6 +15,9 @@ const settings::Table<ToneSettings>& settings_table() {
     t.choice("tone_range", &ToneSettings::range, {{"filaments", ToneRange::filaments}, {"clip", ToneRange::clip}},
              "how the texture's L* 0..100 maps into what the filaments show: filaments scales it linearly between their "
              "L*, clip keeps it and clips");
+    t.text("calibration", &ToneSettings::calibration_file,
+           "a tone calibration (tone.json from hatch3d calibrate fit): each surface gets the share its measured curve says "
+           "shows the target, targets mapped into what every surface shows; empty: the tone model alone");
     return t;
   }();
   return table;

@@ -46,6 +46,12 @@ ToneMap::ToneMap(const ToneSettings& s) : settings_(s) {
   if (!(y_light_ > y_dark_)) throw std::invalid_argument("ToneMap: the light filament is not lighter than the dark one");
   l_dark_ = colour::lightness_of_luminance(y_dark_);
   l_light_ = colour::lightness_of_luminance(y_light_);
+  if (calibrated()) {
+    const auto [lo, hi] = calibrated_range(s.calibration);
+    if (!(hi > lo)) throw std::invalid_argument("ToneMap: the calibration's surfaces share no range of lightness");
+    l_dark_ = lo;
+    l_light_ = hi;
+  }
 }
 
 double ToneMap::target_lightness(double tone) const {
@@ -54,7 +60,13 @@ double ToneMap::target_lightness(double tone) const {
   return l_dark_ + l * (l_light_ - l_dark_);
 }
 
+double ToneMap::white_share(double tone, const Surface& surface) const {
+  if (!calibrated()) return white_share(tone);
+  return calibrated_share(settings_.calibration, target_lightness(tone), surface);
+}
+
 double ToneMap::white_share(double tone) const {
+  if (calibrated()) return white_share(tone, Surface{});
   if (settings_.model == ToneModel::paper) return clamp_unit(tone);
   // The filaments' own lightness gives exactly 0 or 1 (L* -> Y -> L* would round them).
   const double l = target_lightness(tone);

@@ -1,0 +1,140 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Input: a layout and measurements. Output: one monotone, smoothed curve of L* against the
+// requested share per surface, and the residuals.
+//
+// Why monotone: more white can only make a patch lighter; a measured dip is noise (a speck of
+// dust, a reflection), and slicing must invert the curve.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <utility>
+
+#include <nlohmann/json.hpp>
+
+#include "calibrate/calibrate.h"
+#include "core/error.h"
+#include "core/setting_table.h"
+
+namespace hatch3d::calibrate {
+namespace {
+
+// The non-decreasing least-squares fit of `values` (at increasing `shares`, with `weights`) by
+// pool-adjacent-violators, then smoothed: a pooled block is one point, at its mean share, and the
+// curve runs linearly between the blocks' points (flat beyond the first and last). Where the
+// measurements rise already, nothing moves; where noise made a dip, the steps PAV leaves are
+// taken out. The blocks' points rise in share and do not fall in value, so the curve does not.
+std::vector<double> monotone_fit(const std::vector<double>& shares, const std::vector<double>& values,
+                                 const std::vector<double>& weights) {
+  struct Block {
+    double mean, weight, share_sum;
+    std::size_t count;
+  };
+  std::vector<Block> blocks;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    blocks.push_back({values[i], weights[i], shares[i], 1});
+    while (blocks.size() > 1 && blocks[blocks.size() - 2].mean > blocks.back().mean) {
+      const Block b = blocks.back();
+      blocks.pop_back();
+      Block& a = blocks.back();
+      a.mean = (a.mean * a.weight + b.mean * b.weight) / (a.weight + b.weight);
+      a.weight += b.weight;
+      a.share_sum += b.share_sum;
+      a.count += b.count;
+    }
+  }
+  std::vector<double> at, value;
+  for (const Block& b : blocks) at.push_back(b.share_sum / static_cast<double>(b.count)), value.push_back(b.mean);
+  std::vector<double> out;
+  for (const double f : shares) {
+    if (f <= at.front()) {
+      out.push_back(value.front());
+    } else if (f >= at.back()) {
+      out.push_back(value.back());
+    } else {
+      const std::size_t i = static_cast<std::size_t>(std::upper_bound(at.begin(), at.end(), f) - at.begin());
+      const double t = (f - at[i - 1]) / (at[i] - at[i - 1]);
+      out.push_back(value[i - 1] + t * (value[i] - value[i - 1]));
+    }
+  }
+  return out;
+}
+
+std::string surface_name(double slope, bool up) {
+  if (slope >= 90) return "walls";
+  if (slope <= 0) return up ? "tops" : "bottoms";
+  return settings::format_number(slope) + " degree slopes facing " + (up ? "up" : "down");
+}
+
+}  // namespace
+
+Fit fit_calibration(const Layout& layout, const std::vector<Measurement>& measurements, const std::string& where) {
+  std::map<std::string, const Patch*> by_id;
+  for (const Patch& p : layout.patches) by_id[p.id] = &p;
+  std::map<std::string, std::vector<double>> measured;  // per patch id (a patch measured twice: both)
+  for (const Measurement& m : measurements) {
+    if (!by_id.count(m.id)) throw InputError(where, "patch '" + m.id + "' is not in the layout (is it the layout of this print?)");
+    measured[m.id].push_back(m.lightness);
+  }
+  Fit fit;
+  // Per surface (slope, facing): share -> the measurements of every patch asking for it.
+  std::map<std::pair<double, bool>, std::map<double, std::vector<double>>> surfaces;
+  std::size_t missing = 0;
+  for (const Patch& p : layout.patches) {
+    const auto it = measured.find(p.id);
+    const bool flat = p.slope_deg >= 90 || p.slope_deg <= 0;  // walls and tops: one facing
+    auto& curve = surfaces[{p.slope_deg, flat ? true : p.facing_up}];
+    if (it == measured.end()) {
+      ++missing;
+      continue;
+    }
+    for (const double l : it->second) curve[p.share].push_back(l);
+  }
+  if (missing > 0) fit.warnings.push_back(std::to_string(missing) + " patches of the layout have no measurement: fitted without them");
+  for (const auto& [surface, points] : surfaces) {
+    const auto [slope, up] = surface;
+    if (points.size() < 2) {
+      throw InputError(where, "the " + surface_name(slope, up) + " have " + std::to_string(points.size()) +
+                                  " measured shares: a curve needs at least two");
+    }
+    std::vector<double> shares, means, weights;
+    for (const auto& [share, values] : points) {
+      double sum = 0;
+      for (const double v : values) sum += v;
+      shares.push_back(share);
+      means.push_back(sum / static_cast<double>(values.size()));
+      weights.push_back(static_cast<double>(values.size()));
+    }
+    const std::vector<double> smooth = monotone_fit(shares, means, weights);
+    if (!(smooth.back() > smooth.front())) {
+      throw InputError(where, "the " + surface_name(slope, up) + " measure no lighter with more white (L* " +
+                                  settings::format_number(std::round(1000 * smooth.front()) / 10) + " to " +
+                                  settings::format_number(std::round(1000 * smooth.back()) / 10) +
+                                  "): are the patch ids in the right order?");
+    }
+    fit.calibration.curves.push_back({slope, up, shares, smooth});
+  }
+  for (const Patch& p : layout.patches) {
+    const auto it = measured.find(p.id);
+    if (it == measured.end()) continue;
+    const tone::Surface s{p.slope_deg, p.facing_up};
+    for (const double l : it->second) fit.residuals.push_back({p.id, l, tone::calibrated_lightness(fit.calibration, p.share, s)});
+  }
+  return fit;
+}
+
+std::string fit_json(const Fit& fit) {
+  nlohmann::ordered_json residuals = nlohmann::ordered_json::array();
+  double sum2 = 0;
+  for (const Residual& r : fit.residuals) {
+    residuals.push_back({{"id", r.id}, {"measured_lightness", r.measured}, {"fitted_lightness", r.fitted}});
+    sum2 += (r.measured - r.fitted) * (r.measured - r.fitted);
+  }
+  const double rms = fit.residuals.empty() ? 0 : std::sqrt(sum2 / static_cast<double>(fit.residuals.size()));
+  nlohmann::ordered_json warnings = fit.warnings;
+  return tone::calibration_json(fit.calibration, {{"residual_rms_lightness", nlohmann::ordered_json(rms).dump()},
+                                                  {"residuals", residuals.dump()},
+                                                  {"warnings", warnings.dump()}});
+}
+
+}  // namespace hatch3d::calibrate

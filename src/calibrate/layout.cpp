@@ -1,0 +1,66 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The calibration print's layout file: what each patch asked for.
+#include <cmath>
+#include <fstream>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "calibrate/calibrate.h"
+#include "core/error.h"
+
+namespace hatch3d::calibrate {
+namespace {
+constexpr const char* kFormat = "hatch3d-calibration-layout";
+}
+
+Layout read_layout(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot read the layout (no such file?)");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, std::string("not JSON: ") + e.what());
+  }
+  if (!j.is_object() || j.value("format", "") != kFormat) {
+    throw InputError(path, std::string("not a calibration layout (\"format\": \"") + kFormat +
+                               "\" missing; hatch3d calibrate print writes one beside its G-code)");
+  }
+  if (!j.contains("patches") || !j["patches"].is_array() || j["patches"].empty()) throw InputError(path, "no patches");
+  Layout layout;
+  std::set<std::string> ids;
+  for (const auto& p : j["patches"]) {
+    Patch patch;
+    if (!p.is_object() || !p.contains("id") || !p["id"].is_string()) throw InputError(path, "a patch without an id");
+    patch.id = p["id"].get<std::string>();
+    if (!ids.insert(patch.id).second) throw InputError(path, "patch '" + patch.id + "' appears twice");
+    const auto number = [&](const char* key, double lo, double hi) {
+      if (!p.contains(key) || !p[key].is_number()) throw InputError(path, "patch '" + patch.id + "' has no number " + key);
+      const double v = p[key].get<double>();
+      if (!(v >= lo && v <= hi)) throw InputError(path, "patch '" + patch.id + "': " + key + " " + p[key].dump() + " is outside its range");
+      return v;
+    };
+    patch.slope_deg = number("slope_deg", 0, 90);
+    patch.share = number("share", 0, 1);
+    const std::string facing = p.value("facing", "up");
+    if (facing != "up" && facing != "down") throw InputError(path, "patch '" + patch.id + "': facing '" + facing + "' (expected up or down)");
+    patch.facing_up = facing == "up";
+    layout.patches.push_back(std::move(patch));
+  }
+  return layout;
+}
+
+std::string layout_json(const Layout& layout) {
+  nlohmann::ordered_json j;
+  j["format"] = kFormat;
+  j["version"] = 1;
+  nlohmann::ordered_json patches = nlohmann::ordered_json::array();
+  for (const Patch& p : layout.patches) {
+    patches.push_back({{"id", p.id}, {"slope_deg", p.slope_deg}, {"facing", p.facing_up ? "up" : "down"}, {"share", p.share}});
+  }
+  j["patches"] = patches;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace hatch3d::calibrate

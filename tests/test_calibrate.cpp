@@ -1,0 +1,208 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Tone calibration: measured patches into curves, and the curves inverted. A printer whose
+// surfaces distort tones by known transfer curves (dot gain on walls, less on slopes, more on
+// tops) is "measured" with noise; the fit's shares then print the targets within a fraction of the
+// error the uncalibrated model makes there.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "calibrate/calibrate.h"
+#include "cli_run.h"
+#include "core/colour.h"
+#include "core/error.h"
+#include "obj_text.h"
+#include "test_paths.h"
+#include "tone/tone.h"
+
+namespace hatch3d {
+namespace {
+
+constexpr double kDark = 0.21, kLight = 0.95;  // L*/100 of the shipped filaments
+
+// The printer's truth: L*/100 printed with share f on a surface. Yule-Nielsen dot gain (the
+// light's path through the beads mixes the filaments less than Murray-Davies: n > 1), stronger on
+// walls than on slopes; overhangs sag (the share seen shifts); tops' beads spread (f^1.3). No
+// surface is like another, and none is the tone model's Murray-Davies curve (n = 1).
+double printed(double f, const tone::Surface& s) {
+  const double y_dark = colour::luminance_of_lightness(kDark), y_light = colour::luminance_of_lightness(kLight);
+  f = std::clamp(f, 0.0, 1.0);
+  double n = 2.5, seen = f;
+  if (s.slope_deg <= 0) n = 1.2, seen = std::pow(f, 1.3);
+  else if (s.slope_deg < 90 && s.facing_up) n = 1.5 + s.slope_deg / 90;
+  else if (s.slope_deg < 90) n = 1.8, seen = 0.05 + 0.9 * f;
+  const double y = std::pow(seen * std::pow(y_light, 1 / n) + (1 - seen) * std::pow(y_dark, 1 / n), n);
+  return colour::lightness_of_luminance(y);
+}
+
+// A layout with 11 shares on walls, on 30, 45 and 60 degree slopes facing up and down, and on tops.
+calibrate::Layout calibration_layout() {
+  calibrate::Layout layout;
+  const auto add = [&](const std::string& name, double slope, bool up) {
+    for (int k = 0; k <= 10; ++k) layout.patches.push_back({name + "-" + std::to_string(k), slope, up, k / 10.0});
+  };
+  add("wall", 90, true);
+  add("top", 0, true);
+  for (const double slope : {30.0, 45.0, 60.0}) {
+    add("up" + std::to_string(int(slope)), slope, true);
+    add("down" + std::to_string(int(slope)), slope, false);
+  }
+  return layout;
+}
+
+// Each patch measured as the truth says, with a deterministic +-0.4 L* of noise.
+std::vector<calibrate::Measurement> measure(const calibrate::Layout& layout) {
+  std::vector<calibrate::Measurement> out;
+  int k = 0;
+  for (const calibrate::Patch& p : layout.patches) {
+    const double noise = 0.004 * std::sin(12.9898 * ++k);
+    out.push_back({p.id, printed(p.share, {p.slope_deg, p.facing_up}) + noise});
+  }
+  return out;
+}
+
+TEST(Calibration, TheFitsSharesPrintTheTargetsOnEverySurfaceAtLeastTwiceAsWellAsTheModel) {
+  const calibrate::Layout layout = calibration_layout();
+  const calibrate::Fit fit = calibrate::fit_calibration(layout, measure(layout), "m.csv");
+  ASSERT_EQ(fit.calibration.curves.size(), 8u);
+  tone::ToneSettings with;
+  with.calibration = fit.calibration;
+  const tone::ToneMap calibrated(with), model{tone::ToneSettings{}};
+  // Surfaces measured and between them (52 degrees up, 75 down, 10 up).
+  const std::vector<tone::Surface> surfaces = {{90, true}, {0, true}, {30, true}, {45, false}, {60, true},
+                                               {52, true}, {75, false}, {10, true}};
+  for (const tone::Surface& s : surfaces) {
+    double before = 0, after = 0;
+    int n = 0;
+    for (double tone = 0.05; tone < 1; tone += 0.05, ++n) {
+      // What each asks for, printed on this printer, against what each means to show.
+      after += std::abs(printed(calibrated.white_share(tone, s), s) - calibrated.target_lightness(tone));
+      before += std::abs(printed(model.white_share(tone, s), s) - model.target_lightness(tone));
+    }
+    after /= n, before /= n;
+    EXPECT_LT(after, 0.5 * before) << "slope " << s.slope_deg << (s.facing_up ? " up" : " down");
+    EXPECT_LT(after, s.slope_deg == 52 || s.slope_deg == 75 || s.slope_deg == 10 ? 0.02 : 0.01) << s.slope_deg;
+  }
+  // Targets lie in what every surface shows: from the lightest of the darkest (the overhangs',
+  // whose sag shows 5 % of the other filament at either end) to the darkest of the lightest.
+  EXPECT_NEAR(calibrated.dark_lightness(), printed(0, {45, false}), 0.01);
+  EXPECT_NEAR(calibrated.light_lightness(), printed(1, {45, false}), 0.01);
+  EXPECT_GT(calibrated.dark_lightness(), printed(0, {90, true}) + 0.03);
+}
+
+TEST(Calibration, CurvesAreNonDecreasingThroughNoiseAndDips) {
+  calibrate::Layout layout;
+  std::vector<calibrate::Measurement> m;
+  const double measured[] = {0.20, 0.35, 0.31, 0.50, 0.48, 0.47, 0.70, 0.69, 0.85, 0.90, 0.95};
+  for (int k = 0; k <= 10; ++k) {
+    layout.patches.push_back({"p" + std::to_string(k), 90, true, k / 10.0});
+    m.push_back({"p" + std::to_string(k), measured[k]});
+  }
+  const calibrate::Fit fit = calibrate::fit_calibration(layout, m, "m.csv");
+  ASSERT_EQ(fit.calibration.curves.size(), 1u);
+  const auto& l = fit.calibration.curves[0].lightness;
+  for (std::size_t i = 1; i < l.size(); ++i) EXPECT_GE(l[i], l[i - 1]) << i;
+  // The least-squares monotone fit keeps the mean: pooling moves values, not their sum.
+  double sum_measured = 0, sum_fitted = 0;
+  for (const auto& r : fit.residuals) sum_measured += r.measured, sum_fitted += r.fitted;
+  EXPECT_NEAR(sum_fitted, sum_measured, 0.05);
+  // The inverse is monotone too, and hits a lightness within the curve.
+  const tone::Surface wall{90, true};
+  double last = -1;
+  for (double target = 0.25; target < 0.95; target += 0.05) {
+    const double f = tone::calibrated_share(fit.calibration, target, wall);
+    EXPECT_GE(f, last);
+    last = f;
+    EXPECT_NEAR(tone::calibrated_lightness(fit.calibration, f, wall), target, 1e-6);
+  }
+}
+
+TEST(Calibration, TheFileReadsBackAndBadFilesAreInputErrors) {
+  const calibrate::Layout layout = calibration_layout();
+  const calibrate::Fit fit = calibrate::fit_calibration(layout, measure(layout), "m.csv");
+  const std::string path = test::write_temp("tone.json", calibrate::fit_json(fit));
+  const tone::Calibration back = tone::read_calibration(path);
+  ASSERT_EQ(back.curves.size(), fit.calibration.curves.size());
+  for (std::size_t c = 0; c < back.curves.size(); ++c) {
+    EXPECT_EQ(back.curves[c].slope_deg, fit.calibration.curves[c].slope_deg);
+    EXPECT_EQ(back.curves[c].facing_up, fit.calibration.curves[c].facing_up);
+    EXPECT_EQ(back.curves[c].share, fit.calibration.curves[c].share);
+    EXPECT_EQ(back.curves[c].lightness, fit.calibration.curves[c].lightness);
+  }
+  EXPECT_THROW(tone::read_calibration(test::write_temp("nope.json", "{\"format\": \"something else\"}")), InputError);
+  EXPECT_THROW(tone::read_calibration(test::write_temp("falls.json",
+                                                       "{\"format\": \"hatch3d-tone-calibration\", \"curves\": [{\"slope_deg\": 90, "
+                                                       "\"share\": [0, 1], \"lightness\": [0.9, 0.2]}]}")),
+               InputError);
+  EXPECT_THROW(tone::read_calibration("/no/such/tone.json"), InputError);
+}
+
+TEST(Calibration, MeasurementsOfAnotherPrintAndBadLinesAreInputErrors) {
+  const calibrate::Layout layout = calibration_layout();
+  EXPECT_THROW(calibrate::fit_calibration(layout, {{"wall-0", 0.2}, {"not-a-patch", 0.5}}, "m.csv"), InputError);
+  // One share measured on a surface is no curve.
+  calibrate::Layout two;
+  two.patches = {{"a", 90, true, 0.0}, {"b", 90, true, 1.0}};
+  EXPECT_THROW(calibrate::fit_calibration(two, {{"a", 0.2}}, "m.csv"), InputError);
+  EXPECT_THROW(calibrate::read_measurements(test::write_temp("bad.csv", "id,L*\nwall-0,21\nwall-1,lots\n")), InputError);
+  EXPECT_THROW(calibrate::read_measurements(test::write_temp("range.csv", "wall-0,121\n")), InputError);
+  const auto ok = calibrate::read_measurements(test::write_temp("ok.csv", "# from the colorimeter\nid,L*\nwall-0, 21.5\n\nwall-1,30\n"));
+  ASSERT_EQ(ok.size(), 2u);
+  EXPECT_DOUBLE_EQ(ok[0].lightness, 0.215);
+  EXPECT_THROW(calibrate::read_layout(test::write_temp("dup.json", "{\"format\": \"hatch3d-calibration-layout\", \"patches\": "
+                                                                   "[{\"id\": \"a\", \"slope_deg\": 90, \"share\": 0}, "
+                                                                   "{\"id\": \"a\", \"slope_deg\": 90, \"share\": 1}]}")),
+               InputError);
+}
+
+// End to end: calibrate fit writes the curves; slice --calibration reads them, and its report's
+// shares follow them; a missing calibration is one line, exit 2, no G-code.
+TEST(CalibrateCli, FitThenSliceWithTheCalibration) {
+  const calibrate::Layout layout = calibration_layout();
+  const std::string dir = test::out_dir();
+  std::filesystem::create_directories(dir);
+  const std::string layout_path = dir + "/layout.json", csv = dir + "/m.csv", tone_json = dir + "/tone.json";
+  std::ofstream(layout_path) << calibrate::layout_json(layout);
+  {
+    std::ofstream out(csv);
+    out << "id,L*\n";
+    for (const auto& m : measure(layout)) out << m.id << "," << 100 * m.lightness << "\n";
+  }
+  const test::CliRun fit = test::run_cli("calibrate fit --layout " + test::quoted(layout_path) + " --measurements " +
+                                         test::quoted(csv) + " -o " + test::quoted(tone_json));
+  ASSERT_EQ(fit.code, 0) << fit.err;
+  EXPECT_NE(fit.err.find("8 curves from 88 measurements"), std::string::npos) << fit.err;
+  const std::string cube = test::project_data("samples/cube/cube.obj");
+  const std::string gcode = dir + "/cube.gcode", report = dir + "/cube.json";
+  const test::CliRun slice = test::run_cli("slice " + test::quoted(cube) + " -o " + test::quoted(gcode) + " --report " +
+                                           test::quoted(report) + " --calibration " + test::quoted(tone_json) + " -q");
+  ASSERT_EQ(slice.code, 0) << slice.err;
+  const std::string r = test::slurp(report);
+  // The report's shares are the walls' calibrated ones: on this printer's walls (n = 2.5) the
+  // share that prints a tone's target is found by the curve, not by Murray-Davies.
+  const tone::Calibration cal = tone::read_calibration(tone_json);
+  tone::ToneSettings with;
+  with.calibration = cal;
+  const tone::ToneMap calibrated(with);
+  const nlohmann::json j = nlohmann::json::parse(r);
+  for (const auto& row : j.at("tone").at("white_share_of_tone")) {
+    const double tone = row.at("tone").get<double>(), share = row.at("white_share").get<double>();
+    EXPECT_DOUBLE_EQ(share, calibrated.white_share(tone)) << tone;
+    EXPECT_NEAR(printed(share, {90, true}), calibrated.target_lightness(tone), 0.01) << tone;
+  }
+  EXPECT_EQ(j.at("settings").at("calibration").get<std::string>(), tone_json);
+  const test::CliRun missing = test::run_cli("slice " + test::quoted(cube) + " -o " + test::quoted(dir + "/no.gcode") +
+                                             " --calibration /no/such/tone.json");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_EQ(missing.err.rfind("error: /no/such/tone.json: ", 0), 0u) << missing.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/no.gcode"));
+}
+
+}  // namespace
+}  // namespace hatch3d
