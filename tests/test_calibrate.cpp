@@ -7,6 +7,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -159,6 +161,49 @@ TEST(Calibration, MeasurementsOfAnotherPrintAndBadLinesAreInputErrors) {
                                                                    "[{\"id\": \"a\", \"slope_deg\": 90, \"share\": 0}, "
                                                                    "{\"id\": \"a\", \"slope_deg\": 90, \"share\": 1}]}")),
                InputError);
+}
+
+// calibrate print: one compact object (under 60 x 60 mm of bed, under 2 hours at the paper's
+// settings) whose 88 patches (11 shares on 8 surfaces) the layout names, and a G-code of it; an
+// output folder that does not exist is one line and no file.
+TEST(CalibrateCli, PrintWritesACompactObjectItsLayoutAndGcode) {
+  const std::string dir = test::out_dir();
+  std::filesystem::create_directories(dir);
+  const std::string gcode = dir + "/calib.gcode";
+  const test::CliRun run = test::run_cli("calibrate print --profile ultimaker3 -o " + test::quoted(gcode) + " --report " +
+                                         test::quoted(dir + "/r.json"));
+  ASSERT_EQ(run.code, 0) << run.err;
+  for (const char* file : {"/calib.obj", "/calib.mtl", "/calib.layout.json"}) EXPECT_TRUE(std::filesystem::exists(dir + file)) << file;
+  const calibrate::Layout layout = calibrate::read_layout(dir + "/calib.layout.json");
+  ASSERT_EQ(layout.patches.size(), 88u);
+  std::map<std::pair<double, bool>, std::set<double>> surfaces;
+  for (const auto& p : layout.patches) surfaces[{p.slope_deg, p.facing_up}].insert(p.share);
+  EXPECT_EQ(surfaces.size(), 8u);
+  for (const auto& [surface, shares] : surfaces) EXPECT_EQ(shares.size(), 11u) << surface.first;
+  const nlohmann::json r = nlohmann::json::parse(test::slurp(dir + "/r.json"));
+  EXPECT_LT(r.at("estimated_time_s").get<double>(), 2 * 3600);
+  const auto& lo = r.at("bounding_box_mm").at("min");
+  const auto& hi = r.at("bounding_box_mm").at("max");
+  // The part's box (the G-code's box holds the tower too): from the object's own size.
+  const nlohmann::json info = nlohmann::json::parse(test::run_cli("info " + test::quoted(dir + "/calib.obj")).out);
+  EXPECT_TRUE(info.at("closed").get<bool>());
+  EXPECT_TRUE(info.at("manifold").get<bool>());
+  const auto& size = info.at("bbox_mm").at("size");
+  EXPECT_LT(size.at(0).get<double>(), 60);
+  EXPECT_LT(size.at(1).get<double>(), 60);
+  EXPECT_LE(hi.at(2).get<double>() - lo.at(2).get<double>(), size.at(2).get<double>() + 1e-6);
+  // The fit reads the printed layout: a colorimeter's CSV of every patch makes 8 curves.
+  {
+    std::ofstream csv(dir + "/m.csv");
+    for (const auto& p : layout.patches) csv << p.id << "," << 100 * printed(p.share, {p.slope_deg, p.facing_up}) << "\n";
+  }
+  const test::CliRun fit = test::run_cli("calibrate fit --layout " + test::quoted(dir + "/calib.layout.json") +
+                                         " --measurements " + test::quoted(dir + "/m.csv") + " -o " + test::quoted(dir + "/tone.json"));
+  ASSERT_EQ(fit.code, 0) << fit.err;
+  EXPECT_EQ(tone::read_calibration(dir + "/tone.json").curves.size(), 8u);
+  const test::CliRun nowhere = test::run_cli("calibrate print -o " + test::quoted(dir + "/no/such/calib.gcode"));
+  EXPECT_EQ(nowhere.code, 2);
+  EXPECT_EQ(std::count(nowhere.err.begin(), nowhere.err.end(), '\n'), 1) << nowhere.err;
 }
 
 // End to end: calibrate fit writes the curves; slice --calibration reads them, and its report's

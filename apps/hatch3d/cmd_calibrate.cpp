@@ -2,15 +2,21 @@
 // hatch3d calibrate fit --layout L.json --measurements M.csv -o tone.json: the measured patches
 // of a calibration print into the tone curves `slice --calibration tone.json` inverts.
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "apps/hatch3d/commands.h"
+#include "apps/hatch3d/mesh_options.h"
+#include "apps/hatch3d/settings_options.h"
+#include "apps/hatch3d/slice_command.h"
 #include "calibrate/calibrate.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/setting_table.h"
+#include "pipeline/pipeline.h"
+#include "tone/tone.h"
 
 namespace hatch3d::cli {
 namespace {
@@ -37,6 +43,56 @@ int run_fit(const FitOptions& o) {
   return 0;
 }
 
+struct PrintOptions {
+  SliceCommandOptions slice;
+  std::string layout;  // default: OUT with .layout.json for .gcode
+  bool quiet = false;
+};
+
+// Removes the files it names unless told the work succeeded.
+struct RemoveUnlessKept {
+  std::vector<std::string> paths;
+  bool keep = false;
+  ~RemoveUnlessKept() {
+    if (keep) return;
+    std::error_code ec;
+    for (const std::string& p : paths) std::filesystem::remove(p, ec);
+  }
+};
+
+int run_print(PrintOptions o) {
+  namespace fs = std::filesystem;
+  const fs::path out(o.slice.output);
+  if (o.slice.output.empty()) throw InputError("-o", "an output G-code file is required");
+  const fs::path stem = out.parent_path() / out.stem();
+  const std::string obj = stem.string() + ".obj", mtl = stem.string() + ".mtl";
+  const std::string layout = o.layout.empty() ? stem.string() + ".layout.json" : o.layout;
+  for (const std::string& p : {o.slice.output, obj, layout}) check_can_write(p);
+  // The object asks for shares through the print's own tone model, never through a calibration
+  // (the print measures what the model gets wrong), with tones read as lightness.
+  o.slice.settings.overrides.push_back("calibration=");
+  MeshOptions mesh;
+  mesh.path = obj;
+  mesh.tone_source = "lightness";
+  mesh.quiet = o.quiet;
+  settings::Settings s = read_settings(o.slice.settings);
+  apply_tone_options(mesh, s);
+  const tone::ToneMap model(pipeline::tone_settings(s, texture::ToneSource::lightness));
+  const calibrate::CalibrationObject object = calibrate::calibration_object(model, fs::path(mtl).filename().string());
+  RemoveUnlessKept written{{obj, mtl}};
+  write_file_atomically(mtl, [&](std::ostream& f) { f << object.mtl; });
+  write_file_atomically(obj, [&](std::ostream& f) { f << object.obj; });
+  run_slice({mesh}, o.slice);
+  write_file_atomically(layout, [&](std::ostream& f) { f << calibrate::layout_json(object.layout, object.places); });
+  written.keep = true;
+  if (!o.quiet) {
+    std::cerr << layout << ": " << object.layout.patches.size() << " patches on a " << settings::format_number(object.size_mm[0])
+              << " x " << settings::format_number(std::round(object.size_mm[1] * 10) / 10) << " x "
+              << settings::format_number(std::round(object.size_mm[2] * 10) / 10) << " mm object (" << obj << ")\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 Command add_calibrate_command(CLI::App& app) {
@@ -54,7 +110,20 @@ Command add_calibrate_command(CLI::App& app) {
       "Each surface of the layout (walls, tops, each slope facing up or down) gets one curve of L* against the requested "
       "share, made non-decreasing (least squares) and smoothed; the file also holds each patch's residual. `hatch3d slice "
       "--calibration tone.json` then asks each surface for the share its curve says shows the target.");
-  return {sub, [o, fit]() -> int {
+  auto p = std::make_shared<PrintOptions>();
+  CLI::App* print = sub->add_subcommand("print", "Write the calibration print: G-code, its object (OBJ + MTL) and the layout of its patches");
+  print->add_option("-o,--output", p->slice.output, "Output G-code file; OUT.obj, OUT.mtl and OUT.layout.json go beside it")
+      ->required();
+  print->add_option("--layout", p->layout, "The layout file (default: OUT.layout.json)");
+  print->add_option("--report", p->slice.report, "Also write slice's JSON report");
+  add_settings_options(*print, p->slice.settings);
+  print->add_flag("-q,--quiet", p->quiet, "Print no warnings or progress");
+  print->footer(
+      "The object: 11 blocks of 5 mm, one per white share 0, 0.1 .. 1, each with a front wall, 60, 45 and 30 degree slopes "
+      "facing up, a top, and 60, 45 and 30 degree overhangs at the back: 88 patches. Measure each patch's L* (a colorimeter, "
+      "or from a photo) into a CSV of id,L* and run calibrate fit with the layout.");
+  return {sub, [o, fit, p, print]() -> int {
+            if (print->parsed()) return run_reporting_errors_for(p->slice.output, [&]() { return run_print(*p); });
             if (!fit->parsed()) return 0;
             return run_reporting_errors_for(o->measurements, [&]() { return run_fit(*o); });
           }};

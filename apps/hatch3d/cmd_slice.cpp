@@ -20,6 +20,7 @@
 #include "apps/hatch3d/plate.h"
 #include "apps/hatch3d/progress_bar.h"
 #include "apps/hatch3d/settings_options.h"
+#include "apps/hatch3d/slice_command.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "gcode/gcode.h"
@@ -31,15 +32,6 @@
 namespace hatch3d::cli {
 namespace {
 
-struct SliceCommandOptions {
-  std::string output;
-  std::string report;
-  SettingsOptions settings;
-  SliceCliOptions slicing;
-  bool no_hatching = false;
-  bool timings = false;
-};
-
 nlohmann::json summary_json(const gcode::EmitSummary& s) {
   nlohmann::json features = nlohmann::json::object();
   for (std::size_t f = 0; f < toolpath::kFeatureCount; ++f)
@@ -50,6 +42,8 @@ nlohmann::json summary_json(const gcode::EmitSummary& s) {
   return {{"estimated_time_s", s.time_s}, {"time_per_feature_s", features}, {"tool_changes", s.tool_changes},
           {"retractions", s.retractions}};
 }
+
+}  // namespace
 
 int run_slice(const std::vector<MeshOptions>& parts, const SliceCommandOptions& o) {
   const MeshOptions& mesh_options = parts.front();  // the options every model shares, and the first one's path
@@ -205,8 +199,6 @@ int run_slice(const std::vector<MeshOptions>& parts, const SliceCommandOptions& 
   if (o.timings) print_timings(clock.laps());
   return 0;
 }
-
-}  // namespace
 
 Command add_slice_command(CLI::App& app) {
   auto mesh = std::make_shared<MeshOptions>();

@@ -7,6 +7,7 @@
 // and facing) of L*/100 against the share, monotone and smoothed, and each patch's residual.
 // It knows the tone stage and none after it.
 #pragma once
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
@@ -26,12 +27,34 @@ struct Layout {
   std::vector<Patch> patches;
 };
 
+// Where a patch is on the calibration object: its centre and outward normal, mm, in the object's
+// own frame (x along the row of shares, y from the front to the back, z up).
+struct PatchPlace {
+  std::array<double, 3> centre{}, normal{};
+};
+
+// The calibration object: a row of blocks, one per requested share (0, 0.1, .. 1), each of the
+// same profile: a front wall, 60, 45 and 30 degree slopes facing up, a top, and at the back 60, 45
+// and 30 degree slopes facing down (overhangs), each face band 4 or 5.3 mm tall. Each block's
+// faces have one grey (material "share_NN") whose tone, through `model` (the print's tone model
+// without calibration), asks for the block's share. As OBJ and MTL text (`mtl_name` the OBJ's
+// mtllib), the layout of its patches and their places.
+struct CalibrationObject {
+  std::string obj, mtl;
+  Layout layout;
+  std::vector<PatchPlace> places;  // per layout patch
+  std::array<double, 3> size_mm{};
+};
+CalibrationObject calibration_object(const tone::ToneMap& model, const std::string& mtl_name);
+
 // {"format": "hatch3d-calibration-layout", "version": 1, "patches": [{"id": "...", "slope_deg":
 // 90, "facing": "up", "share": 0.5}, ...]} (further members, such as a patch's position, are
 // kept for other readers). Throws InputError(path, reason): missing file, bad JSON, duplicate ids,
 // values out of range.
 Layout read_layout(const std::string& path);
-std::string layout_json(const Layout& layout);
+struct PatchPlace;
+// With `places` (one per patch), each patch also gets "centre_mm" and "normal".
+std::string layout_json(const Layout& layout, const std::vector<PatchPlace>& places = {});
 
 struct Measurement {
   std::string id;

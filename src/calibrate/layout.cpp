@@ -51,13 +51,19 @@ Layout read_layout(const std::string& path) {
   return layout;
 }
 
-std::string layout_json(const Layout& layout) {
+std::string layout_json(const Layout& layout, const std::vector<PatchPlace>& places) {
   nlohmann::ordered_json j;
   j["format"] = kFormat;
   j["version"] = 1;
   nlohmann::ordered_json patches = nlohmann::ordered_json::array();
-  for (const Patch& p : layout.patches) {
-    patches.push_back({{"id", p.id}, {"slope_deg", p.slope_deg}, {"facing", p.facing_up ? "up" : "down"}, {"share", p.share}});
+  for (std::size_t i = 0; i < layout.patches.size(); ++i) {
+    const Patch& p = layout.patches[i];
+    nlohmann::ordered_json e = {{"id", p.id}, {"slope_deg", p.slope_deg}, {"facing", p.facing_up ? "up" : "down"}, {"share", p.share}};
+    if (i < places.size()) {
+      e["centre_mm"] = places[i].centre;
+      e["normal"] = places[i].normal;
+    }
+    patches.push_back(e);
   }
   j["patches"] = patches;
   return j.dump(2) + "\n";
