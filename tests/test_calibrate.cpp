@@ -242,6 +242,14 @@ TEST(CalibrateCli, FitThenSliceWithTheCalibration) {
     EXPECT_NEAR(printed(share, {90, true}), calibrated.target_lightness(tone), 0.01) << tone;
   }
   EXPECT_EQ(j.at("settings").at("calibration").get<std::string>(), tone_json);
+  // The preview predicts the calibrated printer: its print lightness comes from the curves, and
+  // the calibrated print lands within 5 L* of its target on average.
+  const test::CliRun preview = test::run_cli("preview " + test::quoted(gcode) + " --compare --view front --px-per-mm 4 -o " +
+                                             test::quoted(dir + "/cmp.png") + " -q");
+  ASSERT_EQ(preview.code, 0) << preview.err;
+  const nlohmann::json m = nlohmann::json::parse(test::slurp(dir + "/cmp.json"));
+  EXPECT_EQ(m.at("print_lightness_from").get<std::string>(), "calibration " + tone_json);
+  EXPECT_LT(m.at("mae").get<double>(), 0.05);
   const test::CliRun missing = test::run_cli("slice " + test::quoted(cube) + " -o " + test::quoted(dir + "/no.gcode") +
                                              " --calibration /no/such/tone.json");
   EXPECT_EQ(missing.code, 2);

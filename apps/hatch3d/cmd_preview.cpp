@@ -138,6 +138,9 @@ tone::ToneSettings preview_tone(const settings::Settings& s, const render::BeadS
   t.dark = style.dark;
   t.light = style.light;
   t.source = source;
+  // The print's calibration: targets in what its surfaces show, and the print predicted by its curves.
+  t.calibration_file = s.text("calibration");
+  if (!t.calibration_file.empty()) t.calibration = tone::read_calibration(t.calibration_file);
   return t;
 }
 
@@ -521,7 +524,8 @@ class PreviewRun {
                          double max_slope, const tone::ToneMap& target_tone,
                          const std::array<render::Rgb, 2>& colours_drawn, const render::BeadStyle& style) {
     const render::BlurKernel kernel = eye_blur();
-    result_.comparison = render::compare_renders(target, print, kernel, max_slope);
+    const tone::Calibration& calibration = target_tone.settings().calibration;
+    result_.comparison = render::compare_renders(target, print, kernel, max_slope, calibration.empty() ? nullptr : &calibration);
     clock_.lap("compare");
     const std::string text = render::comparison_json(
         *result_.comparison, metrics_fields(mesh_path, kernel, max_slope, target_tone, colours_drawn, style));
@@ -561,7 +565,11 @@ class PreviewRun {
         {"eye_kernel", nlohmann::json({{"a_mm", kernel.a_mm}, {"radius_px", kernel.radius_px}}).dump()},
         {"max_slope_deg", json_number(max_slope)},
         {"tone", tone_json(target_tone, colours_drawn, style)},
-        {"sag_ratio", style.sag ? json_number(style.sag_ratio) : "null"}};
+        {"sag_ratio", style.sag ? json_number(style.sag_ratio) : "null"},
+        // What the print's lightness is predicted by: the eye mixing the filaments' light, or the
+        // calibration's curves of the printer the print was sliced for.
+        {"print_lightness_from", target_tone.calibrated() ? json_text("calibration " + target_tone.settings().calibration.source)
+                                                          : json_text("Murray-Davies")}};
     if (!c_.gcode_input) extra.emplace_back("hatching", c_.setup->hatched ? "true" : "false");
     return extra;
   }

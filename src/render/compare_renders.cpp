@@ -55,7 +55,8 @@ ToneMetrics metrics(const std::vector<float>& t, const std::vector<float>& p, co
 
 }  // namespace
 
-Comparison compare_renders(const Render& target, const Render& print, const BlurKernel& kernel, double max_slope_deg) {
+Comparison compare_renders(const Render& target, const Render& print, const BlurKernel& kernel, double max_slope_deg,
+                           const tone::Calibration* calibration) {
   if (target.width != print.width || target.height != print.height || target.luminance.size() != print.luminance.size() ||
       target.white_share.size() != print.white_share.size() || target.luminance.size() != target.white_share.size()) {
     throw std::invalid_argument("compare_renders: the renders differ in size");
@@ -74,6 +75,16 @@ Comparison compare_renders(const Render& target, const Render& print, const Blur
   c.target_share_seen = std::move(seen[2]);
   c.print_share_seen = std::move(seen[3]);
   const std::size_t n = target.luminance.size();
+  if (calibration && !calibration->empty()) {
+    // The calibrated printer: what its curves say the share seen prints on that surface (the
+    // mesh's, where the target covers the pixel), in place of Murray-Davies.
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!print.covered(i)) continue;
+      const auto& f = target.covered(i) ? target.normal[i] : print.normal[i];
+      c.print_seen[i] = static_cast<float>(
+          tone::calibrated_lightness(*calibration, c.print_share_seen[i], tone::surface_of_normal({f[0], f[1], f[2]})));
+    }
+  }
   c.compared.assign(n, 0);
   c.surface.assign(n, SurfaceClass::none);
   std::vector<std::size_t> all, by[4];

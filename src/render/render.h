@@ -276,7 +276,10 @@ struct Comparison {
 // Both renders' luminance and white share blurred (each with its own coverage as weight), the
 // blurred luminance turned into L*/100, then compared where both cover. The renders must have
 // the same size (the same camera). Throws std::invalid_argument.
-Comparison compare_renders(const Render& target, const Render& print, const BlurKernel& kernel, double max_slope_deg);
+// With a calibration, the print's seen lightness is instead its curve at the blurred white share,
+// for the surface (slope, facing) of the mesh there: what the calibrated printer shows.
+Comparison compare_renders(const Render& target, const Render& print, const BlurKernel& kernel, double max_slope_deg,
+                           const tone::Calibration* calibration = nullptr);
 
 // The metrics as a JSON object (text); `extra` entries (already JSON values) are added first.
 // The top level is the lightness (L*/100) metric, "coverage" the white share's.
