@@ -4,6 +4,7 @@
 // tops) is "measured" with noise; the fit's shares then print the targets within a fraction of the
 // error the uncalibrated model makes there.
 #include <algorithm>
+#include <utility>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -255,6 +256,70 @@ TEST(CalibrateCli, FitThenSliceWithTheCalibration) {
   EXPECT_EQ(missing.code, 2);
   EXPECT_EQ(missing.err.rfind("error: /no/such/tone.json: ", 0), 0u) << missing.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/no.gcode"));
+}
+
+// The round trip, simulated: a printer whose surfaces show tones by `printed` (its curves given to
+// the preview with --printer-curves) prints the calibration object; each view that sees a surface
+// square on measures its patches (preview --measure); calibrate fit fits them; the sample sphere
+// sliced with the fit and previewed on the same printer shows its target with at most half the
+// tone error of the sphere sliced without, seen from the front (9.0 -> 3.7 L* when written), and
+// with at most 0.6 of it from above (20.9 -> 10.7 L*): each patch is measured square on, and a
+// sphere seen from above shows most of its surfaces at a slant (from 45 degrees the gain is
+// smaller still, 11.7 -> 10.6 L*: not asserted).
+TEST(CalibrationRoundTrip, ASimulatedPrinterIsMeasuredFittedAndPrintsItsTargetsWithAtMostHalfTheError) {
+  const std::string dir = test::out_dir();
+  std::filesystem::create_directories(dir);
+  const std::string layers = " --set layer_height=0.2 --set first_layer_height=0.2 -q";
+  // The printer's truth as curves (21 shares per surface).
+  tone::Calibration truth;
+  for (const auto& [slope, up] : std::vector<std::pair<double, bool>>{
+           {90, true}, {0, true}, {30, true}, {45, true}, {60, true}, {30, false}, {45, false}, {60, false}}) {
+    tone::CalibrationCurve c{slope, up, {}, {}};
+    for (int k = 0; k <= 20; ++k) c.share.push_back(k / 20.0), c.lightness.push_back(printed(k / 20.0, {slope, up}));
+    truth.curves.push_back(c);
+  }
+  const std::string truth_path = dir + "/truth.json";
+  std::ofstream(truth_path) << tone::calibration_json(truth);
+  const std::string calib = dir + "/calib.gcode", layout = dir + "/calib.layout.json";
+  ASSERT_EQ(test::run_cli("calibrate print -o " + test::quoted(calib) + layers).code, 0);
+  // Each surface square on: the wall from the front, the up-facing slopes from 30, 45 and 60
+  // degrees up, the top from above, the overhangs from behind and below.
+  std::string all = "id,L*\n";
+  for (const char* view : {"front", "0,30", "0,45", "0,60", "top", "180,-30", "180,-45", "180,-60"}) {
+    std::string name = view;
+    std::replace(name.begin(), name.end(), ',', '_');
+    const std::string png = dir + "/view_" + name + ".png";
+    const test::CliRun run = test::run_cli("preview " + test::quoted(calib) + " --compare --printer-curves " + test::quoted(truth_path) +
+                                           " --measure " + test::quoted(layout) + " --view " + view + " --px-per-mm 8 -o " +
+                                           test::quoted(png) + " -q");
+    ASSERT_EQ(run.code, 0) << view << ": " << run.err;
+    const std::string csv = test::slurp(dir + "/view_" + name + ".patches.csv");
+    EXPECT_EQ(test::count(csv, "\n"), 12u) << view << " should measure its surface's 11 patches:\n" << csv;
+    all += csv.substr(csv.find('\n') + 1);
+  }
+  std::ofstream(dir + "/all.csv") << all;
+  const test::CliRun fit = test::run_cli("calibrate fit --layout " + test::quoted(layout) + " --measurements " +
+                                         test::quoted(dir + "/all.csv") + " -o " + test::quoted(dir + "/tone.json"));
+  ASSERT_EQ(fit.code, 0) << fit.err;
+  EXPECT_NE(fit.err.find("8 curves from 88 measurements"), std::string::npos) << fit.err;
+  const std::string sphere = test::project_data("samples/sphere/sphere.obj");
+  ASSERT_EQ(test::run_cli("slice " + test::quoted(sphere) + " -o " + test::quoted(dir + "/before.gcode") + layers).code, 0);
+  ASSERT_EQ(test::run_cli("slice " + test::quoted(sphere) + " -o " + test::quoted(dir + "/after.gcode") + " --calibration " +
+                          test::quoted(dir + "/tone.json") + layers)
+                .code,
+            0);
+  for (const auto& [view, fraction] : std::vector<std::pair<const char*, double>>{{"front", 0.5}, {"top", 0.6}}) {
+    double error[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      const std::string name = std::string(k ? "after" : "before") + "_" + view;
+      const test::CliRun run = test::run_cli("preview " + test::quoted(dir + "/" + (k ? "after" : "before") + ".gcode") +
+                                             " --compare --printer-curves " + test::quoted(truth_path) + " --view " + view +
+                                             " --px-per-mm 6 -o " + test::quoted(dir + "/" + name + ".png") + " -q");
+      ASSERT_EQ(run.code, 0) << run.err;
+      error[k] = nlohmann::json::parse(test::slurp(dir + "/" + name + ".json")).at("mae").get<double>();
+    }
+    EXPECT_LE(error[1], fraction * error[0]) << view << ": " << 100 * error[0] << " L* before, " << 100 * error[1] << " after";
+  }
 }
 
 }  // namespace

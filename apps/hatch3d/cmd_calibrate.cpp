@@ -83,7 +83,7 @@ int run_print(PrintOptions o) {
   write_file_atomically(mtl, [&](std::ostream& f) { f << object.mtl; });
   write_file_atomically(obj, [&](std::ostream& f) { f << object.obj; });
   run_slice({mesh}, o.slice);
-  write_file_atomically(layout, [&](std::ostream& f) { f << calibrate::layout_json(object.layout, object.places); });
+  write_file_atomically(layout, [&](std::ostream& f) { f << calibrate::layout_json(object.layout); });
   written.keep = true;
   if (!o.quiet) {
     std::cerr << layout << ": " << object.layout.patches.size() << " patches on a " << settings::format_number(object.size_mm[0])

@@ -26,6 +26,7 @@
 #include "apps/hatch3d/stage_clock.h"
 #include "apps/hatch3d/mesh_options.h"
 #include "apps/hatch3d/plate.h"
+#include "calibrate/calibrate.h"
 #include "apps/hatch3d/progress_bar.h"
 #include "apps/hatch3d/settings_options.h"
 #include "core/atomic_file.h"
@@ -62,12 +63,20 @@ struct PreviewOptions {
   bool no_sag = false;
   std::optional<double> sag_ratio;
   bool timings = false;
+  std::string printer_curves;  // --printer-curves: the printer's own curves predict the print
+  std::string measure;         // --measure LAYOUT: each visible patch's L* into OUT.patches.csv
 };
 
 bool is_gcode(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return ext == ".gcode" || ext == ".gco" || ext == ".g" || ext == ".nc" || ext == ".ngc";
+}
+
+// OUT.png -> OUT.patches.csv.
+std::string patches_path(const std::string& output) {
+  std::filesystem::path p(output);
+  return p.replace_extension(".patches.csv").string();
 }
 
 // OUT.png -> OUT.json (or OUT + .json).
@@ -178,6 +187,8 @@ void check_option_combinations(const PreviewOptions& o, bool gcode_input) {
   if (o.output.empty()) throw InputError("-o", "an output PNG file is required");
   if (o.texture_only && o.compare) throw InputError("--compare", "draws the target itself: leave out --texture-only");
   if (!o.metrics.empty() && !o.compare) throw InputError("--metrics", "only with --compare");
+  if (!o.printer_curves.empty() && !o.compare) throw InputError("--printer-curves", "only with --compare");
+  if (!o.measure.empty() && !o.compare) throw InputError("--measure", "only with --compare (it measures the print as seen)");
   if (!o.lightness.empty() && o.compare) throw InputError("--lightness", "not with --compare (it writes its own picture and metrics)");
   if (gcode_input && (!o.settings.profile.empty() || !o.settings.overrides.empty() || o.no_hatching)) {
     throw InputError(o.no_hatching ? "--no-hatching" : !o.settings.profile.empty() ? "--profile" : "--set",
@@ -524,13 +535,28 @@ class PreviewRun {
                          double max_slope, const tone::ToneMap& target_tone,
                          const std::array<render::Rgb, 2>& colours_drawn, const render::BeadStyle& style) {
     const render::BlurKernel kernel = eye_blur();
-    const tone::Calibration& calibration = target_tone.settings().calibration;
+    // The print's lightness: a printer's own curves when given (a simulated printer), else the
+    // calibration it was sliced with, else Murray-Davies.
+    const tone::Calibration& calibration = !printer_.empty() ? printer_ : target_tone.settings().calibration;
     result_.comparison = render::compare_renders(target, print, kernel, max_slope, calibration.empty() ? nullptr : &calibration);
+    if (!o_.measure.empty()) write_patch_measurements(print);
     clock_.lap("compare");
     const std::string text = render::comparison_json(
         *result_.comparison, metrics_fields(mesh_path, kernel, max_slope, target_tone, colours_drawn, style));
     write_file_atomically(c_.metrics, [&](std::ostream& out) { out << text; });
     render::write_png(o_.output, render::comparison_image(target, print, *result_.comparison, shading_.background, caption()));
+  }
+
+  // --measure: the patches this view sees, as the print shows them, as calibrate fit reads them.
+  void write_patch_measurements(const render::Render& print) {
+    const calibrate::Layout layout = calibrate::read_layout(o_.measure);
+    const auto seen = calibrate::measure_patches(layout, result_.camera, print, result_.comparison->print_seen);
+    if (seen.empty()) result_.warnings.emplace_back(o_.measure, "this view sees none of the layout's patches square enough to measure");
+    const std::string csv = patches_path(o_.output);
+    write_file_atomically(csv, [&](std::ostream& out) {
+      out << "id,L*\n";
+      for (const auto& m : seen) out << m.id << "," << settings::format_number(std::round(m.lightness * 1e5) / 1e3) << "\n";
+    });
   }
 
   // What the comparison's picture says of how it was seen: the view, and the eye's distance
@@ -568,8 +594,9 @@ class PreviewRun {
         {"sag_ratio", style.sag ? json_number(style.sag_ratio) : "null"},
         // What the print's lightness is predicted by: the eye mixing the filaments' light, or the
         // calibration's curves of the printer the print was sliced for.
-        {"print_lightness_from", target_tone.calibrated() ? json_text("calibration " + target_tone.settings().calibration.source)
-                                                          : json_text("Murray-Davies")}};
+        {"print_lightness_from", !printer_.empty()        ? json_text("printer curves " + printer_.source)
+                                 : target_tone.calibrated() ? json_text("calibration " + target_tone.settings().calibration.source)
+                                                            : json_text("Murray-Davies")}};
     if (!c_.gcode_input) extra.emplace_back("hatching", c_.setup->hatched ? "true" : "false");
     return extra;
   }
@@ -581,6 +608,7 @@ class PreviewRun {
   StageClock& clock_;
   PreviewResult& result_;
   render::Shading shading_;
+  tone::Calibration printer_ = o_.printer_curves.empty() ? tone::Calibration{} : tone::read_calibration(o_.printer_curves);
 };
 
 // The warnings, then one line: the picture's size, the beads drawn and the tone error.
@@ -706,6 +734,13 @@ Command add_preview_command(CLI::App& app) {
   sub->add_option("--viewing-distance", o->viewing_distance, "--compare: the eye's distance from the print, mm")
       ->capture_default_str();
   sub->add_option("--metrics", o->metrics, "--compare: the JSON of metrics (default: OUT.png with .json)");
+  sub->add_option("--printer-curves", o->printer_curves,
+                  "--compare: predict the print by these curves (a tone.json) instead of Murray-Davies: a simulated printer")
+      ->type_name("TONE.JSON");
+  sub->add_option("--measure", o->measure,
+                  "--compare of a calibration print: write the L* of each patch of this layout that the view sees to "
+                  "OUT.patches.csv (for calibrate fit)")
+      ->type_name("LAYOUT.JSON");
   sub->add_option("--lightness", o->lightness,
                   "Also write the unshaded lightness as a PNG: grey = L*/100 of the colour's luminance x 255, alpha = "
                   "coverage");

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "render/render.h"
 #include "tone/tone.h"
 
 namespace hatch3d::calibrate {
@@ -21,16 +22,14 @@ struct Patch {
   double slope_deg = 90;  // 90 a wall, 0 a top
   bool facing_up = true;
   double share = 0;       // the white share asked for, [0, 1]
+  // Where it is, when the layout says: its centre (mm) in the frame slice places the object in
+  // (centred on x = y = 0, standing on z = 0) and its outward unit normal.
+  bool placed = false;
+  std::array<double, 3> centre{}, normal{};
 };
 
 struct Layout {
   std::vector<Patch> patches;
-};
-
-// Where a patch is on the calibration object: its centre and outward normal, mm, in the object's
-// own frame (x along the row of shares, y from the front to the back, z up).
-struct PatchPlace {
-  std::array<double, 3> centre{}, normal{};
 };
 
 // The calibration object: a row of blocks, one per requested share (0, 0.1, .. 1), each of the
@@ -38,11 +37,10 @@ struct PatchPlace {
 // and 30 degree slopes facing down (overhangs), each face band 4 or 5.3 mm tall. Each block's
 // faces have one grey (material "share_NN") whose tone, through `model` (the print's tone model
 // without calibration), asks for the block's share. As OBJ and MTL text (`mtl_name` the OBJ's
-// mtllib), the layout of its patches and their places.
+// mtllib) and the layout of its patches, placed.
 struct CalibrationObject {
   std::string obj, mtl;
   Layout layout;
-  std::vector<PatchPlace> places;  // per layout patch
   std::array<double, 3> size_mm{};
 };
 CalibrationObject calibration_object(const tone::ToneMap& model, const std::string& mtl_name);
@@ -52,9 +50,8 @@ CalibrationObject calibration_object(const tone::ToneMap& model, const std::stri
 // kept for other readers). Throws InputError(path, reason): missing file, bad JSON, duplicate ids,
 // values out of range.
 Layout read_layout(const std::string& path);
-struct PatchPlace;
-// With `places` (one per patch), each patch also gets "centre_mm" and "normal".
-std::string layout_json(const Layout& layout, const std::vector<PatchPlace>& places = {});
+// Placed patches also get "centre_mm" and "normal".
+std::string layout_json(const Layout& layout);
 
 struct Measurement {
   std::string id;
@@ -75,6 +72,15 @@ struct Fit {
   std::vector<Residual> residuals;   // per measured patch, in the layout's order
   std::vector<std::string> warnings;  // patches without a measurement, ...
 };
+
+// The patches a picture of the print sees: each placed patch seen square on (its normal within
+// 14 degrees of the eye's direction: a slope's tone depends on where it is seen from) and not hidden (the print's nearest surface at its
+// centre lies within 0.5 mm of it), measured as the mean of `lightness` (L*/100 per pixel: the
+// print as seen, Comparison::print_seen) over the pixels within `radius_mm` of its centre, every
+// one of them covered by the print. A synthetic measurement of a rendered print, or of a photo
+// rectified into such a camera.
+std::vector<Measurement> measure_patches(const Layout& layout, const render::Camera& camera, const render::Render& print,
+                                         const std::vector<float>& lightness, double radius_mm = 1.0);
 
 // One curve per (slope, facing) of the layout: the patches' lightness against their share,
 // duplicates averaged, made non-decreasing by pool-adjacent-violators (least squares), each pooled

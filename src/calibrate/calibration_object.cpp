@@ -94,11 +94,13 @@ CalibrationObject calibration_object(const tone::ToneMap& model, const std::stri
       if (e.name.empty()) continue;
       char id[32];
       std::snprintf(id, sizeof id, "s%02d-%s", k * 10, e.name.c_str());
-      out.layout.patches.push_back({id, e.slope_deg, e.facing_up, share});
-      // Outward normal of the edge (y, z) -> (dz, -dy) for a counter-clockwise profile.
+      // Outward normal of the edge (y, z) -> (dz, -dy) for a counter-clockwise profile; the centre
+      // in the object's frame (moved to slice's below).
       const double dy = p[j][0] - p[i][0], dz = p[j][1] - p[i][1], len = std::hypot(dy, dz);
-      out.places.push_back({{(k + 0.5) * kBlockWidth, 0.5 * (p[i][0] + p[j][0]), 0.5 * (p[i][1] + p[j][1])},
-                            {0, dz / len, -dy / len}});
+      calibrate::Patch patch{id, e.slope_deg, e.facing_up, share, true,
+                             {(k + 0.5) * kBlockWidth, 0.5 * (p[i][0] + p[j][0]), 0.5 * (p[i][1] + p[j][1])},
+                             {0, dz / len, -dy / len}};
+      out.layout.patches.push_back(patch);
     }
     // The end caps, in the first and last block's grey.
     if (k == 0) {
@@ -114,6 +116,8 @@ CalibrationObject calibration_object(const tone::ToneMap& model, const std::stri
   }
   double depth = 0;
   for (const auto& c : p) depth = std::max(depth, c[0]);
+  // Slice centres the object on x = y = 0 (it stands on z = 0 already).
+  for (calibrate::Patch& patch : out.layout.patches) patch.centre = {patch.centre[0] - kShares * kBlockWidth / 2, patch.centre[1] - depth / 2, patch.centre[2]};
   out.obj = obj.str();
   out.mtl = mtl.str();
   out.size_mm = {kShares * kBlockWidth, depth, top};

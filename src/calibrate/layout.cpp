@@ -46,12 +46,26 @@ Layout read_layout(const std::string& path) {
     const std::string facing = p.value("facing", "up");
     if (facing != "up" && facing != "down") throw InputError(path, "patch '" + patch.id + "': facing '" + facing + "' (expected up or down)");
     patch.facing_up = facing == "up";
+    if (p.contains("centre_mm") || p.contains("normal")) {
+      const auto triple = [&](const char* key) {
+        if (!p.contains(key) || !p[key].is_array() || p[key].size() != 3) throw InputError(path, "patch '" + patch.id + "': " + key + " is not [x, y, z]");
+        std::array<double, 3> v{};
+        for (std::size_t k = 0; k < 3; ++k) {
+          if (!p[key][k].is_number()) throw InputError(path, "patch '" + patch.id + "': " + key + " holds something that is not a number");
+          v[k] = p[key][k].get<double>();
+        }
+        return v;
+      };
+      patch.centre = triple("centre_mm");
+      patch.normal = triple("normal");
+      patch.placed = true;
+    }
     layout.patches.push_back(std::move(patch));
   }
   return layout;
 }
 
-std::string layout_json(const Layout& layout, const std::vector<PatchPlace>& places) {
+std::string layout_json(const Layout& layout) {
   nlohmann::ordered_json j;
   j["format"] = kFormat;
   j["version"] = 1;
@@ -59,9 +73,9 @@ std::string layout_json(const Layout& layout, const std::vector<PatchPlace>& pla
   for (std::size_t i = 0; i < layout.patches.size(); ++i) {
     const Patch& p = layout.patches[i];
     nlohmann::ordered_json e = {{"id", p.id}, {"slope_deg", p.slope_deg}, {"facing", p.facing_up ? "up" : "down"}, {"share", p.share}};
-    if (i < places.size()) {
-      e["centre_mm"] = places[i].centre;
-      e["normal"] = places[i].normal;
+    if (p.placed) {
+      e["centre_mm"] = p.centre;
+      e["normal"] = p.normal;
     }
     patches.push_back(e);
   }
