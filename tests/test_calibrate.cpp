@@ -251,6 +251,15 @@ TEST(CalibrateCli, FitThenSliceWithTheCalibration) {
   const nlohmann::json m = nlohmann::json::parse(test::slurp(dir + "/cmp.json"));
   EXPECT_EQ(m.at("print_lightness_from").get<std::string>(), "calibration " + tone_json);
   EXPECT_LT(m.at("mae").get<double>(), 0.05);
+  // A profile names its calibration beside itself: found from anywhere, recorded with its path.
+  const std::string profile_dir = dir + "/printer";
+  std::filesystem::create_directories(profile_dir);
+  std::filesystem::copy_file(tone_json, profile_dir + "/tone.json");
+  std::ofstream(profile_dir + "/mine.json") << "{\"name\": \"mine\", \"settings\": {\"calibration\": \"tone.json\"}}\n";
+  const test::CliRun from_profile = test::run_cli("slice " + test::quoted(cube) + " -o " + test::quoted(dir + "/p.gcode") +
+                                                  " --profile " + test::quoted(profile_dir + "/mine.json") + " -q");
+  ASSERT_EQ(from_profile.code, 0) << from_profile.err;
+  EXPECT_NE(test::slurp(dir + "/p.gcode").find(";SETTING calibration = " + profile_dir + "/tone.json"), std::string::npos);
   const test::CliRun missing = test::run_cli("slice " + test::quoted(cube) + " -o " + test::quoted(dir + "/no.gcode") +
                                              " --calibration /no/such/tone.json");
   EXPECT_EQ(missing.code, 2);

@@ -41,7 +41,16 @@ std::string profile_path(const std::string& profile) {
 
 settings::Settings read_settings(const std::string& profile, const std::vector<std::string>& overrides) {
   settings::Settings s;
-  if (!profile.empty()) s.load_profile(profile_path(profile));
+  if (!profile.empty()) {
+    const std::string path = profile_path(profile);
+    s.load_profile(path);
+    // A file a profile names is found beside the profile, as its author wrote it; the full path
+    // goes on (into the G-code too, for preview).
+    const std::string calibration = s.text("calibration");
+    if (!calibration.empty() && std::filesystem::path(calibration).is_relative()) {
+      s.set("calibration", (std::filesystem::path(path).parent_path() / calibration).string(), s.origin("calibration"));
+    }
+  }
   for (const auto& assignment : overrides) s.apply_override(assignment);
   return s;
 }

@@ -87,14 +87,7 @@ tone::ToneSettings tone_settings(const Settings& s, texture::ToneSource source) 
   t.dark = f.dark;
   t.light = f.light;
   t.source = source;
-  if (!t.calibration_file.empty()) {
-    t.calibration = tone::read_calibration(t.calibration_file);
-    const auto [lo, hi] = tone::calibrated_range(t.calibration);
-    if (!(hi > lo)) {
-      throw InputError(s.origin("calibration"), "the calibration's surfaces share no lightness between their darkest (L* " +
-                                                    num(100 * lo) + ") and lightest (L* " + num(100 * hi) + ")");
-    }
-  }
+  if (!t.calibration_file.empty()) t.calibration = tone::read_calibration(t.calibration_file);
   return t;
 }
 

@@ -84,8 +84,8 @@ double calibrated_share(const Calibration& calibration, double lightness, const 
 std::array<double, 2> calibrated_range(const Calibration& calibration);
 
 // Reads a calibration (tone.json, as `hatch3d calibrate fit` writes it). Throws InputError(path,
-// reason) for a missing file, bad JSON, or curves that are not increasing in share and
-// non-decreasing in lightness within [0, 1].
+// reason) for a missing file, bad JSON, curves that are not increasing in share and
+// non-decreasing in lightness within [0, 1], or curves that share no range of lightness.
 Calibration read_calibration(const std::string& path);
 // The JSON text of a calibration, with `extra` members (already JSON values) after the curves.
 std::string calibration_json(const Calibration& calibration,
