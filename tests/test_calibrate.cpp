@@ -92,11 +92,8 @@ TEST(Calibration, TheFitsSharesPrintTheTargetsOnEverySurfaceAtLeastTwiceAsWellAs
     EXPECT_LT(after, 0.5 * before) << "slope " << s.slope_deg << (s.facing_up ? " up" : " down");
     EXPECT_LT(after, s.slope_deg == 52 || s.slope_deg == 75 || s.slope_deg == 10 ? 0.02 : 0.01) << s.slope_deg;
   }
-  // Targets lie in what every surface shows: from the lightest of the darkest (the overhangs',
-  // whose sag shows 5 % of the other filament at either end) to the darkest of the lightest.
-  EXPECT_NEAR(calibrated.dark_lightness(), printed(0, {45, false}), 0.01);
-  EXPECT_NEAR(calibrated.light_lightness(), printed(1, {45, false}), 0.01);
-  EXPECT_GT(calibrated.dark_lightness(), printed(0, {90, true}) + 0.03);
+  // The targets are the texture in these filaments, with or without a calibration: the same map.
+  for (double tone = 0; tone <= 1; tone += 0.25) EXPECT_EQ(calibrated.target_lightness(tone), model.target_lightness(tone));
 }
 
 TEST(Calibration, CurvesAreNonDecreasingThroughNoiseAndDips) {
@@ -268,13 +265,14 @@ TEST(CalibrateCli, FitThenSliceWithTheCalibration) {
 }
 
 // The round trip, simulated: a printer whose surfaces show tones by `printed` (its curves given to
-// the preview with --printer-curves) prints the calibration object; each view that sees a surface
-// square on measures its patches (preview --measure); calibrate fit fits them; the sample sphere
-// sliced with the fit and previewed on the same printer shows its target with at most half the
-// tone error of the sphere sliced without, seen from the front (9.0 -> 3.7 L* when written), and
-// with at most 0.6 of it from above (20.9 -> 10.7 L*): each patch is measured square on, and a
-// sphere seen from above shows most of its surfaces at a slant (from 45 degrees the gain is
-// smaller still, 11.7 -> 10.6 L*: not asserted).
+// the preview with --printer-curves) prints the calibration object; each view that sees one kind
+// of surface square on measures its patches (preview --measure); calibrate fit fits them. The
+// object sliced again with the fit and measured the same way shows each patch's target (the
+// lightness its tone means in these filaments) with at most half the mean error of the first
+// print (8.8 -> 2.5 L* when written; the steep overhangs cannot reach the darkest and lightest
+// targets on this printer, and stay at that floor). The sample sphere, seen from the front and from
+// above, improves too (9.0 -> 6.0 and 20.9 -> 8.9 L*; asserted: by a fifth at least), less: the
+// fit is measured square on, and a sphere seen from one side shows most of its surfaces at a slant.
 TEST(CalibrationRoundTrip, ASimulatedPrinterIsMeasuredFittedAndPrintsItsTargetsWithAtMostHalfTheError) {
   const std::string dir = test::out_dir();
   std::filesystem::create_directories(dir);
@@ -289,35 +287,61 @@ TEST(CalibrationRoundTrip, ASimulatedPrinterIsMeasuredFittedAndPrintsItsTargetsW
   }
   const std::string truth_path = dir + "/truth.json";
   std::ofstream(truth_path) << tone::calibration_json(truth);
-  const std::string calib = dir + "/calib.gcode", layout = dir + "/calib.layout.json";
+  const std::string calib = dir + "/calib.gcode", layout_path = dir + "/calib.layout.json";
   ASSERT_EQ(test::run_cli("calibrate print -o " + test::quoted(calib) + layers).code, 0);
   // Each surface square on: the wall from the front, the up-facing slopes from 30, 45 and 60
   // degrees up, the top from above, the overhangs from behind and below.
-  std::string all = "id,L*\n";
-  for (const char* view : {"front", "0,30", "0,45", "0,60", "top", "180,-30", "180,-45", "180,-60"}) {
-    std::string name = view;
-    std::replace(name.begin(), name.end(), ',', '_');
-    const std::string png = dir + "/view_" + name + ".png";
-    const test::CliRun run = test::run_cli("preview " + test::quoted(calib) + " --compare --printer-curves " + test::quoted(truth_path) +
-                                           " --measure " + test::quoted(layout) + " --view " + view + " --px-per-mm 8 -o " +
-                                           test::quoted(png) + " -q");
-    ASSERT_EQ(run.code, 0) << view << ": " << run.err;
-    const std::string csv = test::slurp(dir + "/view_" + name + ".patches.csv");
-    EXPECT_EQ(test::count(csv, "\n"), 12u) << view << " should measure its surface's 11 patches:\n" << csv;
-    all += csv.substr(csv.find('\n') + 1);
-  }
-  std::ofstream(dir + "/all.csv") << all;
-  const test::CliRun fit = test::run_cli("calibrate fit --layout " + test::quoted(layout) + " --measurements " +
-                                         test::quoted(dir + "/all.csv") + " -o " + test::quoted(dir + "/tone.json"));
+  const auto measure_all = [&](const std::string& gcode, const std::string& tag) {
+    std::string all = "id,L*\n";
+    for (const char* view : {"front", "0,30", "0,45", "0,60", "top", "180,-30", "180,-45", "180,-60"}) {
+      std::string name = view;
+      std::replace(name.begin(), name.end(), ',', '_');
+      const std::string png = dir + "/" + tag + "_" + name + ".png";
+      const test::CliRun run = test::run_cli("preview " + test::quoted(gcode) + " --compare --printer-curves " +
+                                             test::quoted(truth_path) + " --measure " + test::quoted(layout_path) +
+                                             " --view " + view + " --px-per-mm 8 -o " + test::quoted(png) + " -q");
+      EXPECT_EQ(run.code, 0) << view << ": " << run.err;
+      const std::string csv = test::slurp(dir + "/" + tag + "_" + name + ".patches.csv");
+      EXPECT_EQ(test::count(csv, "\n"), 12u) << view << " should measure its surface's 11 patches:\n" << csv;
+      all += csv.substr(csv.find('\n') + 1);
+    }
+    const std::string path = dir + "/" + tag + ".csv";
+    std::ofstream(path) << all;
+    return path;
+  };
+  const std::string first = measure_all(calib, "first");
+  const test::CliRun fit = test::run_cli("calibrate fit --layout " + test::quoted(layout_path) + " --measurements " +
+                                         test::quoted(first) + " -o " + test::quoted(dir + "/tone.json"));
   ASSERT_EQ(fit.code, 0) << fit.err;
   EXPECT_NE(fit.err.find("8 curves from 88 measurements"), std::string::npos) << fit.err;
+  // The same object, sliced with the fit.
+  ASSERT_EQ(test::run_cli("slice " + test::quoted(dir + "/calib.obj") + " -o " + test::quoted(dir + "/again.gcode") +
+                          " --calibration " + test::quoted(dir + "/tone.json") + layers)
+                .code,
+            0);
+  const std::string again = measure_all(dir + "/again.gcode", "again");
+  // Each patch's target: the lightness of its tone in these filaments (its grey asked the model
+  // for its share, so the target is Murray-Davies of that share).
+  const calibrate::Layout layout = calibrate::read_layout(layout_path);
+  const tone::ToneMap model{tone::ToneSettings{}};
+  std::map<std::string, double> target;
+  for (const auto& p : layout.patches) target[p.id] = colour::lightness_of_luminance(model.luminance_of_share(p.share));
+  const auto mean_error = [&](const std::string& csv) {
+    double sum = 0;
+    std::size_t n = 0;
+    for (const auto& m : calibrate::read_measurements(csv)) sum += std::abs(m.lightness - target.at(m.id)), ++n;
+    return n ? sum / static_cast<double>(n) : 1.0;
+  };
+  const double before = mean_error(first), after = mean_error(again);
+  EXPECT_LE(after, 0.5 * before) << 100 * before << " L* before, " << 100 * after << " after";
+  // A model that is not the calibration object: better, not as much.
   const std::string sphere = test::project_data("samples/sphere/sphere.obj");
   ASSERT_EQ(test::run_cli("slice " + test::quoted(sphere) + " -o " + test::quoted(dir + "/before.gcode") + layers).code, 0);
   ASSERT_EQ(test::run_cli("slice " + test::quoted(sphere) + " -o " + test::quoted(dir + "/after.gcode") + " --calibration " +
                           test::quoted(dir + "/tone.json") + layers)
                 .code,
             0);
-  for (const auto& [view, fraction] : std::vector<std::pair<const char*, double>>{{"front", 0.5}, {"top", 0.6}}) {
+  for (const char* view : {"front", "top"}) {
     double error[2] = {0, 0};
     for (int k = 0; k < 2; ++k) {
       const std::string name = std::string(k ? "after" : "before") + "_" + view;
@@ -327,7 +351,7 @@ TEST(CalibrationRoundTrip, ASimulatedPrinterIsMeasuredFittedAndPrintsItsTargetsW
       ASSERT_EQ(run.code, 0) << run.err;
       error[k] = nlohmann::json::parse(test::slurp(dir + "/" + name + ".json")).at("mae").get<double>();
     }
-    EXPECT_LE(error[1], fraction * error[0]) << view << ": " << 100 * error[0] << " L* before, " << 100 * error[1] << " after";
+    EXPECT_LT(error[1], 0.8 * error[0]) << view << ": " << 100 * error[0] << " L* before, " << 100 * error[1] << " after";
   }
 }
 

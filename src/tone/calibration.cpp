@@ -73,13 +73,4 @@ double calibrated_share(const Calibration& cal, double lightness, const Surface&
   return hi;
 }
 
-std::array<double, 2> calibrated_range(const Calibration& cal) {
-  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
-  for (const CalibrationCurve& c : cal.curves) {
-    lo = std::max(lo, curve_at(c, 0.0));
-    hi = std::min(hi, curve_at(c, 1.0));
-  }
-  return {lo, hi};
-}
-
 }  // namespace hatch3d::tone

@@ -67,12 +67,6 @@ Calibration read_calibration(const std::string& path) {
     }
     cal.curves.push_back(std::move(curve));
   }
-  const auto [lo, hi] = calibrated_range(cal);
-  if (!(hi > lo)) {
-    throw InputError(path, "the surfaces share no lightness: the lightest any shows at share 0 (L* " +
-                               std::to_string(std::lround(100 * lo)) + ") is not darker than the darkest any shows at share 1 (L* " +
-                               std::to_string(std::lround(100 * hi)) + ")");
-  }
   return cal;
 }
 

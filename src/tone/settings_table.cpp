@@ -17,7 +17,7 @@ const settings::Table<ToneSettings>& settings_table() {
              "L*, clip keeps it and clips");
     t.text("calibration", &ToneSettings::calibration_file,
            "a tone calibration (tone.json from hatch3d calibrate fit): each surface gets the share its measured curve says "
-           "shows the target, targets mapped into what every surface shows; empty: the tone model alone");
+           "shows the target (share 0 or 1 where it cannot); empty: the tone model alone");
     return t;
   }();
   return table;

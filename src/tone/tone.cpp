@@ -46,12 +46,6 @@ ToneMap::ToneMap(const ToneSettings& s) : settings_(s) {
   if (!(y_light_ > y_dark_)) throw std::invalid_argument("ToneMap: the light filament is not lighter than the dark one");
   l_dark_ = colour::lightness_of_luminance(y_dark_);
   l_light_ = colour::lightness_of_luminance(y_light_);
-  if (calibrated()) {
-    const auto [lo, hi] = calibrated_range(s.calibration);
-    if (!(hi > lo)) throw std::invalid_argument("ToneMap: the calibration's surfaces share no range of lightness");
-    l_dark_ = lo;
-    l_light_ = hi;
-  }
 }
 
 double ToneMap::target_lightness(double tone) const {

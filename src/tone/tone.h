@@ -80,12 +80,10 @@ double calibrated_lightness(const Calibration& calibration, double share, const 
 // The share in [0, 1] that shows L*/100 `lightness` on `surface` (the least such share where a
 // curve is flat; 0 or 1 beyond what it shows).
 double calibrated_share(const Calibration& calibration, double lightness, const Surface& surface);
-// The lightness every surface can show: [the largest L*(0), the smallest L*(1)] over the curves.
-std::array<double, 2> calibrated_range(const Calibration& calibration);
 
 // Reads a calibration (tone.json, as `hatch3d calibrate fit` writes it). Throws InputError(path,
-// reason) for a missing file, bad JSON, curves that are not increasing in share and
-// non-decreasing in lightness within [0, 1], or curves that share no range of lightness.
+// reason) for a missing file, bad JSON, or curves that are not increasing in share and
+// non-decreasing in lightness within [0, 1].
 Calibration read_calibration(const std::string& path);
 // The JSON text of a calibration, with `extra` members (already JSON values) after the curves.
 std::string calibration_json(const Calibration& calibration,
@@ -128,8 +126,9 @@ class ToneMap {
   double luminance_of_share(double f) const { return y_dark_ + f * (y_light_ - y_dark_); }
 
   const ToneSettings& settings() const { return settings_; }
-  // The range targets are mapped into: the filaments' L*/100, or with a calibration what every
-  // surface can show (calibrated_range).
+  // The range targets are mapped into: the filaments' L*/100, with a calibration too (the target
+  // is what the texture should look like in these filaments; a surface whose curve cannot reach
+  // it gets share 0 or 1, as near as it can).
   double dark_lightness() const { return l_dark_; }
   double light_lightness() const { return l_light_; }
 
