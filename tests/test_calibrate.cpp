@@ -123,6 +123,25 @@ TEST(Calibration, CurvesAreNonDecreasingThroughNoiseAndDips) {
   }
 }
 
+// A colorimeter user who measured the walls and the tops only: two curves, the other surfaces
+// warned of and following them (a 45 degree slope halfway between the two).
+TEST(Calibration, SurfacesNotMeasuredFollowTheMeasuredOnes) {
+  const calibrate::Layout layout = calibration_layout();
+  std::vector<calibrate::Measurement> some;
+  for (const auto& m : measure(layout))
+    if (m.id.rfind("wall", 0) == 0 || m.id.rfind("top", 0) == 0) some.push_back(m);
+  const calibrate::Fit fit = calibrate::fit_calibration(layout, some, "m.csv");
+  ASSERT_EQ(fit.calibration.curves.size(), 2u);
+  EXPECT_EQ(fit.warnings.size(), 1u + 6u);  // the patches not measured, then each surface without
+  const tone::Surface wall{90, true}, top{0, true}, half{45, false};
+  for (const double f : {0.2, 0.5, 0.8}) {
+    EXPECT_NEAR(tone::calibrated_lightness(fit.calibration, f, half),
+                0.5 * (tone::calibrated_lightness(fit.calibration, f, wall) + tone::calibrated_lightness(fit.calibration, f, top)),
+                1e-12);
+  }
+  EXPECT_THROW(calibrate::fit_calibration(layout, {}, "m.csv"), InputError);
+}
+
 TEST(Calibration, TheFileReadsBackAndBadFilesAreInputErrors) {
   const calibrate::Layout layout = calibration_layout();
   const calibrate::Fit fit = calibrate::fit_calibration(layout, measure(layout), "m.csv");

@@ -84,9 +84,10 @@ std::vector<Measurement> measure_patches(const Layout& layout, const render::Cam
 
 // One curve per (slope, facing) of the layout: the patches' lightness against their share,
 // duplicates averaged, made non-decreasing by pool-adjacent-violators (least squares), each pooled
-// block then one point at its mean share with the curve linear between them. Throws InputError(where, reason): a
-// measurement of a patch the layout does not have, a surface with fewer than two measured shares,
-// a curve whose lightest is not lighter than its darkest.
+// block then one point at its mean share with the curve linear between them. A surface with no
+// measurement gets no curve (a warning: it follows the measured ones). Throws InputError(where,
+// reason): a measurement of a patch the layout does not have, a surface with one measured share,
+// a curve whose lightest is not lighter than its darkest, nothing measured.
 Fit fit_calibration(const Layout& layout, const std::vector<Measurement>& measurements, const std::string& where);
 
 // The fit's JSON: the calibration (tone::calibration_json) with each residual and the RMS per curve.

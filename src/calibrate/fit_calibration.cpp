@@ -93,6 +93,12 @@ Fit fit_calibration(const Layout& layout, const std::vector<Measurement>& measur
   if (missing > 0) fit.warnings.push_back(std::to_string(missing) + " patches of the layout have no measurement: fitted without them");
   for (const auto& [surface, points] : surfaces) {
     const auto [slope, up] = surface;
+    if (points.empty()) {
+      // Not measured at all (a colorimeter user who measured the walls and tops only): such
+      // surfaces follow the measured slopes around them.
+      fit.warnings.push_back("the " + surface_name(slope, up) + " have no measurement: they follow the nearest measured surfaces");
+      continue;
+    }
     if (points.size() < 2) {
       throw InputError(where, "the " + surface_name(slope, up) + " have " + std::to_string(points.size()) +
                                   " measured shares: a curve needs at least two");
@@ -114,6 +120,7 @@ Fit fit_calibration(const Layout& layout, const std::vector<Measurement>& measur
     }
     fit.calibration.curves.push_back({slope, up, shares, smooth});
   }
+  if (fit.calibration.curves.empty()) throw InputError(where, "no patch of the layout is measured");
   for (const Patch& p : layout.patches) {
     const auto it = measured.find(p.id);
     if (it == measured.end()) continue;
