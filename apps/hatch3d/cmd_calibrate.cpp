@@ -83,6 +83,8 @@ int run_print(PrintOptions o) {
   write_file_atomically(mtl, [&](std::ostream& f) { f << object.mtl; });
   write_file_atomically(obj, [&](std::ostream& f) { f << object.obj; });
   run_slice({mesh}, o.slice);
+  written.paths.push_back(o.slice.output);  // a print without its layout cannot be fitted
+  if (!o.slice.report.empty()) written.paths.push_back(o.slice.report);
   write_file_atomically(layout, [&](std::ostream& f) { f << calibrate::layout_json(object.layout); });
   written.keep = true;
   if (!o.quiet) {
