@@ -98,7 +98,7 @@ int run_print(PrintOptions o) {
 }  // namespace
 
 Command add_calibrate_command(CLI::App& app) {
-  CLI::App* sub = app.add_subcommand("calibrate", "Tone calibration: fit the curves of what a printer really shows");
+  CLI::App* sub = app.add_subcommand("calibrate", "Tone calibration: print the calibration object (calibrate print), fit what the printer really shows (calibrate fit)");
   sub->require_subcommand(1);
   auto o = std::make_shared<FitOptions>();
   CLI::App* fit = sub->add_subcommand("fit", "Fit tone curves from a calibration print's measured patches");
