@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The calibration print's layout file: what each patch asked for.
 #include <cmath>
-#include <fstream>
 #include <set>
 
 #include <nlohmann/json.hpp>
 
 #include "calibrate/calibrate.h"
 #include "core/error.h"
+#include "core/json_file.h"
 
 namespace hatch3d::calibrate {
 namespace {
@@ -15,18 +15,7 @@ constexpr const char* kFormat = "hatch3d-calibration-layout";
 }
 
 Layout read_layout(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot read the layout (no such file?)");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path, std::string("not JSON: ") + e.what());
-  }
-  if (!j.is_object() || j.value("format", "") != kFormat) {
-    throw InputError(path, std::string("not a calibration layout (\"format\": \"") + kFormat +
-                               "\" missing; hatch3d calibrate print writes one beside its G-code)");
-  }
+  const nlohmann::json j = read_json_file(path, kFormat, "calibration layout", "hatch3d calibrate print writes one beside its G-code");
   if (!j.contains("patches") || !j["patches"].is_array() || j["patches"].empty()) throw InputError(path, "no patches");
   Layout layout;
   std::set<std::string> ids;

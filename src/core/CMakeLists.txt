@@ -1,3 +1,3 @@
-add_library(hatch3d_core STATIC atomic_file.cpp colour.cpp setting_table.cpp)
-hatch3d_public_headers(hatch3d_core core arithmetic.h atomic_file.h colour.h error.h progress.h setting_table.h)
-target_link_libraries(hatch3d_core PRIVATE hatch3d_warnings)
+add_library(hatch3d_core STATIC atomic_file.cpp colour.cpp json_file.cpp setting_table.cpp)
+hatch3d_public_headers(hatch3d_core core arithmetic.h atomic_file.h colour.h error.h json_file.h progress.h setting_table.h)
+target_link_libraries(hatch3d_core PUBLIC nlohmann_json::nlohmann_json PRIVATE hatch3d_warnings)

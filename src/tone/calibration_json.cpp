@@ -2,13 +2,13 @@
 // A calibration as a file: {"format": "hatch3d-tone-calibration", "version": 1, "curves": [{"slope_deg": 90,
 // "facing": "up"|"down", "share": [...], "lightness": [...]}, ...], ...}, lightness in L*/100.
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/json_file.h"
 #include "tone/tone.h"
 
 namespace hatch3d::tone {
@@ -31,17 +31,7 @@ std::vector<double> numbers(const nlohmann::json& j, const char* key, const std:
 }  // namespace
 
 Calibration read_calibration(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot read the calibration (no such file?)");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path, std::string("not JSON: ") + e.what());
-  }
-  if (!j.is_object() || j.value("format", "") != kFormat) {
-    throw InputError(path, std::string("not a tone calibration (\"format\": \"") + kFormat + "\" missing; make one with hatch3d calibrate fit)");
-  }
+  const nlohmann::json j = read_json_file(path, kFormat, "tone calibration", "make one with hatch3d calibrate fit");
   if (!j.contains("curves") || !j["curves"].is_array() || j["curves"].empty()) throw InputError(path, "no curves");
   Calibration cal;
   cal.source = path;
