@@ -160,6 +160,14 @@ TEST(Calibration, TheFileReadsBackAndBadFilesAreInputErrors) {
                                                        "\"share\": [0, 1], \"lightness\": [0.9, 0.2]}]}")),
                InputError);
   EXPECT_THROW(tone::read_calibration("/no/such/tone.json"), InputError);
+  try {
+    tone::read_calibration(::testing::TempDir());
+    FAIL() << "a folder was read as a calibration";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), ::testing::TempDir());
+    EXPECT_NE(e.reason().find("a folder"), std::string::npos) << e.reason();
+  }
+  EXPECT_THROW(calibrate::read_measurements(::testing::TempDir()), InputError);
 }
 
 TEST(Calibration, MeasurementsOfAnotherPrintAndBadLinesAreInputErrors) {

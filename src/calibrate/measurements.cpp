@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Measured lightness per patch, as a colorimeter's export or a hand-made table: "id,L*".
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -18,6 +19,8 @@ std::string trim(const std::string& s) {
 }  // namespace
 
 std::vector<Measurement> read_measurements(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "a folder, not a CSV of measurements");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot read the measurements (no such file?)");
   std::vector<Measurement> out;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/json_file.h"
 
+#include <filesystem>
 #include <fstream>
 
 #include "core/error.h"
@@ -9,6 +10,8 @@ namespace hatch3d {
 
 nlohmann::json read_json_file(const std::string& path, const std::string& format, const std::string& what,
                               const std::string& how) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "a folder, not the " + what);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot read the " + what + " (no such file?)");
   nlohmann::json j;
