@@ -382,5 +382,49 @@ TEST(CalibrationRoundTrip, ASimulatedPrinterIsMeasuredFittedAndPrintsItsTargetsW
   }
 }
 
+// The sag sweep, simulated: printed, seen from the front by a preview whose beads sag by
+// min(overhang / 2, h) (--sag-ratio 2, not the 3.2 the sweep is sliced with), measured and fitted:
+// the table says sag = overhang / 2 within 3 um up to a whole 0.1 mm layer, and slicing with it
+// gives the hatching that table.
+TEST(CalibrationSweep, AMeasuredSweepGivesTheSagTableItWasPrintedWith) {
+  const std::string dir = test::out_dir();
+  std::filesystem::create_directories(dir);
+  const std::string gcode = dir + "/sweep.gcode", layout = dir + "/sweep.layout.json";
+  const test::CliRun print = test::run_cli("calibrate print --sag-sweep -o " + test::quoted(gcode));
+  ASSERT_EQ(print.code, 0) << print.err;
+  EXPECT_NE(test::slurp(gcode).find(";SETTING hatch_blend = sum"), std::string::npos);
+  const test::CliRun seen = test::run_cli("preview " + test::quoted(gcode) + " --compare --measure " + test::quoted(layout) +
+                                          " --view front --px-per-mm 8 --sag-ratio 2 -o " + test::quoted(dir + "/front.png") + " -q");
+  ASSERT_EQ(seen.code, 0) << seen.err;
+  const test::CliRun fit = test::run_cli("calibrate fit --layout " + test::quoted(layout) + " --measurements " +
+                                         test::quoted(dir + "/front.patches.csv") + " -o " + test::quoted(dir + "/sag.json"));
+  ASSERT_EQ(fit.code, 0) << fit.err;
+  EXPECT_NE(fit.err.find("sag_table=0:0,"), std::string::npos) << fit.err;
+  const tone::Calibration sag = tone::read_calibration(dir + "/sag.json");
+  ASSERT_GE(sag.sag_table.size(), 8u);
+  EXPECT_TRUE(sag.curves.empty());
+  for (const auto& [z, overhang] : sag.sag_table) EXPECT_NEAR(z, std::min(overhang / 2, 0.1), 0.003) << "overhang " << overhang;
+  EXPECT_GE(sag.sag_table.back()[0], 0.095);
+  // Slicing with it: the hatching's sag model is the table.
+  const std::string cube = test::project_data("samples/cube/cube.obj");
+  const test::CliRun hatched = test::run_cli("hatch-outlines " + test::quoted(cube) + " --calibration " + test::quoted(dir + "/sag.json") +
+                                             " -o " + test::quoted(dir + "/hatched") + " -q");
+  ASSERT_EQ(hatched.code, 0) << hatched.err;
+  const nlohmann::json h = nlohmann::json::parse(test::slurp(dir + "/hatched/hatched.json"));
+  const nlohmann::json* table = nullptr;
+  for (const auto& [key, value] : h.items())
+    if (value.is_object() && value.contains("sag_table")) table = &value["sag_table"];
+  if (!table && h.contains("sag_table")) table = &h["sag_table"];
+  ASSERT_TRUE(table) << "no sag_table in hatched.json";
+  EXPECT_EQ(table->size(), sag.sag_table.size());
+  // The tone patches printed next keep that sag (as the setting sag_table), not the curves.
+  const test::CliRun patches = test::run_cli("calibrate print -o " + test::quoted(dir + "/calib.gcode") + " --calibration " +
+                                             test::quoted(dir + "/sag.json") + " -q");
+  ASSERT_EQ(patches.code, 0) << patches.err;
+  const std::string g = test::slurp(dir + "/calib.gcode");
+  EXPECT_NE(g.find(";SETTING sag_table = " + calibrate::sag_table_setting(sag.sag_table) + "\n"), std::string::npos);
+  EXPECT_NE(g.find(";SETTING calibration = \n"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace hatch3d

@@ -37,8 +37,14 @@ int run_fit(const FitOptions& o) {
     double sum2 = 0;
     for (const calibrate::Residual& r : fit.residuals) sum2 += (r.measured - r.fitted) * (r.measured - r.fitted);
     const double rms = fit.residuals.empty() ? 0 : std::sqrt(sum2 / static_cast<double>(fit.residuals.size()));
-    std::cerr << o.output << ": " << fit.calibration.curves.size() << " curves from " << fit.residuals.size()
-              << " measurements, residual " << settings::format_number(std::round(1000 * rms) / 10) << " L* (RMS)\n";
+    if (!fit.calibration.sag_table.empty()) {
+      std::cerr << o.output << ": a sag table of " << fit.calibration.sag_table.size()
+                << " rows (slice --calibration uses it; or set it in a profile: sag_table="
+                << calibrate::sag_table_setting(fit.calibration.sag_table) << ")\n";
+    } else {
+      std::cerr << o.output << ": " << fit.calibration.curves.size() << " curves from " << fit.residuals.size()
+                << " measurements, residual " << settings::format_number(std::round(1000 * rms) / 10) << " L* (RMS)\n";
+    }
   }
   return 0;
 }
@@ -46,6 +52,7 @@ int run_fit(const FitOptions& o) {
 struct PrintOptions {
   SliceCommandOptions slice;
   std::string layout;  // default: OUT with .layout.json for .gcode
+  bool sag_sweep = false;
   bool quiet = false;
 };
 
@@ -68,17 +75,36 @@ int run_print(PrintOptions o) {
   const std::string obj = stem.string() + ".obj", mtl = stem.string() + ".mtl";
   const std::string layout = o.layout.empty() ? stem.string() + ".layout.json" : o.layout;
   for (const std::string& p : {o.slice.output, obj, layout}) check_can_write(p);
-  // The object asks for shares through the print's own tone model, never through a calibration
-  // (the print measures what the model gets wrong), with tones read as lightness.
+  // The object asks for shares through the print's own tone model, never through a calibration's
+  // curves (the print measures what the model gets wrong), with tones read as lightness; a
+  // calibration's measured sag (the sag sweep's) stays, as the setting sag_table.
+  {
+    const settings::Settings given = read_settings(o.slice.settings);
+    const std::string calibration = given.text("calibration");
+    if (!calibration.empty() && !given.origins().count("sag_table")) {
+      const tone::Calibration c = tone::read_calibration(calibration);
+      if (!c.sag_table.empty()) o.slice.settings.overrides.push_back("sag_table=" + calibrate::sag_table_setting(c.sag_table));
+    }
+  }
   o.slice.settings.overrides.push_back("calibration=");
+  o.slice.settings.calibration.reset();  // --calibration is applied after --set
   MeshOptions mesh;
   mesh.path = obj;
   mesh.tone_source = "lightness";
   mesh.quiet = o.quiet;
   settings::Settings s = read_settings(o.slice.settings);
   apply_tone_options(mesh, s);
+  const double h = s.number("layer_height");
+  if (o.sag_sweep) {
+    // Eq. 1 alone, its amplitude up to 0.16 mm: after the user's settings, so they cannot undo it.
+    for (const std::string& setting : calibrate::sag_sweep_settings(h)) o.slice.settings.overrides.push_back(setting);
+    s = read_settings(o.slice.settings);
+    apply_tone_options(mesh, s);
+  }
   const tone::ToneMap model(pipeline::tone_settings(s, texture::ToneSource::lightness));
-  const calibrate::CalibrationObject object = calibrate::calibration_object(model, fs::path(mtl).filename().string());
+  const std::string mtl_name = fs::path(mtl).filename().string();
+  const calibrate::CalibrationObject object =
+      o.sag_sweep ? calibrate::calibration_sweep(model, mtl_name, h) : calibrate::calibration_object(model, mtl_name);
   RemoveUnlessKept written{{obj, mtl}};
   write_file_atomically(mtl, [&](std::ostream& f) { f << object.mtl; });
   write_file_atomically(obj, [&](std::ostream& f) { f << object.obj; });
@@ -118,6 +144,9 @@ Command add_calibrate_command(CLI::App& app) {
       ->required();
   print->add_option("--layout", p->layout, "The layout file (default: OUT.layout.json)");
   print->add_option("--report", p->slice.report, "Also write slice's JSON report");
+  print->add_flag("--sag-sweep", p->sag_sweep,
+                  "Print the sag sweep instead: a wall of 17 bands whose layers are pushed apart by 0, 0.01 .. 0.16 mm "
+                  "(eq. 1 alone); measured from the front and fitted, it gives the sag table slicing then uses");
   add_settings_options(*print, p->slice.settings);
   print->add_flag("-q,--quiet", p->quiet, "Print no warnings or progress");
   print->footer(

@@ -537,8 +537,9 @@ class PreviewRun {
     const render::BlurKernel kernel = eye_blur();
     // The print's lightness: a printer's own curves when given (a simulated printer), else the
     // calibration it was sliced with, else Murray-Davies.
-    const tone::Calibration& calibration = !printer_.empty() ? printer_ : target_tone.settings().calibration;
-    result_.comparison = render::compare_renders(target, print, kernel, max_slope, calibration.empty() ? nullptr : &calibration);
+    const tone::Calibration& calibration = printer_.has_curves() ? printer_ : target_tone.settings().calibration;
+    result_.comparison =
+        render::compare_renders(target, print, kernel, max_slope, calibration.has_curves() ? &calibration : nullptr);
     if (!o_.measure.empty()) write_patch_measurements(print);
     clock_.lap("compare");
     const std::string text = render::comparison_json(
@@ -594,7 +595,7 @@ class PreviewRun {
         {"sag_ratio", style.sag ? json_number(style.sag_ratio) : "null"},
         // What the print's lightness is predicted by: the eye mixing the filaments' light, or the
         // calibration's curves of the printer the print was sliced for.
-        {"print_lightness_from", !printer_.empty()        ? json_text("printer curves " + printer_.source)
+        {"print_lightness_from", printer_.has_curves()    ? json_text("printer curves " + printer_.source)
                                  : target_tone.calibrated() ? json_text("calibration " + target_tone.settings().calibration.source)
                                                             : json_text("Murray-Davies")}};
     if (!c_.gcode_input) extra.emplace_back("hatching", c_.setup->hatched ? "true" : "false");

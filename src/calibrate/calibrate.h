@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "hatch/hatch.h"
 #include "render/render.h"
 #include "tone/tone.h"
 
@@ -26,10 +27,15 @@ struct Patch {
   // (centred on x = y = 0, standing on z = 0) and its outward unit normal.
   bool placed = false;
   std::array<double, 3> centre{}, normal{};
+  // A band of the sag sweep (calibration_sweep): white layers pushed out and black ones in by
+  // this much (mm, eq. 1's a), not a tone patch; 0: a tone patch.
+  double amplitude_mm = 0;
 };
 
 struct Layout {
   std::vector<Patch> patches;
+  // What the sag sweep was printed with, for its fit: the layer height and the filaments' L*/100.
+  double layer_height_mm = 0, dark_lightness = 0, light_lightness = 0;
 };
 
 // The calibration object: a row of blocks, one per requested share (0, 0.1, .. 1), each of the
@@ -44,6 +50,18 @@ struct CalibrationObject {
   std::array<double, 3> size_mm{};
 };
 CalibrationObject calibration_object(const tone::ToneMap& model, const std::string& mtl_name);
+
+// The sag sweep of the paper's experiment: a wall 30 x 3 mm, 17 bands of 1 mm from the bed up,
+// band k with white layers pushed out and black ones in by k x 0.01 mm (0 .. 0.16), printed with
+// the settings sag_sweep_settings gives (eq. 1 alone, with a sag ratio that makes share 1 the
+// largest amplitude). Each band's grey is the share that asks for its amplitude; the layout's
+// patches are the bands' fronts (amplitude_mm set), with the layer height and the filaments'
+// lightness. Measured (L* per band, seen square on from the front), calibrate fit turns it into
+// a sag table.
+CalibrationObject calibration_sweep(const tone::ToneMap& model, const std::string& mtl_name, double layer_height_mm);
+// The "key=value" overrides the sweep is sliced with at `layer_height_mm`: eq. 1 alone
+// (hatch_blend=sum, tone_model=paper, no diagonal weight), sag_ratio = 2 x 0.16 mm / h, no sag table.
+std::vector<std::string> sag_sweep_settings(double layer_height_mm);
 
 // {"format": "hatch3d-calibration-layout", "version": 1, "patches": [{"id": "...", "slope_deg":
 // 90, "facing": "up", "share": 0.5}, ...]} (further members, such as a patch's position, are
@@ -68,7 +86,7 @@ struct Residual {
 };
 
 struct Fit {
-  tone::Calibration calibration;
+  tone::Calibration calibration;  // its sag_table from the sweep's bands, when measured
   std::vector<Residual> residuals;   // per measured patch, in the layout's order
   std::vector<std::string> warnings;  // patches without a measurement, ...
 };
@@ -89,6 +107,9 @@ std::vector<Measurement> measure_patches(const Layout& layout, const render::Cam
 // reason): a measurement of a patch the layout does not have, a surface with one measured share,
 // a curve whose lightest is not lighter than its darkest, nothing measured.
 Fit fit_calibration(const Layout& layout, const std::vector<Measurement>& measurements, const std::string& where);
+
+// The text of the setting sag_table for `table` ("z:overhang,..."), as the hatch stage writes it.
+std::string sag_table_setting(const std::vector<std::array<double, 2>>& table);
 
 // The fit's JSON: the calibration (tone::calibration_json) with each residual and the RMS per curve.
 std::string fit_json(const Fit& fit);

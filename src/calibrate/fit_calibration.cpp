@@ -8,11 +8,13 @@
 #include <cmath>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <utility>
 
 #include <nlohmann/json.hpp>
 
 #include "calibrate/calibrate.h"
+#include "core/colour.h"
 #include "core/error.h"
 #include "core/setting_table.h"
 
@@ -66,6 +68,39 @@ std::string surface_name(double slope, bool up) {
   return settings::format_number(slope) + " degree slopes facing " + (up ? "up" : "down");
 }
 
+// The sweep's bands into eq. 1's sag table. Seen from the front a pair of layers, the white one
+// pushed out over the black one below by the overhang o = 2a, shows its white side h plus the sag
+// z over the black's, of 2h: the share of white seen is f = (h + z) / (2h), and the eye mixes
+// light, so f = (Y(L*) - Y_dark) / (Y_light - Y_dark) of the band's measured L*: z = (2f - 1) h.
+// The sag cannot shrink as the overhang grows: non-decreasing by pool-adjacent-violators; then one
+// row per sag, the least overhang that makes it, up to the first that sags 95 % of a layer (the
+// blur of the band's edges keeps a measurement from reaching a whole layer; beyond, the rows
+// would only follow that).
+std::vector<std::array<double, 2>> sag_table(const Layout& layout, const std::map<std::string, std::vector<double>>& measured) {
+  const double h = layout.layer_height_mm;
+  const double y_dark = colour::luminance_of_lightness(layout.dark_lightness), y_light = colour::luminance_of_lightness(layout.light_lightness);
+  std::vector<std::pair<double, double>> bands;  // (overhang, sag), by overhang
+  for (const Patch& p : layout.patches) {
+    const auto it = measured.find(p.id);
+    if (it == measured.end()) continue;
+    double y = 0;
+    for (const double l : it->second) y += colour::luminance_of_lightness(l);
+    y /= static_cast<double>(it->second.size());
+    const double f = std::clamp((y - y_dark) / (y_light - y_dark), 0.5, 1.0);
+    bands.emplace_back(2 * p.amplitude_mm, (2 * f - 1) * h);
+  }
+  std::sort(bands.begin(), bands.end());
+  std::vector<double> overhangs, sags, ones;
+  for (const auto& [o, z] : bands) overhangs.push_back(o), sags.push_back(z), ones.push_back(1);
+  const std::vector<double> monotone = overhangs.empty() ? std::vector<double>{} : monotone_fit(overhangs, sags, ones);
+  std::vector<std::array<double, 2>> table = {{0, 0}};
+  for (std::size_t i = 0; i < monotone.size(); ++i) {
+    if (monotone[i] > table.back()[0] + 1e-9) table.push_back({std::min(monotone[i], h), overhangs[i]});
+    if (monotone[i] >= 0.95 * h) break;
+  }
+  return table;
+}
+
 }  // namespace
 
 Fit fit_calibration(const Layout& layout, const std::vector<Measurement>& measurements, const std::string& where) {
@@ -77,6 +112,14 @@ Fit fit_calibration(const Layout& layout, const std::vector<Measurement>& measur
     measured[m.id].push_back(m.lightness);
   }
   Fit fit;
+  if (layout.layer_height_mm > 0) {  // a sag sweep
+    if (measured.empty()) throw InputError(where, "no band of the sweep is measured");
+    fit.calibration.sag_table = sag_table(layout, measured);
+    if (fit.calibration.sag_table.size() < 2) {
+      throw InputError(where, "no band measures any sag (are these the sweep's measurements, seen from the front?)");
+    }
+    return fit;
+  }
   // Per surface (slope, facing): share -> the measurements of every patch asking for it.
   std::map<std::pair<double, bool>, std::map<double, std::vector<double>>> surfaces;
   std::size_t missing = 0;
@@ -128,6 +171,14 @@ Fit fit_calibration(const Layout& layout, const std::vector<Measurement>& measur
     for (const double l : it->second) fit.residuals.push_back({p.id, l, tone::calibrated_lightness(fit.calibration, p.share, s)});
   }
   return fit;
+}
+
+std::string sag_table_setting(const std::vector<std::array<double, 2>>& table) {
+  hatch::HatchSettings h;
+  h.sag_table = table;
+  for (const auto& e : hatch::settings_table().entries())
+    if (e.info.key == "sag_table") return e.text(h);
+  throw std::logic_error("sag_table_setting: the hatch stage has no setting sag_table");
 }
 
 std::string fit_json(const Fit& fit) {

@@ -49,7 +49,19 @@ Layout read_layout(const std::string& path) {
       patch.normal = triple("normal");
       patch.placed = true;
     }
+    if (p.contains("amplitude_mm")) patch.amplitude_mm = number("amplitude_mm", 0, 1);
     layout.patches.push_back(std::move(patch));
+  }
+  if (j.contains("sweep")) {
+    const auto& w = j["sweep"];
+    const auto get = [&](const char* key) {
+      if (!w.is_object() || !w.contains(key) || !w[key].is_number()) throw InputError(path, std::string("sweep without ") + key);
+      return w[key].get<double>();
+    };
+    layout.layer_height_mm = get("layer_height_mm");
+    layout.dark_lightness = get("dark_lightness");
+    layout.light_lightness = get("light_lightness");
+    if (!(layout.layer_height_mm > 0 && layout.light_lightness > layout.dark_lightness)) throw InputError(path, "the sweep's values do not fit");
   }
   return layout;
 }
@@ -66,9 +78,14 @@ std::string layout_json(const Layout& layout) {
       e["centre_mm"] = p.centre;
       e["normal"] = p.normal;
     }
+    if (p.amplitude_mm > 0 || layout.layer_height_mm > 0) e["amplitude_mm"] = p.amplitude_mm;
     patches.push_back(e);
   }
   j["patches"] = patches;
+  if (layout.layer_height_mm > 0) {
+    j["sweep"] = {{"layer_height_mm", layout.layer_height_mm}, {"dark_lightness", layout.dark_lightness},
+                  {"light_lightness", layout.light_lightness}};
+  }
   return j.dump(2) + "\n";
 }
 

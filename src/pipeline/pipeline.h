@@ -44,6 +44,8 @@ settings::Settings read_settings(const std::string& profile, const std::vector<s
 // fit together (e.g. a layer thicker than the nozzle).
 
 slice::SliceOptions slice_options(const settings::Settings& s);
+// With a calibration that holds a sag table (the sag sweep's fit), that table is eq. 1's sag
+// model unless the setting sag_table is given.
 hatch::HatchSettings hatch_settings(const settings::Settings& s);
 texture::ToneOptions tone_options(const settings::Settings& s);
 

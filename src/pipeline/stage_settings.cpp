@@ -48,7 +48,13 @@ slice::SliceOptions slice_options(const Settings& s) {
 }
 
 hatch::HatchSettings hatch_settings(const Settings& s) {
-  const hatch::HatchSettings h = hatch::settings_table().read(s);
+  hatch::HatchSettings h = hatch::settings_table().read(s);
+  // A calibration's measured sag (the sag sweep's) is eq. 1's f, unless a sag_table is set.
+  const std::string calibration = s.text("calibration");
+  if (!calibration.empty() && !s.origins().count("sag_table")) {
+    const tone::Calibration c = tone::read_calibration(calibration);
+    if (!c.sag_table.empty()) h.sag_table = c.sag_table;
+  }
   return s.flag("hatching") ? h : hatch::without_hatching(h);
 }
 

@@ -75,7 +75,7 @@ Comparison compare_renders(const Render& target, const Render& print, const Blur
   c.target_share_seen = std::move(seen[2]);
   c.print_share_seen = std::move(seen[3]);
   const std::size_t n = target.luminance.size();
-  if (calibration && !calibration->empty()) {
+  if (calibration && calibration->has_curves()) {
     // The calibrated printer: what its curves say the share seen prints on that surface (the
     // mesh's, where the target covers the pixel), in place of Murray-Davies.
     for (std::size_t i = 0; i < n; ++i) {

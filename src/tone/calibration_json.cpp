@@ -32,10 +32,24 @@ std::vector<double> numbers(const nlohmann::json& j, const char* key, const std:
 
 Calibration read_calibration(const std::string& path) {
   const nlohmann::json j = read_json_file(path, kFormat, "tone calibration", "make one with hatch3d calibrate fit");
-  if (!j.contains("curves") || !j["curves"].is_array() || j["curves"].empty()) throw InputError(path, "no curves");
+  const bool curves = j.contains("curves") && j["curves"].is_array() && !j["curves"].empty();
+  const bool sag = j.contains("sag_table") && j["sag_table"].is_array() && !j["sag_table"].empty();
+  if (!curves && !sag) throw InputError(path, "no curves and no sag table");
   Calibration cal;
   cal.source = path;
-  for (const auto& c : j["curves"]) {
+  if (sag) {
+    for (const auto& row : j["sag_table"]) {
+      if (!row.is_array() || row.size() != 2 || !row[0].is_number() || !row[1].is_number()) {
+        throw InputError(path, "a sag_table row is not [sag z mm, overhang mm]");
+      }
+      const double z = row[0].get<double>(), overhang = row[1].get<double>();
+      if (!(z >= 0 && z <= 10 && overhang >= 0 && overhang <= 10) || (!cal.sag_table.empty() && !(z > cal.sag_table.back()[0]))) {
+        throw InputError(path, "sag_table rows must have sag z increasing, both in 0..10 mm");
+      }
+      cal.sag_table.push_back({z, overhang});
+    }
+  }
+  for (const auto& c : curves ? j["curves"] : nlohmann::json::array()) {
     if (!c.is_object()) throw InputError(path, "a curve is not an object");
     CalibrationCurve curve;
     if (!c.contains("slope_deg") || !c["slope_deg"].is_number()) throw InputError(path, "a curve without slope_deg");
@@ -70,6 +84,7 @@ std::string calibration_json(const Calibration& cal, const std::vector<std::pair
     curves.push_back({{"slope_deg", c.slope_deg}, {"facing", c.facing_up ? "up" : "down"}, {"share", c.share}, {"lightness", c.lightness}});
   }
   j["curves"] = curves;
+  if (!cal.sag_table.empty()) j["sag_table"] = cal.sag_table;
   for (const auto& [key, value] : extra) j[key] = nlohmann::ordered_json::parse(value);
   return j.dump(2) + "\n";
 }

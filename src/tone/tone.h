@@ -69,7 +69,10 @@ struct CalibrationCurve {
 struct Calibration {
   std::string source;  // the file it was read from, for messages
   std::vector<CalibrationCurve> curves;
-  bool empty() const { return curves.empty(); }
+  // The measured sag of eq. 1 (hatch::HatchSettings::sag_table): (sag z mm, overhang mm) rows, z
+  // increasing, from the sag sweep; empty: not measured.
+  std::vector<std::array<double, 2>> sag_table;
+  bool has_curves() const { return !curves.empty(); }
 };
 
 // L*/100 printed with share f on `surface`: each curve linear between its points (its end values
@@ -121,7 +124,7 @@ class ToneMap {
   // The same on `surface`: with a calibration, from the curves of that slope and facing; without,
   // the model's share (the same on every surface).
   double white_share(double tone, const Surface& surface) const;
-  bool calibrated() const { return !settings_.calibration.empty(); }
+  bool calibrated() const { return settings_.calibration.has_curves(); }
   // Y the eye sees of a pattern with white share f: Murray-Davies.
   double luminance_of_share(double f) const { return y_dark_ + f * (y_light_ - y_dark_); }
 
