@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// hatch3d calibrate fit --layout L.json --measurements M.csv -o tone.json: the measured patches
-// of a calibration print into the tone curves `slice --calibration tone.json` inverts.
+// hatch3d calibrate print -o calib.gcode [--sag-sweep]: the calibration object (or the sag sweep),
+// its OBJ + MTL and layout; hatch3d calibrate fit --layout L.json --measurements M.csv -o
+// tone.json: the measured patches into the tone curves (or the sag table) that `slice
+// --calibration tone.json` uses.
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -34,16 +36,14 @@ int run_fit(const FitOptions& o) {
   write_file_atomically(o.output, [&](std::ostream& out) { out << calibrate::fit_json(fit); });
   if (!o.quiet) {
     for (const std::string& w : fit.warnings) std::cerr << "warning: " << o.measurements << ": " << w << "\n";
-    double sum2 = 0;
-    for (const calibrate::Residual& r : fit.residuals) sum2 += (r.measured - r.fitted) * (r.measured - r.fitted);
-    const double rms = fit.residuals.empty() ? 0 : std::sqrt(sum2 / static_cast<double>(fit.residuals.size()));
     if (!fit.calibration.sag_table.empty()) {
       std::cerr << o.output << ": a sag table of " << fit.calibration.sag_table.size()
                 << " rows (slice --calibration uses it; or set it in a profile: sag_table="
                 << calibrate::sag_table_setting(fit.calibration.sag_table) << ")\n";
     } else {
       std::cerr << o.output << ": " << fit.calibration.curves.size() << " curves from " << fit.residuals.size()
-                << " measurements, residual " << settings::format_number(std::round(1000 * rms) / 10) << " L* (RMS)\n";
+                << " measurements, residual " << settings::format_number(std::round(1000 * calibrate::residual_rms(fit)) / 10)
+                << " L* (RMS)\n";
     }
   }
   return 0;

@@ -108,6 +108,9 @@ std::vector<Measurement> measure_patches(const Layout& layout, const render::Cam
 // a curve whose lightest is not lighter than its darkest, nothing measured.
 Fit fit_calibration(const Layout& layout, const std::vector<Measurement>& measurements, const std::string& where);
 
+// The root mean square of the fit's residuals (L*/100), 0 without any.
+double residual_rms(const Fit& fit);
+
 // The text of the setting sag_table for `table` ("z:overhang,..."), as the hatch stage writes it.
 std::string sag_table_setting(const std::vector<std::array<double, 2>>& table);
 

@@ -181,14 +181,17 @@ std::string sag_table_setting(const std::vector<std::array<double, 2>>& table) {
   throw std::logic_error("sag_table_setting: the hatch stage has no setting sag_table");
 }
 
+double residual_rms(const Fit& fit) {
+  double sum2 = 0;
+  for (const Residual& r : fit.residuals) sum2 += (r.measured - r.fitted) * (r.measured - r.fitted);
+  return fit.residuals.empty() ? 0 : std::sqrt(sum2 / static_cast<double>(fit.residuals.size()));
+}
+
 std::string fit_json(const Fit& fit) {
   nlohmann::ordered_json residuals = nlohmann::ordered_json::array();
-  double sum2 = 0;
-  for (const Residual& r : fit.residuals) {
+  for (const Residual& r : fit.residuals)
     residuals.push_back({{"id", r.id}, {"measured_lightness", r.measured}, {"fitted_lightness", r.fitted}});
-    sum2 += (r.measured - r.fitted) * (r.measured - r.fitted);
-  }
-  const double rms = fit.residuals.empty() ? 0 : std::sqrt(sum2 / static_cast<double>(fit.residuals.size()));
+  const double rms = residual_rms(fit);
   nlohmann::ordered_json warnings = fit.warnings;
   return tone::calibration_json(fit.calibration, {{"residual_rms_lightness", nlohmann::ordered_json(rms).dump()},
                                                   {"residuals", residuals.dump()},
