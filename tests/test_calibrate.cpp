@@ -226,6 +226,20 @@ TEST(CalibrateCli, PrintWritesACompactObjectItsLayoutAndGcode) {
                                          " --measurements " + test::quoted(dir + "/m.csv") + " -o " + test::quoted(dir + "/tone.json"));
   ASSERT_EQ(fit.code, 0) << fit.err;
   EXPECT_EQ(tone::read_calibration(dir + "/tone.json").curves.size(), 8u);
+  // The same measurements in two files (two photos, say) fit the same curves.
+  {
+    std::ifstream all(dir + "/m.csv");
+    std::ofstream first(dir + "/m1.csv"), second(dir + "/m2.csv");
+    int k = 0;
+    for (std::string line; std::getline(all, line); ++k) (k % 2 ? first : second) << line << "\n";
+  }
+  const test::CliRun two = test::run_cli("calibrate fit --layout " + test::quoted(dir + "/calib.layout.json") + " --measurements " +
+                                         test::quoted(dir + "/m1.csv") + " " + test::quoted(dir + "/m2.csv") + " -o " +
+                                         test::quoted(dir + "/tone2.json") + " -q");
+  ASSERT_EQ(two.code, 0) << two.err;
+  const tone::Calibration one_file = tone::read_calibration(dir + "/tone.json"), two_files = tone::read_calibration(dir + "/tone2.json");
+  ASSERT_EQ(two_files.curves.size(), one_file.curves.size());
+  for (std::size_t c = 0; c < one_file.curves.size(); ++c) EXPECT_EQ(two_files.curves[c].lightness, one_file.curves[c].lightness);
   const test::CliRun nowhere = test::run_cli("calibrate print -o " + test::quoted(dir + "/no/such/calib.gcode"));
   EXPECT_EQ(nowhere.code, 2);
   EXPECT_EQ(std::count(nowhere.err.begin(), nowhere.err.end(), '\n'), 1) << nowhere.err;

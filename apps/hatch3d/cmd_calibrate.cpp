@@ -24,18 +24,25 @@ namespace hatch3d::cli {
 namespace {
 
 struct FitOptions {
-  std::string layout, measurements, output;
+  std::string layout, output;
+  std::vector<std::string> measurements;  // one CSV or several (a photo or a colorimeter session each)
   bool quiet = false;
 };
 
 int run_fit(const FitOptions& o) {
   check_can_write(o.output);
   const calibrate::Layout layout = calibrate::read_layout(o.layout);
-  const std::vector<calibrate::Measurement> measured = calibrate::read_measurements(o.measurements);
-  const calibrate::Fit fit = calibrate::fit_calibration(layout, measured, o.measurements);
+  std::vector<calibrate::Measurement> measured;
+  for (const std::string& csv : o.measurements) {
+    const std::vector<calibrate::Measurement> more = calibrate::read_measurements(csv);
+    measured.insert(measured.end(), more.begin(), more.end());
+  }
+  std::string where;  // the measurements, for messages
+  for (const std::string& csv : o.measurements) where += (where.empty() ? "" : ", ") + csv;
+  const calibrate::Fit fit = calibrate::fit_calibration(layout, measured, where);
   write_file_atomically(o.output, [&](std::ostream& out) { out << calibrate::fit_json(fit); });
   if (!o.quiet) {
-    for (const std::string& w : fit.warnings) std::cerr << "warning: " << o.measurements << ": " << w << "\n";
+    for (const std::string& w : fit.warnings) std::cerr << "warning: " << where << ": " << w << "\n";
     if (!fit.calibration.sag_table.empty()) {
       std::cerr << o.output << ": a sag table of " << fit.calibration.sag_table.size()
                 << " rows (slice --calibration uses it; or set it in a profile: sag_table="
@@ -130,7 +137,10 @@ Command add_calibrate_command(CLI::App& app) {
   CLI::App* fit = sub->add_subcommand("fit", "Fit tone curves from a calibration print's measured patches");
   fit->add_option("--layout", o->layout, "The print's layout (JSON): each patch's id, surface and requested white share")
       ->required();
-  fit->add_option("--measurements", o->measurements, "CSV of id,L* per patch (L* 0..100, e.g. from a colorimeter)")->required();
+  fit->add_option("--measurements", o->measurements,
+                  "CSV of id,L* per patch (L* 0..100, e.g. from a colorimeter, or preview --measure); several are read "
+                  "together (a patch measured twice is averaged)")
+      ->required();
   fit->add_option("-o,--output", o->output, "The calibration to write (tone.json): give it to slice with --calibration")
       ->required();
   fit->add_flag("-q,--quiet", o->quiet, "Print no warnings or summary");
@@ -156,7 +166,8 @@ Command add_calibrate_command(CLI::App& app) {
   return {sub, [o, fit, p, print]() -> int {
             if (print->parsed()) return run_reporting_errors_for(p->slice.output, [&]() { return run_print(*p); });
             if (!fit->parsed()) return 0;
-            return run_reporting_errors_for(o->measurements, [&]() { return run_fit(*o); });
+            return run_reporting_errors_for(o->measurements.empty() ? o->layout : o->measurements.front(),
+                                            [&]() { return run_fit(*o); });
           }};
 }
 
