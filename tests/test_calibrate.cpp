@@ -425,12 +425,7 @@ TEST(CalibrationSweep, AMeasuredSweepGivesTheSagTableItWasPrintedWith) {
                                              " -o " + test::quoted(dir + "/hatched") + " -q");
   ASSERT_EQ(hatched.code, 0) << hatched.err;
   const nlohmann::json h = nlohmann::json::parse(test::slurp(dir + "/hatched/hatched.json"));
-  const nlohmann::json* table = nullptr;
-  for (const auto& [key, value] : h.items())
-    if (value.is_object() && value.contains("sag_table")) table = &value["sag_table"];
-  if (!table && h.contains("sag_table")) table = &h["sag_table"];
-  ASSERT_TRUE(table) << "no sag_table in hatched.json";
-  EXPECT_EQ(table->size(), sag.sag_table.size());
+  EXPECT_EQ(h.at("settings").at("sag_table").size(), sag.sag_table.size());
   // The tone patches printed next keep that sag (as the setting sag_table), not the curves.
   const test::CliRun patches = test::run_cli("calibrate print -o " + test::quoted(dir + "/calib.gcode") + " --calibration " +
                                              test::quoted(dir + "/sag.json") + " -q");

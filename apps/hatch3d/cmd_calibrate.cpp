@@ -87,9 +87,8 @@ int run_print(PrintOptions o) {
   // calibration's measured sag (the sag sweep's) stays, as the setting sag_table.
   {
     const settings::Settings given = read_settings(o.slice.settings);
-    const std::string calibration = given.text("calibration");
-    if (!calibration.empty() && !given.origins().count("sag_table")) {
-      const tone::Calibration c = tone::read_calibration(calibration);
+    if (!given.origins().count("sag_table")) {
+      const tone::Calibration c = pipeline::calibration(given);
       if (!c.sag_table.empty()) o.slice.settings.overrides.push_back("sag_table=" + calibrate::sag_table_setting(c.sag_table));
     }
   }

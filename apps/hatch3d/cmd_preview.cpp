@@ -147,9 +147,9 @@ tone::ToneSettings preview_tone(const settings::Settings& s, const render::BeadS
   t.dark = style.dark;
   t.light = style.light;
   t.source = source;
-  // The print's calibration: targets in what its surfaces show, and the print predicted by its curves.
+  // The print's calibration: the print predicted by its curves.
   t.calibration_file = s.text("calibration");
-  if (!t.calibration_file.empty()) t.calibration = tone::read_calibration(t.calibration_file);
+  t.calibration = pipeline::calibration(s);
   return t;
 }
 
@@ -481,7 +481,7 @@ class PreviewRun {
     if (!empty(printed)) {
       // Boxes sharing less than half of the larger one: the comparison would compare two things
       // (a model sliced with --scale 2 against the same model unscaled, say).
-      const render::Box now = render::bead_box(in.beads, false);
+      const render::Box now = in.gcode->transformed ? printed : render::bead_box(in.beads, false);  // moved when centred
       double shared = 1, larger = 1;
       for (int a = 0; a < 3; ++a) {
         shared *= std::max(0.0, std::min(now.max[a], model.max[a]) - std::max(now.min[a], model.min[a]));

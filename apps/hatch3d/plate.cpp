@@ -61,14 +61,7 @@ Plate load_recorded_plate(const std::vector<std::pair<std::string, std::string>>
   Plate plate;
   std::vector<mesh::TexturedMesh> parts;
   std::vector<mesh::LoadOptions> placed;
-  for (const auto& [source, placement] : sources) {
-    const std::string path = resolve_source(source, gcode_path);
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) {
-      // Neither from here nor beside the G-code: the file was sliced elsewhere, or moved.
-      throw InputError(path, "no such file (a mesh the G-code's ;Source: lines name, looked for from here and beside the "
-                             "G-code): give the textured mesh with --mesh FILE");
-    }
+  for (const auto& [path, placement] : sources) {
     mesh::LoadOptions o = load;
     mesh::parse_placement(placement, o, gcode_path);
     o.progress = progress;

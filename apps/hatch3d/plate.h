@@ -28,9 +28,9 @@ struct Plate {
 Plate load_plate(const std::vector<MeshOptions>& parts, const pipeline::PrintSetup& setup, const texture::ToneOptions& tone,
                  const ProgressCallback& progress);
 
-// The plate a G-code records: each ;Source: model loaded with its ;Placement: (relative to here
-// or to the G-code's folder), on top of `load` (the self-intersection test and the like).
-// Throws InputError(the model or the G-code, reason).
+// The plate a G-code records: each ;Source: model (its path resolved, resolve_source) loaded with
+// its ;Placement:, on top of `load` (the self-intersection test and the like). Throws
+// InputError(the model or the G-code, reason).
 Plate load_recorded_plate(const std::vector<std::pair<std::string, std::string>>& sources, const std::string& gcode_path,
                           const mesh::LoadOptions& load, const texture::ToneOptions& tone, const ProgressCallback& progress);
 

@@ -27,14 +27,15 @@ struct Patch {
   // (centred on x = y = 0, standing on z = 0) and its outward unit normal.
   bool placed = false;
   std::array<double, 3> centre{}, normal{};
-  // A band of the sag sweep (calibration_sweep): white layers pushed out and black ones in by
-  // this much (mm, eq. 1's a), not a tone patch; 0: a tone patch.
+  // In a sag sweep's layout (Layout::layer_height_mm > 0), a band: white layers pushed out and
+  // black ones in by this much (mm, eq. 1's a, 0 for the first band).
   double amplitude_mm = 0;
 };
 
 struct Layout {
   std::vector<Patch> patches;
-  // What the sag sweep was printed with, for its fit: the layer height and the filaments' L*/100.
+  // What the sag sweep was printed with, for its fit: the layer height and the filaments' L*/100;
+  // 0: the layout of tone patches.
   double layer_height_mm = 0, dark_lightness = 0, light_lightness = 0;
 };
 

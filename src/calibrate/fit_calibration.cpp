@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -104,11 +105,11 @@ std::vector<std::array<double, 2>> sag_table(const Layout& layout, const std::ma
 }  // namespace
 
 Fit fit_calibration(const Layout& layout, const std::vector<Measurement>& measurements, const std::string& where) {
-  std::map<std::string, const Patch*> by_id;
-  for (const Patch& p : layout.patches) by_id[p.id] = &p;
+  std::set<std::string> ids;
+  for (const Patch& p : layout.patches) ids.insert(p.id);
   std::map<std::string, std::vector<double>> measured;  // per patch id (a patch measured twice: both)
   for (const Measurement& m : measurements) {
-    if (!by_id.count(m.id)) throw InputError(where, "patch '" + m.id + "' is not in the layout (is it the layout of this print?)");
+    if (!ids.count(m.id)) throw InputError(where, "patch '" + m.id + "' is not in the layout (is it the layout of this print?)");
     measured[m.id].push_back(m.lightness);
   }
   Fit fit;
@@ -154,14 +155,14 @@ Fit fit_calibration(const Layout& layout, const std::vector<Measurement>& measur
       means.push_back(sum / static_cast<double>(values.size()));
       weights.push_back(static_cast<double>(values.size()));
     }
-    const std::vector<double> smooth = monotone_fit(shares, means, weights);
-    if (!(smooth.back() > smooth.front())) {
+    const std::vector<double> fitted = monotone_fit(shares, means, weights);
+    if (!(fitted.back() > fitted.front())) {
       throw InputError(where, "the " + surface_name(slope, up) + " measure no lighter with more white (L* " +
-                                  settings::format_number(std::round(1000 * smooth.front()) / 10) + " to " +
-                                  settings::format_number(std::round(1000 * smooth.back()) / 10) +
+                                  settings::format_number(std::round(1000 * fitted.front()) / 10) + " to " +
+                                  settings::format_number(std::round(1000 * fitted.back()) / 10) +
                                   "): are the patch ids in the right order?");
     }
-    fit.calibration.curves.push_back({slope, up, shares, smooth});
+    fit.calibration.curves.push_back({slope, up, shares, fitted});
   }
   if (fit.calibration.curves.empty()) throw InputError(where, "no patch of the layout is measured");
   for (const Patch& p : layout.patches) {

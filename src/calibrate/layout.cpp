@@ -78,7 +78,7 @@ std::string layout_json(const Layout& layout) {
       e["centre_mm"] = p.centre;
       e["normal"] = p.normal;
     }
-    if (p.amplitude_mm > 0 || layout.layer_height_mm > 0) e["amplitude_mm"] = p.amplitude_mm;
+    if (layout.layer_height_mm > 0) e["amplitude_mm"] = p.amplitude_mm;
     patches.push_back(e);
   }
   j["patches"] = patches;

@@ -22,29 +22,25 @@ const settings::Table<Machine>& settings_table() {
     t.number("machine_depth", &M::depth, "mm", 10, 2000, "build plate size in Y");
     t.number("machine_height", &M::height, "mm", 10, 2000, "build height in Z");
     t.flag("machine_origin_at_center", &M::origin_at_center, "the bed's (0, 0) is its centre (false: its front-left corner)");
+    // Numbers in mm that the pipeline reads with other settings (derived: no Machine field).
+    const auto derived_mm = [&t](const std::string& key, const char* default_value, double min, double max, std::string meaning) {
+      settings::SettingInfo i;
+      i.key = key;
+      i.type = settings::Type::number;
+      i.unit = "mm";
+      i.default_value = default_value;
+      i.min = min;
+      i.max = max;
+      i.meaning = std::move(meaning);
+      t.derived(i);
+    };
     // The object's place on the bed; the pipeline turns it into origin_x/origin_y (model_origin_on_bed).
     for (const char* axis : {"x", "y"}) {
-      settings::SettingInfo place;
-      place.key = std::string("object_") + axis;
-      place.type = settings::Type::number;
-      place.unit = "mm";
-      place.default_value = "0";
-      place.min = -1000;
-      place.max = 1000;
-      place.meaning = std::string(axis[0] == 'x' ? "X" : "Y") + " of the object's centre relative to the bed's centre";
-      t.derived(place);
+      derived_mm(std::string("object_") + axis, "0", -1000, 1000,
+                 std::string(axis[0] == 'x' ? "X" : "Y") + " of the object's centre relative to the bed's centre");
     }
-    {
-      settings::SettingInfo spacing;  // the pipeline arranges several models with it (arrange_parts)
-      spacing.key = "part_spacing";
-      spacing.type = settings::Type::number;
-      spacing.unit = "mm";
-      spacing.default_value = "10";
-      spacing.min = 0;
-      spacing.max = 500;
-      spacing.meaning = "gap between the models' boxes when several share the plate (slice A B ...)";
-      t.derived(spacing);
-    }
+    // The pipeline arranges several models with it (arrange_parts).
+    derived_mm("part_spacing", "10", 0, 500, "gap between the models' boxes when several share the plate (slice A B ...)");
     t.number("acceleration", &M::acceleration, "mm/s^2", 1, 100000, "acceleration of printing and travel moves (for the time estimate)");
     t.number("jerk", &M::jerk, "mm/s", 0, 1000, "largest instant speed change at a corner (classic jerk)");
     t.number("max_speed_xy", &M::max_speed_xy, "mm/s", 1, 2000, "fastest X/Y speed the machine allows");

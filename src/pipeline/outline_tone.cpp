@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "pipeline/pipeline.h"
 
+#include <memory>
+#include <vector>
+
 namespace hatch3d::pipeline {
 
 // Both end UVs are interpolated in the segment's own face, and UVs are affine across a face, so
@@ -22,13 +25,22 @@ tone::Surface surface_of_triangle(const mesh::TexturedMesh& m, std::uint32_t t) 
   return tone::surface_of_normal({u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]});
 }
 
+std::vector<tone::Surface> triangle_surfaces(const mesh::TexturedMesh& m) {
+  std::vector<tone::Surface> out(m.triangle_count());
+  for (std::size_t t = 0; t < out.size(); ++t) out[t] = surface_of_triangle(m, static_cast<std::uint32_t>(t));
+  return out;
+}
+
 hatch::LightnessAt white_share_on_outlines(const mesh::TexturedMesh& m, const texture::MeshTones& tones,
                                            const tone::ToneMap& tone_map) {
   if (tone_map.calibrated()) {
-    // Each point asks for the share that shows its target on its own face's slope and facing.
-    return [tone_of = outline_tone(m, tones), &tone_map, &m](const slice::OutlineSegment& s, double t) {
+    // Each point asks for the share that shows its target on its own face's slope and facing
+    // (each face's surface found once: the samples are many).
+    return [tone_of = outline_tone(m, tones), &tone_map,
+            surfaces = std::make_shared<const std::vector<tone::Surface>>(triangle_surfaces(m))](const slice::OutlineSegment& s,
+                                                                                                 double t) {
       const double tone = tone_of(s, t);
-      return s.triangle == slice::kNone ? tone_map.white_share(tone) : tone_map.white_share(tone, surface_of_triangle(m, s.triangle));
+      return s.triangle == slice::kNone ? tone_map.white_share(tone) : tone_map.white_share(tone, (*surfaces)[s.triangle]);
     };
   }
   return [tone_of = outline_tone(m, tones), &tone_map](const slice::OutlineSegment& s, double t) {

@@ -47,6 +47,9 @@ slice::SliceOptions slice_options(const settings::Settings& s);
 // With a calibration that holds a sag table (the sag sweep's fit), that table is eq. 1's sag
 // model unless the setting sag_table is given.
 hatch::HatchSettings hatch_settings(const settings::Settings& s);
+// The calibration the setting `calibration` names (read from its file), or none when it is empty.
+// Throws InputError(the file, reason).
+tone::Calibration calibration(const settings::Settings& s);
 texture::ToneOptions tone_options(const settings::Settings& s);
 
 // Which extruder holds the darker filament (it prints the black layers) and which the lighter,
@@ -127,8 +130,9 @@ std::vector<std::array<double, 2>> arrange_parts(const std::vector<PartBox>& box
 // The texture's tone at fraction t along an outline segment (its UV interpolated between the
 // segment's end UVs, in the segment's own face); 0.5 on a segment that closes a gap (no face).
 hatch::LightnessAt outline_tone(const mesh::TexturedMesh& mesh, const texture::MeshTones& tones);
-// The slope and facing of a mesh triangle, for the calibration's curves.
+// The slope and facing of a mesh triangle, for the calibration's curves; and of every triangle.
 tone::Surface surface_of_triangle(const mesh::TexturedMesh& mesh, std::uint32_t triangle);
+std::vector<tone::Surface> triangle_surfaces(const mesh::TexturedMesh& mesh);
 // The white share wanted there: that tone through the tone model (with a calibration, for the
 // surface of the segment's face).
 hatch::LightnessAt white_share_on_outlines(const mesh::TexturedMesh& mesh, const texture::MeshTones& tones,

@@ -50,12 +50,16 @@ slice::SliceOptions slice_options(const Settings& s) {
 hatch::HatchSettings hatch_settings(const Settings& s) {
   hatch::HatchSettings h = hatch::settings_table().read(s);
   // A calibration's measured sag (the sag sweep's) is eq. 1's f, unless a sag_table is set.
-  const std::string calibration = s.text("calibration");
-  if (!calibration.empty() && !s.origins().count("sag_table")) {
-    const tone::Calibration c = tone::read_calibration(calibration);
+  if (!s.origins().count("sag_table")) {
+    const tone::Calibration c = calibration(s);
     if (!c.sag_table.empty()) h.sag_table = c.sag_table;
   }
   return s.flag("hatching") ? h : hatch::without_hatching(h);
+}
+
+tone::Calibration calibration(const Settings& s) {
+  const std::string file = s.text("calibration");
+  return file.empty() ? tone::Calibration{} : tone::read_calibration(file);
 }
 
 texture::ToneOptions tone_options(const Settings& s) { return texture::settings_table().read(s); }
@@ -93,7 +97,7 @@ tone::ToneSettings tone_settings(const Settings& s, texture::ToneSource source) 
   t.dark = f.dark;
   t.light = f.light;
   t.source = source;
-  if (!t.calibration_file.empty()) t.calibration = tone::read_calibration(t.calibration_file);
+  t.calibration = calibration(s);
   return t;
 }
 

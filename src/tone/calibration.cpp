@@ -37,9 +37,21 @@ Surface surface_of_normal(const std::array<double, 3>& n) {
   return {std::atan2(xy, std::abs(n[2])) * kDegrees, n[2] >= 0};
 }
 
-double calibrated_lightness(const Calibration& cal, double share, const Surface& surface) {
+namespace {
+
+// The curves a surface reads: the nearest of its facing at or below and at or above its slope,
+// blended linearly in the slope; chosen once per surface, evaluated at any share.
+struct Blend {
+  const CalibrationCurve* below = nullptr;  // alone when `above` is null
+  const CalibrationCurve* above = nullptr;
+  double t = 0;  // weight of `above`
+  double at(double share) const {
+    return above ? (1 - t) * curve_at(*below, share) + t * curve_at(*above, share) : curve_at(*below, share);
+  }
+};
+
+Blend blend_for(const Calibration& cal, const Surface& surface) {
   if (cal.curves.empty()) throw std::invalid_argument("calibrated_lightness: no curves");
-  // The nearest curves of this facing at or below and at or above the slope.
   const CalibrationCurve* below = nullptr;
   const CalibrationCurve* above = nullptr;
   for (const CalibrationCurve& c : cal.curves) {
@@ -52,23 +64,29 @@ double calibrated_lightness(const Calibration& cal, double share, const Surface&
     const CalibrationCurve* nearest = &cal.curves.front();
     for (const CalibrationCurve& c : cal.curves)
       if (std::abs(c.slope_deg - surface.slope_deg) < std::abs(nearest->slope_deg - surface.slope_deg)) nearest = &c;
-    return curve_at(*nearest, share);
+    return {nearest, nullptr, 0};
   }
-  if (!below) return curve_at(*above, share);
-  if (!above || above == below || above->slope_deg == below->slope_deg) return curve_at(*below, share);
-  const double t = (surface.slope_deg - below->slope_deg) / (above->slope_deg - below->slope_deg);
-  return (1 - t) * curve_at(*below, share) + t * curve_at(*above, share);
+  if (!below) return {above, nullptr, 0};
+  if (!above || above == below || above->slope_deg == below->slope_deg) return {below, nullptr, 0};
+  return {below, above, (surface.slope_deg - below->slope_deg) / (above->slope_deg - below->slope_deg)};
+}
+
+}  // namespace
+
+double calibrated_lightness(const Calibration& cal, double share, const Surface& surface) {
+  return blend_for(cal, surface).at(share);
 }
 
 double calibrated_share(const Calibration& cal, double lightness, const Surface& surface) {
   // The blend of non-decreasing curves is non-decreasing in the share: bisection finds the least
   // share that reaches the lightness (to 1e-9 of a share, far below what a bead shows).
-  if (lightness <= calibrated_lightness(cal, 0.0, surface)) return 0.0;
-  if (lightness >= calibrated_lightness(cal, 1.0, surface)) return 1.0;
+  const Blend blend = blend_for(cal, surface);
+  if (lightness <= blend.at(0.0)) return 0.0;
+  if (lightness >= blend.at(1.0)) return 1.0;
   double lo = 0, hi = 1;
   for (int i = 0; i < 40; ++i) {
     const double mid = 0.5 * (lo + hi);
-    (calibrated_lightness(cal, mid, surface) < lightness ? lo : hi) = mid;
+    (blend.at(mid) < lightness ? lo : hi) = mid;
   }
   return hi;
 }
