@@ -55,6 +55,7 @@ struct PreviewOptions {
   double viewing_distance = 300;
   std::string metrics;
   std::string lightness;
+  std::string seen;  // --seen: the print as the comparison sees it, alone
   std::string frame;
   double filament_diameter = 1.75;
   std::string tool_colours;
@@ -189,6 +190,7 @@ void check_option_combinations(const PreviewOptions& o, bool gcode_input) {
   if (!o.metrics.empty() && !o.compare) throw InputError("--metrics", "only with --compare");
   if (!o.printer_curves.empty() && !o.compare) throw InputError("--printer-curves", "only with --compare");
   if (!o.measure.empty() && !o.compare) throw InputError("--measure", "only with --compare (it measures the print as seen)");
+  if (!o.seen.empty() && !o.compare) throw InputError("--seen", "only with --compare (it is the print as the comparison sees it)");
   if (!o.lightness.empty() && o.compare) throw InputError("--lightness", "not with --compare (it writes its own picture and metrics)");
   if (gcode_input && (!o.settings.profile.empty() || !o.settings.overrides.empty() || o.no_hatching)) {
     throw InputError(o.no_hatching ? "--no-hatching" : !o.settings.profile.empty() ? "--profile" : "--set",
@@ -238,6 +240,7 @@ void check_png_name(const std::string& path, const std::string& option) {
 void check_outputs_writable(const PreviewOptions& o, const std::string& metrics) {
   check_png_name(o.output, "-o");
   if (!o.lightness.empty()) check_png_name(o.lightness, "--lightness");
+  if (!o.seen.empty()) check_png_name(o.seen, "--seen");
   check_can_write(o.output);
   if (!metrics.empty()) {
     check_can_write(metrics);
@@ -541,6 +544,7 @@ class PreviewRun {
     result_.comparison =
         render::compare_renders(target, print, kernel, max_slope, calibration.has_curves() ? &calibration : nullptr);
     if (!o_.measure.empty()) write_patch_measurements(print);
+    if (!o_.seen.empty()) render::write_png(o_.seen, render::seen_image(*result_.comparison, print));
     clock_.lap("compare");
     const std::string text = render::comparison_json(
         *result_.comparison, metrics_fields(mesh_path, kernel, max_slope, target_tone, colours_drawn, style));
@@ -742,6 +746,9 @@ Command add_preview_command(CLI::App& app) {
                   "--compare of a calibration print: write the L* of each patch of this layout that the view sees to "
                   "OUT.patches.csv (for calibrate fit)")
       ->type_name("LAYOUT.JSON");
+  sub->add_option("--seen", o->seen,
+                  "--compare: also write the print as it is seen there (the middle panel) alone, as an 8-bit sRGB grey "
+                  "PNG on a dark background: a synthetic photo of the print (calibrate fit --photo)");
   sub->add_option("--lightness", o->lightness,
                   "Also write the unshaded lightness as a PNG: grey = L*/100 of the colour's luminance x 255, alpha = "
                   "coverage");

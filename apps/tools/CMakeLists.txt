@@ -6,3 +6,8 @@
 # bevelled corner, the displaced loop and its positive-winding region), as an SVG.
 add_executable(hatch3d_figure_offsets figure_offsets.cpp)
 target_link_libraries(hatch3d_figure_offsets PRIVATE hatch3d_hatch hatch3d_polygon hatch3d_warnings)
+
+# The calibration round trip's synthetic photos: a picture (preview --seen) seen in perspective,
+# scaled, its exposure changed (tests/test_calibrate_photo.cpp, scripts/calibration-demo).
+add_executable(hatch3d_simulate_photo simulate_photo.cpp)
+target_link_libraries(hatch3d_simulate_photo PRIVATE hatch3d_render hatch3d_texture Eigen3::Eigen hatch3d_warnings)

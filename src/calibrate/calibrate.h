@@ -8,15 +8,19 @@
 // It knows the tone stage and none after it.
 #pragma once
 #include <array>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "hatch/hatch.h"
 #include "render/render.h"
+#include "texture/texture.h"
 #include "tone/tone.h"
 
 namespace hatch3d::calibrate {
+
+using Point3 = std::array<double, 3>;
 
 struct Patch {
   std::string id;
@@ -30,10 +34,25 @@ struct Patch {
   // In a sag sweep's layout (Layout::layer_height_mm > 0), a band: white layers pushed out and
   // black ones in by this much (mm, eq. 1's a, 0 for the first band).
   double amplitude_mm = 0;
+  // The flat face of the print it lies on ("wall", "up45", ...: markers on the same face give
+  // its plane in a photo) and its four corners on it (mm, slice's frame, in order around it);
+  // empty face: not given.
+  std::string face{};
+  std::array<Point3, 4> corners{};
+};
+
+// An ArUco marker (4 x 4 dictionary) printed on a face of the calibration print: its four
+// corners (mm, slice's frame) in the detector's order (the marker's top left, top right, bottom
+// right and bottom left as drawn, seen from outside the print).
+struct Marker {
+  int id = 0;
+  std::string face;
+  std::array<Point3, 4> corners{};
 };
 
 struct Layout {
   std::vector<Patch> patches;
+  std::vector<Marker> markers;  // none in a layout without markers (the sag sweep)
   // What the sag sweep was printed with, for its fit: the layer height and the filaments' L*/100;
   // 0: the layout of tone patches.
   double layer_height_mm = 0, dark_lightness = 0, light_lightness = 0;
@@ -77,6 +96,22 @@ struct Measurement {
   double lightness = 0;  // L*/100
 };
 
+// ArUco markers (4 x 4 dictionary) through the OpenCV plugin, loaded on first use.
+struct DetectedMarker {
+  int id = 0;
+  std::array<std::array<double, 2>, 4> corners{};  // pixels (x right, y down), in Marker's order
+};
+// The markers in an 8-bit grey picture (width x height, row-major from the top). Throws
+// InputError(where, reason) when the plugin cannot be loaded or fails.
+std::vector<DetectedMarker> find_markers(const std::vector<std::uint8_t>& grey, int width, int height,
+                                         const std::string& where);
+// Marker `id` as cells with its black border, side x side (6), row-major from the top, 1 white.
+struct MarkerCells {
+  int side = 0;
+  std::vector<std::uint8_t> cells;
+};
+MarkerCells marker_cells(int id);
+
 // CSV lines "id,L*" (L* 0..100), a header line allowed, '#' comments and blank lines skipped.
 // Throws InputError(path, "line N: reason").
 std::vector<Measurement> read_measurements(const std::string& path);
@@ -100,6 +135,40 @@ struct Fit {
 // rectified into such a camera.
 std::vector<Measurement> measure_patches(const Layout& layout, const render::Camera& camera, const render::Render& print,
                                          const std::vector<float>& lightness, double radius_mm = 1.0);
+
+// A photo (or scan) of the calibration print, measured: its markers found, each face that has a
+// marker rectified by the homography from the face's plane (mm) to the photo (pixels) that its
+// markers give, and the patches of each face seen square on (within 14 degrees, judged by how
+// unequally the homography stretches the face's two directions) averaged over their middle half
+// in each direction (away from the edges, where the next block's grey bleeds in).
+struct PhotoFace {
+  std::string face;
+  std::vector<int> markers_found;
+  double angle_deg = 90;  // how far from square on
+  double px_per_mm = 0;   // at its centre
+  bool measured = false;
+};
+struct PhotoPatch {
+  std::string id, face;
+  std::array<std::array<double, 2>, 4> region{};  // the pixels averaged, as a quadrilateral
+  double lightness = 0;                           // L*/100
+};
+struct PhotoMeasurement {
+  std::vector<DetectedMarker> markers;  // found
+  std::vector<PhotoFace> faces;         // with a marker found
+  std::vector<PhotoPatch> patches;      // measured
+  std::vector<Measurement> measurements;
+};
+// Throws InputError(where, reason) for what a user must fix: a layout without markers, no marker
+// found (or the photo too small or overexposed to find them), a marker that this layout's print
+// does not have, markers of a face that do not lie as the layout puts them, a face seen square on
+// with one of its markers not found, a face too few pixels across (under 5 per mm), a patch with
+// clipped (overexposed) pixels, no face seen square on.
+PhotoMeasurement measure_photo(const Layout& layout, const texture::Photo& photo, const std::string& where);
+
+// The photo in grey with what was measured drawn over it: each marker found (green), each face
+// measured (its name) and each patch's averaged region (orange), at most 1600 pixels wide.
+render::Image measured_photo_picture(const texture::Photo& photo, const PhotoMeasurement& measured);
 
 // One curve per (slope, facing) of the layout: the patches' lightness against their share,
 // duplicates averaged, made non-decreasing by pool-adjacent-violators (least squares), each pooled

@@ -1,14 +1,20 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The calibration print's object as OBJ + MTL text, with the layout of its patches.
+// The calibration print's object as OBJ + MTL text, with the layout of its patches and markers.
 //
 // Profile (y from the front, z up), counter-clockwise seen from +x: the base (4 mm deep) on the
 // bed, the back rising in three bands that lean back ever more (60, 45, 30 degrees from the
 // horizontal, facing down), the top, and the front coming down: 30, 45 and 60 degree slopes facing
-// up and a 4 mm wall. Extruded along x over 11 blocks of 5 mm, one per share; the blocks share
-// their boundary vertices, so the object is one closed manifold surface, and the loader
-// triangulates the two end caps (the profile is not convex).
+// up and a wall. Extruded along x over 11 blocks of 4 mm, one per share, between two marker
+// blocks: on each face of each marker block one ArUco marker, so that a photo of any face has two
+// markers on that face's plane, 45 mm apart, to rectify it by. Every face band is at least as
+// tall as a marker with its margin (5.2 mm). All of it is one closed manifold surface (vertices
+// shared by position; each marker block's bands split on one grid of x lines, so no edge of one
+// band ends inside another's); the loader triangulates the two end caps (the profile is not
+// convex).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,9 +26,16 @@
 namespace hatch3d::calibrate {
 namespace {
 
-constexpr int kShares = 11;         // 0, 0.1, .. 1
-constexpr double kBlockWidth = 5;   // mm along x
-constexpr double kBand = 16.0 / 3;  // mm: each back band's height
+constexpr int kShares = 11;          // 0, 0.1, .. 1
+constexpr double kBlockWidth = 4;    // mm along x
+constexpr double kHeight = 16;       // mm: the top
+constexpr double kBand = kHeight / 3;  // mm: each back band's height
+// A marker: 6 x 6 cells of 0.7 mm (its 4 x 4 bits and black border), a white margin of one cell
+// left and right (the marker block is 8 cells wide) and of at least 0.5 mm above and below.
+constexpr double kCell = 0.7;
+constexpr int kMarkerCells = 6;
+constexpr double kMarkerBlock = (kMarkerCells + 2) * kCell;
+constexpr double kLeastBand = kMarkerCells * kCell + 2 * 0.5;  // 5.2 mm: the wall and the front slopes
 constexpr double kDegrees = 3.14159265358979323846 / 180;
 
 struct ProfileEdge {
@@ -45,23 +58,49 @@ double tone_for_share(const tone::ToneMap& model, double share) {
 
 std::string text(double v) { return settings::format_number(std::round(v * 1e6) / 1e6); }
 
+// The OBJ being written: vertices shared by position, faces with their material.
+class ObjWriter {
+ public:
+  std::size_t vertex(const Point3& p) {
+    const std::array<long long, 3> key = {std::llround(p[0] * 1e6), std::llround(p[1] * 1e6), std::llround(p[2] * 1e6)};
+    const auto [it, added] = index_.emplace(key, index_.size() + 1);  // OBJ counts from 1
+    if (added) vertices_ << "v " << text(p[0]) << " " << text(p[1]) << " " << text(p[2]) << "\n";
+    return it->second;
+  }
+  void face(const std::string& material, const std::vector<std::size_t>& corners) {
+    if (material != material_) faces_ << "usemtl " << (material_ = material) << "\n";
+    faces_ << "f";
+    for (const std::size_t c : corners) faces_ << " " << c;
+    faces_ << "\n";
+  }
+  std::string text_of(const std::string& head) const { return head + vertices_.str() + faces_.str(); }
+
+ private:
+  std::map<std::array<long long, 3>, std::size_t> index_;
+  std::ostringstream vertices_, faces_;
+  std::string material_;
+};
+
 }  // namespace
 
 CalibrationObject calibration_object(const tone::ToneMap& model, const std::string& mtl_name) {
   // The profile's corners, counter-clockwise, and for each edge from corner i to i + 1 (the last
   // back to the first) the surface it is.
-  const auto step = [](const std::array<double, 2>& from, double slope, double rise) {
-    return std::array<double, 2>{from[0] + rise / std::tan(slope * kDegrees), from[1] + rise};
+  const auto step = [](const std::array<double, 2>& from, double slope, double length) {
+    return std::array<double, 2>{from[0] + length * std::cos(slope * kDegrees), from[1] + length * std::sin(slope * kDegrees)};
   };
   std::vector<std::array<double, 2>> p = {{0, 0}, {4, 0}};
   std::vector<ProfileEdge> edges = {{"", 0, false}};  // the base, on the bed
   for (const double slope : {60.0, 45.0, 30.0}) {
-    p.push_back(step(p.back(), slope, kBand));
+    p.push_back(step(p.back(), slope, kBand / std::sin(slope * kDegrees)));
     edges.push_back({"down" + std::to_string(int(slope)), slope, false});
   }
-  std::vector<std::array<double, 2>> front = {{0, 4}};  // the wall's top, then up the slopes
-  for (const double slope : {60.0, 45.0, 30.0}) front.push_back(step(front.back(), slope, 4));
-  const double top = front.back()[1];
+  // The wall's top, then up the 60 and 45 degree slopes by the least band, and the 30 degree one
+  // to the top.
+  std::vector<std::array<double, 2>> front = {{0, kLeastBand}};
+  front.push_back(step(front.back(), 60, kLeastBand));
+  front.push_back(step(front.back(), 45, kLeastBand));
+  front.push_back(step(front.back(), 30, (kHeight - front.back()[1]) / std::sin(30 * kDegrees)));
   edges.push_back({"top", 0, true});
   for (int i = 3; i >= 1; --i) {
     p.push_back(front[static_cast<std::size_t>(i)]);
@@ -69,58 +108,124 @@ CalibrationObject calibration_object(const tone::ToneMap& model, const std::stri
     edges.push_back({"up" + std::to_string(slope), double(slope), true});
   }
   p.push_back(front[0]);
-  edges.push_back({"wall", 90, true});  // (0, 4) back to (0, 0)
+  edges.push_back({"wall", 90, true});  // (0, kLeastBand) back to (0, 0)
   const std::size_t n = p.size();
+  double depth = 0;
+  for (const auto& c : p) depth = std::max(depth, c[0]);
+  const double length = kShares * kBlockWidth + 2 * kMarkerBlock;
+
+  // A point of band i (the edge from corner i to i + 1) at x and at t mm from corner i, in slice's
+  // frame (centred on x = y = 0, standing on z = 0).
+  const auto band_length = [&](std::size_t i) {
+    const auto& a = p[i];
+    const auto& b = p[(i + 1) % n];
+    return std::hypot(b[0] - a[0], b[1] - a[1]);
+  };
+  const auto at = [&](std::size_t i, double x, double t) {
+    const auto& a = p[i];
+    const auto& b = p[(i + 1) % n];
+    const double len = band_length(i);
+    // The band's ends exactly, so that neighbouring bands share their vertices.
+    const std::array<double, 2> q = t <= 0 ? a : t >= len ? b : std::array<double, 2>{a[0] + (b[0] - a[0]) * t / len, a[1] + (b[1] - a[1]) * t / len};
+    return Point3{x - length / 2, q[0] - depth / 2, q[1]};
+  };
 
   CalibrationObject out;
-  std::ostringstream obj, mtl;
-  obj << "# hatch3d calibration object: " << kShares << " blocks of " << text(kBlockWidth) << " mm, one per white share\n";
-  obj << "mtllib " << mtl_name << "\n";
-  for (int k = 0; k <= kShares; ++k)
-    for (const auto& c : p) obj << "v " << text(k * kBlockWidth) << " " << text(c[0]) << " " << text(c[1]) << "\n";
-  const auto vertex = [n](int k, std::size_t i) { return static_cast<std::size_t>(k) * n + i + 1; };  // 1-based
+  ObjWriter obj;
+  std::ostringstream mtl;
+  const auto grey_material = [&](const std::string& name, double grey) {
+    mtl << "newmtl " << name << "\nKd " << text(grey) << " " << text(grey) << " " << text(grey) << "\n\n";
+  };
+  grey_material("marker_black", 0);
+  grey_material("marker_white", 1);
+  // A rectangle of band i over [x0, x1] x [t0, t1], wound as the surface's outside wants (corner
+  // i to i + 1 first, then along x).
+  const auto rectangle = [&](const std::string& material, std::size_t i, double x0, double x1, double t0, double t1) {
+    obj.face(material, {obj.vertex(at(i, x0, t0)), obj.vertex(at(i, x0, t1)), obj.vertex(at(i, x1, t1)), obj.vertex(at(i, x1, t0))});
+  };
+
+  // A marker block from x0: every band split on the same x lines (one per cell); on each face
+  // band a marker, centred, whose cell (r, c) lies at x0 + (1 + c) cells and t0 + r cells from the
+  // band's corner i: seen from outside, x runs to the right and t downward (right x down points
+  // into the print), as the marker is drawn.
+  int next_marker = 0;
+  const auto marker_block = [&](double x0) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double len = band_length(i);
+      if (edges[i].name.empty()) {  // the base: columns only
+        for (int c = 0; c < kMarkerCells + 2; ++c) rectangle("marker_white", i, x0 + c * kCell, x0 + (c + 1) * kCell, 0, len);
+        continue;
+      }
+      const int id = next_marker++;
+      const MarkerCells cells = marker_cells(id);
+      const double t0 = (len - kMarkerCells * kCell) / 2;
+      std::vector<double> t_lines = {0};
+      for (int r = 0; r <= kMarkerCells; ++r) t_lines.push_back(t0 + r * kCell);
+      t_lines.push_back(len);
+      // The margin columns: one polygon each between the outer x line (the band's corners only,
+      // as the end cap and the next block have) and the marker's edge (every t line), as a fan.
+      const double left = x0 + kCell, right = x0 + (kMarkerCells + 1) * kCell;
+      for (std::size_t k = 0; k + 1 < t_lines.size(); ++k) {
+        obj.face("marker_white", {obj.vertex(at(i, x0, 0)), obj.vertex(at(i, left, t_lines[k + 1])), obj.vertex(at(i, left, t_lines[k]))});
+        obj.face("marker_white", {obj.vertex(at(i, x0 + (kMarkerCells + 2) * kCell, len)), obj.vertex(at(i, right, t_lines[k])),
+                                  obj.vertex(at(i, right, t_lines[k + 1]))});
+      }
+      obj.face("marker_white", {obj.vertex(at(i, x0, 0)), obj.vertex(at(i, x0, len)), obj.vertex(at(i, left, len))});
+      obj.face("marker_white", {obj.vertex(at(i, x0 + (kMarkerCells + 2) * kCell, len)), obj.vertex(at(i, x0 + (kMarkerCells + 2) * kCell, 0)),
+                                obj.vertex(at(i, right, 0))});
+      for (int c = 0; c < kMarkerCells; ++c) {
+        const double xa = left + c * kCell, xb = xa + kCell;
+        rectangle("marker_white", i, xa, xb, 0, t0);
+        for (int r = 0; r < kMarkerCells; ++r)
+          rectangle(cells.cells[static_cast<std::size_t>(r * cells.side + c)] ? "marker_white" : "marker_black", i, xa, xb,
+                    t0 + r * kCell, t0 + (r + 1) * kCell);
+        rectangle("marker_white", i, xa, xb, t0 + kMarkerCells * kCell, len);
+      }
+      out.layout.markers.push_back(
+          {id, edges[i].name, {at(i, left, t0), at(i, right, t0), at(i, right, t0 + kMarkerCells * kCell), at(i, left, t0 + kMarkerCells * kCell)}});
+    }
+  };
+
+  // The end cap at x = 0 (seen from -x: the profile clockwise) and its marker block.
+  std::vector<std::size_t> cap;
+  for (std::size_t i = n; i-- > 0;) cap.push_back(obj.vertex(at(i, 0, 0)));
+  obj.face("marker_white", cap);
+  marker_block(0);
   for (int k = 0; k < kShares; ++k) {
     const double share = k / double(kShares - 1);
     char name[16];
     std::snprintf(name, sizeof name, "share_%02d", k * 10);
     // The grey whose lightness is the tone that asks for this share (tone_source lightness).
-    const double grey = colour::linear_to_srgb(colour::luminance_of_lightness(tone_for_share(model, share)));
-    mtl << "newmtl " << name << "\nKd " << text(grey) << " " << text(grey) << " " << text(grey) << "\n\n";
-    obj << "usemtl " << name << "\n";
+    grey_material(name, colour::linear_to_srgb(colour::luminance_of_lightness(tone_for_share(model, share))));
+    const double xa = kMarkerBlock + k * kBlockWidth, xb = xa + kBlockWidth;
     for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t j = (i + 1) % n;
-      obj << "f " << vertex(k, i) << " " << vertex(k, j) << " " << vertex(k + 1, j) << " " << vertex(k + 1, i) << "\n";
+      const double len = band_length(i);
+      rectangle(name, i, xa, xb, 0, len);
       const ProfileEdge& e = edges[i];
       if (e.name.empty()) continue;
       char id[32];
       std::snprintf(id, sizeof id, "s%02d-%s", k * 10, e.name.c_str());
-      // Outward normal of the edge (y, z) -> (dz, -dy) for a counter-clockwise profile; the centre
-      // in the object's frame (moved to slice's below).
-      const double dy = p[j][0] - p[i][0], dz = p[j][1] - p[i][1], len = std::hypot(dy, dz);
-      calibrate::Patch patch{id, e.slope_deg, e.facing_up, share, true,
-                             {(k + 0.5) * kBlockWidth, 0.5 * (p[i][0] + p[j][0]), 0.5 * (p[i][1] + p[j][1])},
-                             {0, dz / len, -dy / len}};
+      // Outward normal of the edge (y, z) -> (dz, -dy) for a counter-clockwise profile.
+      const std::size_t j = (i + 1) % n;
+      const double dy = p[j][0] - p[i][0], dz = p[j][1] - p[i][1];
+      Patch patch{id, e.slope_deg, e.facing_up, share, true, at(i, (xa + xb) / 2, len / 2), {0, dz / len, -dy / len}};
+      patch.face = e.name;
+      patch.corners = {at(i, xa, 0), at(i, xb, 0), at(i, xb, len), at(i, xa, len)};
       out.layout.patches.push_back(patch);
     }
-    // The end caps, in the first and last block's grey.
-    if (k == 0) {
-      obj << "f";
-      for (std::size_t i = n; i-- > 0;) obj << " " << vertex(0, i);
-      obj << "\n";
-    }
-    if (k == kShares - 1) {
-      obj << "f";
-      for (std::size_t i = 0; i < n; ++i) obj << " " << vertex(kShares, i);
-      obj << "\n";
-    }
   }
-  double depth = 0;
-  for (const auto& c : p) depth = std::max(depth, c[0]);
-  // Slice centres the object on x = y = 0 (it stands on z = 0 already).
-  for (calibrate::Patch& patch : out.layout.patches) patch.centre = {patch.centre[0] - kShares * kBlockWidth / 2, patch.centre[1] - depth / 2, patch.centre[2]};
-  out.obj = obj.str();
+  marker_block(length - kMarkerBlock);
+  cap.clear();
+  for (std::size_t i = 0; i < n; ++i) cap.push_back(obj.vertex(at(i, length, 0)));
+  obj.face("marker_white", cap);
+
+  std::ostringstream head;
+  head << "# hatch3d calibration object: " << kShares << " blocks of " << text(kBlockWidth)
+       << " mm, one per white share, between two blocks of ArUco markers (4 x 4 dictionary, ids 0 .. " << next_marker - 1 << ")\n";
+  head << "mtllib " << mtl_name << "\n";
+  out.obj = obj.text_of(head.str());
   out.mtl = mtl.str();
-  out.size_mm = {kShares * kBlockWidth, depth, top};
+  out.size_mm = {length, depth, kHeight};
   return out;
 }
 

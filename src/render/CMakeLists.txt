@@ -27,6 +27,7 @@ add_library(hatch3d_render STATIC
   comparison_json.cpp
   shaded_image.cpp
   lightness_image.cpp
+  seen_image.cpp
   comparison_image.cpp
   draw_text.cpp
   write_png.cpp

@@ -324,6 +324,10 @@ ComparisonLayout comparison_layout(int width, int height);
 Image comparison_image(const Render& target, const Render& print, const Comparison& comparison, const Rgb& background,
                        const std::string& caption = "");
 
+// The print as the comparison sees it (print_seen), alone: each covered pixel the sRGB grey of
+// its seen lightness, the rest `background_lightness` (L*/100). 8-bit grey.
+Image seen_image(const Comparison& comparison, const Render& print, double background_lightness = 0.3);
+
 // Writes an 8-bit sRGB PNG (with an sRGB chunk) through a temporary renamed over `path`.
 // Throws InputError(path, reason).
 void write_png(const std::string& path, const Image& image);

@@ -12,6 +12,7 @@ add_library(hatch3d_texture STATIC settings_table.cpp
   tone_source.cpp
   tone_of_color.cpp
   load_tone_image.cpp
+  load_photo.cpp
   decode_png.cpp
   decode_jpeg.cpp
   decode_pnm.cpp

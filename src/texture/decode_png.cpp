@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // PNG with libpng: palette, low bit depths and tRNS expanded; 16-bit kept; no gamma applied
 // (values as stored, as OpenImageIO reads them).
+#include <cmath>
 #include <png.h>
 
 #include <algorithm>
@@ -72,6 +73,9 @@ bool decode_png(ImageBytes bytes, ImageSink& sink) {
   h.channels = png_get_channels(png, guard.info);
   const int depth = png_get_bit_depth(png, guard.info);
   if (h.channels < 1 || h.channels > 4 || (depth != 8 && depth != 16)) throw ImageError("unsupported PNG layout");
+  double file_gamma = 0;
+  h.linear = !png_get_valid(png, guard.info, PNG_INFO_sRGB) && !png_get_valid(png, guard.info, PNG_INFO_iCCP) &&
+             png_get_gAMA(png, guard.info, &file_gamma) && std::abs(file_gamma - 1.0) < 0.01;
   sink.header(h);
 
   const std::size_t row_bytes = png_get_rowbytes(png, guard.info);

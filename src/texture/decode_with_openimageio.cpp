@@ -1,40 +1,22 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Loads the OpenImageIO plugin on first use and reads an image through it.
-#include <dlfcn.h>
 #include <fcntl.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
+#include <cctype>
 #include <exception>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "core/plugin.h"
 #include "internal/image_decoders.h"
 #include "internal/oiio_plugin_abi.h"
 
 namespace hatch3d::texture::detail {
 namespace {
-
-constexpr const char* kPluginName = "hatch3d_oiio.so";
-
-// Where the plugin may be, in order: $HATCH3D_OIIO_PLUGIN, beside the executable, the installed
-// layout (bin/ and lib/hatch3d/), and where this build put it.
-std::vector<std::string> plugin_candidates() {
-  std::vector<std::string> paths;
-  if (const char* env = std::getenv("HATCH3D_OIIO_PLUGIN"); env && *env) paths.emplace_back(env);
-  std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    paths.push_back((exe.parent_path() / kPluginName).string());
-    paths.push_back((exe.parent_path().parent_path() / "lib" / "hatch3d" / kPluginName).string());
-  }
-#ifdef HATCH3D_OIIO_PLUGIN_PATH
-  paths.emplace_back(HATCH3D_OIIO_PLUGIN_PATH);
-#endif
-  return paths;
-}
 
 struct Plugin {
   hatch3d_oiio_read_fn read = nullptr;
@@ -44,20 +26,13 @@ struct Plugin {
 const Plugin& plugin() {
   static const Plugin loaded = [] {
     Plugin p;
-    for (const std::string& path : plugin_candidates()) {
-      std::error_code ec;
-      if (!std::filesystem::exists(path, ec)) continue;
-      void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);  // kept for the process's life
-      if (!handle) {
-        const char* why = ::dlerror();
-        p.problem = path + " does not load (" + (why ? why : "unknown reason") + ")";
-        continue;
-      }
-      p.read = reinterpret_cast<hatch3d_oiio_read_fn>(::dlsym(handle, HATCH3D_OIIO_READ_SYMBOL));
-      if (p.read) return p;
-      p.problem = path + " is not a hatch3d OpenImageIO plugin";
-    }
-    if (p.problem.empty()) p.problem = std::string(kPluginName) + " is not installed";
+#ifdef HATCH3D_OIIO_PLUGIN_PATH
+    const std::string build_path = HATCH3D_OIIO_PLUGIN_PATH;
+#else
+    const std::string build_path;
+#endif
+    p.read = reinterpret_cast<hatch3d_oiio_read_fn>(
+        core::plugin_symbol("hatch3d_oiio.so", "HATCH3D_OIIO_PLUGIN", build_path, HATCH3D_OIIO_READ_SYMBOL, p.problem));
     return p;
   }();
   return loaded;
@@ -93,12 +68,13 @@ class QuietStderr {
 struct Host {
   ImageSink* sink;
   std::exception_ptr failure;
+  bool linear;  // the format stores linear light
 };
 
 int on_header(void* user, int width, int height, int channels) {
   auto* host = static_cast<Host*>(user);
   try {
-    host->sink->header(ImageHeader{width, height, channels});
+    host->sink->header(ImageHeader{width, height, channels, host->linear});
     return 0;
   } catch (...) {
     host->failure = std::current_exception();
@@ -122,7 +98,11 @@ int on_row(void* user, int y, const float* values) {
 void decode_with_openimageio(const std::string& filename, ImageBytes bytes, ImageSink& sink) {
   const Plugin& p = plugin();
   if (!p.read) throw ImageError("this format needs OpenImageIO, but " + p.problem);
-  Host host{&sink, nullptr};
+  // The formats whose values are linear light by definition (OIIO's readers hand them over as
+  // stored); every other is taken as sRGB-encoded.
+  std::string ext = std::filesystem::path(filename).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  Host host{&sink, nullptr, ext == ".exr" || ext == ".hdr" || ext == ".pfm"};
   const hatch3d_image_callbacks callbacks{&host, on_header, on_row};
   char error[512] = "";
   int status;

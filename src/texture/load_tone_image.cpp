@@ -41,8 +41,9 @@ std::string embedded_filename(const mesh::TextureRef& texture) {
   return "embedded." + ext;
 }
 
-// Error texts of the decoders may span several lines; InputError reasons are one line.
-std::string one_line(std::string message) {
+}  // namespace
+
+std::string detail::one_line(std::string message) {
   for (char& c : message)
     if (c == '\n' || c == '\r') c = ' ';
   message.erase(message.begin(),
@@ -50,6 +51,8 @@ std::string one_line(std::string message) {
   while (!message.empty() && message.back() == ' ') message.pop_back();
   return message.empty() ? "unknown error" : message;
 }
+
+namespace {
 
 std::vector<unsigned char> read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -104,6 +107,25 @@ class ToneSink : public detail::ImageSink {
 
 }  // namespace
 
+void detail::decode_image(const mesh::TextureRef& texture, ImageSink& sink) {
+  const bool embedded = !texture.bytes.empty();
+  std::vector<unsigned char> file;
+  if (!embedded) file = read_file(texture.path);
+  const std::vector<unsigned char>& data = embedded ? texture.bytes : file;
+  const ImageBytes bytes{data.data(), data.size()};
+  if (bytes.size == 0) throw ImageError("the file is empty");
+  // The common formats are decoded here; the rest loads OpenImageIO (see image_decoders.h).
+  if (!detail::decode_png(bytes, sink) && !detail::decode_jpeg(bytes, sink) && !detail::decode_pnm(bytes, sink)) {
+    if (embedded) {
+      detail::decode_with_openimageio(embedded_filename(texture), bytes, sink);
+    } else {
+      file.clear();
+      file.shrink_to_fit();
+      detail::decode_with_openimageio(texture.path, {}, sink);
+    }
+  }
+}
+
 ToneImage load_tone_image(const mesh::TextureRef& texture, ToneSource source,
                           const mesh::Rgba& tint) {
   const bool embedded = !texture.bytes.empty();
@@ -111,7 +133,7 @@ ToneImage load_tone_image(const mesh::TextureRef& texture, ToneSource source,
       embedded || texture.path.empty() ? (texture.name.empty() ? "embedded image" : texture.name)
                                        : texture.path;
   auto fail = [&what](const std::string& reason) {
-    throw InputError(what, "cannot read image: " + one_line(reason));
+    throw InputError(what, "cannot read image: " + detail::one_line(reason));
   };
   if (!embedded && texture.path.empty()) fail("no file and no embedded data");
   if (!embedded) {
@@ -120,22 +142,8 @@ ToneImage load_tone_image(const mesh::TextureRef& texture, ToneSource source,
   }
   ToneImage image;
   try {
-    std::vector<unsigned char> file;
-    if (!embedded) file = read_file(texture.path);
-    const std::vector<unsigned char>& data = embedded ? texture.bytes : file;
-    const ImageBytes bytes{data.data(), data.size()};
-    if (bytes.size == 0) throw ImageError("the file is empty");
     ToneSink sink(image, source, tint);
-    // The common formats are decoded here; the rest loads OpenImageIO (see image_decoders.h).
-    if (!detail::decode_png(bytes, sink) && !detail::decode_jpeg(bytes, sink) && !detail::decode_pnm(bytes, sink)) {
-      if (embedded) {
-        detail::decode_with_openimageio(embedded_filename(texture), bytes, sink);
-      } else {
-        file.clear();
-        file.shrink_to_fit();
-        detail::decode_with_openimageio(texture.path, {}, sink);
-      }
-    }
+    detail::decode_image(texture, sink);
   } catch (const ImageError& e) {
     fail(e.what());
   } catch (const std::bad_alloc&) {

@@ -41,6 +41,18 @@ struct ToneImage {
 ToneImage load_tone_image(const mesh::TextureRef& texture, ToneSource source,
                           const mesh::Rgba& tint = {1.0, 1.0, 1.0, 1.0});
 
+// A photo (or scan) as lightness: each pixel's CIE L*/100 of its relative luminance, from
+// sRGB-encoded values unless the file says they are linear light (a PNG with gAMA 1 and no sRGB
+// or ICC chunk, OpenEXR, HDR, PFM); and whether a channel is clipped (at the top of its range,
+// so that the light there is not known). Row 0 at the top. Throws InputError(path, reason).
+struct Photo {
+  int width = 0, height = 0;
+  std::vector<float> lightness;
+  std::vector<std::uint8_t> clipped;  // 1 where a channel is at 254.5 / 255 or above
+  bool linear = false;                // the file's values were linear light
+};
+Photo load_photo(const std::string& path);
+
 // Bilinear sample at (u, v) with repeat wrapping. The image must not be empty.
 double sample_bilinear(const ToneImage& image, double u, double v);
 

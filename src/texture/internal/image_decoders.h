@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "mesh/mesh.h"
+
 namespace hatch3d::texture::detail {
 
 // A corrupt or unsupported image; what() is one line, for "cannot read image: ...".
@@ -21,6 +23,9 @@ struct ImageHeader {
   int width = 0;
   int height = 0;
   int channels = 0;  // 1 grey, 2 grey + alpha, 3 RGB, 4 RGBA
+  // The file says its values are linear light (a PNG whose gAMA is 1 without an sRGB or ICC
+  // chunk; OpenEXR, Radiance HDR, PFM); else they are taken as sRGB-encoded.
+  bool linear = false;
 };
 
 // Receives the header once, then every row from the top, `channels` values per pixel as stored
@@ -47,5 +52,12 @@ bool decode_pnm(ImageBytes bytes, ImageSink& sink);  // binary P5 (grey) and P6 
 // else `bytes` (embedded data), with `filename` a synthetic name whose extension picks OIIO's
 // reader. Throws ImageError, also when the plugin cannot be found.
 void decode_with_openimageio(const std::string& filename, ImageBytes bytes, ImageSink& sink);
+
+// Error texts of the decoders may span several lines; InputError reasons are one line.
+std::string one_line(std::string message);
+
+// A texture's image (its file, or its embedded bytes) through the first decoder that knows it.
+// Throws ImageError.
+void decode_image(const mesh::TextureRef& texture, ImageSink& sink);
 
 }  // namespace hatch3d::texture::detail
