@@ -27,6 +27,7 @@ constexpr double kSquareOnDeg = 10;
 constexpr double kSquareOnOnePlaneDeg = 20;
 // The face seen most square on is taken when the next is at least this much farther.
 constexpr double kLeastAngleGap = 7.5;
+constexpr double kLeastMarkerPx = 20;
 constexpr double kLeastPxPerMm = 5;    // a 4 mm patch's middle half is then 10 px across
 constexpr double kMostClipped = 0.02;  // of a patch's pixels
 constexpr double kPi = 3.14159265358979323846;
@@ -189,6 +190,14 @@ PhotoMeasurement measure_photo(const Layout& layout, const texture::Photo& photo
     throw InputError(where, "every marker found is in the photo twice: photograph one calibration print at a time");
   std::map<int, const DetectedMarker*> found;
   for (const DetectedMarker& d : out.markers) found.emplace(d.id, &d);
+  // Markers only a few pixels across are found with corners too rough to place the camera by.
+  double largest_px = 0;
+  for (const DetectedMarker& d : out.markers)
+    for (std::size_t c = 0; c < 4; ++c)
+      largest_px = std::max(largest_px, std::hypot(d.corners[(c + 1) % 4][0] - d.corners[c][0], d.corners[(c + 1) % 4][1] - d.corners[c][1]));
+  if (largest_px < kLeastMarkerPx)
+    throw InputError(where, "the photo is too small: its markers are " + number(largest_px, 0) + " px across, at least " +
+                                number(kLeastMarkerPx, 0) + " are needed (come closer or use more pixels)");
 
   // Where the camera is. With markers found on faces that are not parallel, the camera matrix of
   // all their corners (DLT) places every face of the print in the photo, also one whose own
