@@ -266,6 +266,28 @@ TEST(PhotoRoundTrip, EightPhotosInPerspectiveAreFittedAndTheFitPrintsTheTargetsW
   EXPECT_LE(after, 0.5 * before) << 100 * before << " L* before, " << 100 * after << " after";
 }
 
+TEST(PhotoRoundTrip, APhotoOfTheSagSweepGivesTheSagTableItWasPrintedWith) {
+  const std::string dir = test::out_dir();
+  std::filesystem::create_directories(dir);
+  const std::string gcode = dir + "/sweep.gcode", layout = dir + "/sweep.layout.json";
+  ASSERT_EQ(test::run_cli("calibrate print --sag-sweep -o " + test::quoted(gcode) + " -q").code, 0);
+  // A printer whose beads sag by half their overhang (up to a layer), seen from the front.
+  const test::CliRun seen = test::run_cli("preview " + test::quoted(gcode) + " --compare --view front --px-per-mm 10 --sag-ratio 2 -o " +
+                                          test::quoted(dir + "/front.png") + " --seen " + test::quoted(dir + "/front.seen.png") + " -q");
+  ASSERT_EQ(seen.code, 0) << seen.err;
+  PhotoShoot::photo_of(dir + "/front.seen.png", dir + "/front.photo.png", "--tilt-x 6 --tilt-y -5 --scale 1.2");
+  const test::CliRun fit = test::run_cli("calibrate fit --layout " + test::quoted(layout) + " --photo " + test::quoted(dir + "/front.photo.png") +
+                                         " -o " + test::quoted(dir + "/sag.json"));
+  ASSERT_EQ(fit.code, 0) << fit.err;
+  EXPECT_NE(fit.err.find("17 patches on front"), std::string::npos) << fit.err;
+  const tone::Calibration sag = tone::read_calibration(dir + "/sag.json");
+  ASSERT_GE(sag.sag_table.size(), 8u);
+  // Within 5 um: the photo reads each band over its middle half, 0.5 mm tall, which the blur of
+  // the next bands reaches.
+  for (const auto& [z, overhang] : sag.sag_table) EXPECT_NEAR(z, std::min(overhang / 2, 0.1), 0.005) << "overhang " << overhang;
+  EXPECT_GE(sag.sag_table.back()[0], 0.095);
+}
+
 TEST(PhotoRoundTrip, BadPhotosAreOneLineExitTwoAndNothingWritten) {
   const PhotoShoot shoot(test::out_dir());
   const auto dir = [&]() { return shoot.dir; };
@@ -298,9 +320,11 @@ TEST(PhotoRoundTrip, BadPhotosAreOneLineExitTwoAndNothingWritten) {
       for (auto& c : m["corners_mm"]) c[2] = c[2].get<double>() + 3;
   std::ofstream(dir() + "/other.layout.json") << other.dump();
   refused(seen, dir() + "/other.layout.json", "do not lie where the layout puts them");
-  // The sag sweep's layout has no markers; a picture without the print has none found.
-  ASSERT_EQ(test::run_cli("calibrate print --sag-sweep -o " + test::quoted(dir() + "/sweep.gcode") + " -q").code, 0);
-  refused(seen, dir() + "/sweep.layout.json", "no markers");
+  // A layout without markers (an older file); a picture without the print has none found.
+  nlohmann::json bare = nlohmann::json::parse(test::slurp(layout));
+  bare.erase("markers");
+  std::ofstream(dir() + "/bare.layout.json") << bare.dump();
+  refused(seen, dir() + "/bare.layout.json", "no markers");
   render::Image blank{400, 300, 1, std::vector<std::uint8_t>(400 * 300, 128)};
   render::write_png(dir() + "/blank.png", blank);
   refused(dir() + "/blank.png", layout, "no marker found");

@@ -222,7 +222,8 @@ Command add_calibrate_command(CLI::App& app) {
   print->add_option("--report", p->slice.report, "Also write slice's JSON report");
   print->add_flag("--sag-sweep", p->sag_sweep,
                   "Print the sag sweep instead: a wall of 17 bands whose layers are pushed apart by 0, 0.01 .. 0.16 mm "
-                  "(eq. 1 alone); measured from the front and fitted, it gives the sag table slicing then uses");
+                  "(eq. 1 alone), a marker at each end of its front; photographed (or measured) from the front and fitted, it "
+                  "gives the sag table slicing then uses");
   add_settings_options(*print, p->slice.settings);
   print->add_flag("-q,--quiet", p->quiet, "Print no warnings or progress");
   print->footer(

@@ -34,13 +34,14 @@ extern "C" __attribute__((visibility("default"))) int hatch3d_aruco_detect_v1(co
     // Sub-pixel corners: each face's rectification rests on them.
     parameters->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
     // Printed markers are soft (layer lines, the tone's blur) and seen at up to 60 degrees:
-    // thresholds over more window sizes, looser corners, more samples per cell.
+    // thresholds over more window sizes, looser corners, each bit read from the middle 40 % of
+    // its cell (the edges are blurred).
     parameters->adaptiveThreshWinSizeMin = 3;
     parameters->adaptiveThreshWinSizeMax = 53;
     parameters->adaptiveThreshWinSizeStep = 4;
     parameters->polygonalApproxAccuracyRate = 0.05;
     parameters->perspectiveRemovePixelPerCell = 8;
-    parameters->perspectiveRemoveIgnoredMarginPerCell = 0.2;
+    parameters->perspectiveRemoveIgnoredMarginPerCell = 0.3;
     cv::aruco::detectMarkers(image, dictionary(), corners, ids, parameters, rejected);
     const int n = static_cast<int>(ids.size());
     for (int i = 0; i < n && i < capacity; ++i) {

@@ -22,9 +22,13 @@
 #include "calibrate/calibrate.h"
 #include "core/colour.h"
 #include "core/setting_table.h"
+#include "internal/obj_writer.h"
 
 namespace hatch3d::calibrate {
 namespace {
+
+using detail::obj_number;
+using detail::ObjWriter;
 
 constexpr int kShares = 11;          // 0, 0.1, .. 1
 constexpr double kBlockWidth = 4;    // mm along x
@@ -56,30 +60,6 @@ double tone_for_share(const tone::ToneMap& model, double share) {
   return 0.5 * (lo + hi);
 }
 
-std::string text(double v) { return settings::format_number(std::round(v * 1e6) / 1e6); }
-
-// The OBJ being written: vertices shared by position, faces with their material.
-class ObjWriter {
- public:
-  std::size_t vertex(const Point3& p) {
-    const std::array<long long, 3> key = {std::llround(p[0] * 1e6), std::llround(p[1] * 1e6), std::llround(p[2] * 1e6)};
-    const auto [it, added] = index_.emplace(key, index_.size() + 1);  // OBJ counts from 1
-    if (added) vertices_ << "v " << text(p[0]) << " " << text(p[1]) << " " << text(p[2]) << "\n";
-    return it->second;
-  }
-  void face(const std::string& material, const std::vector<std::size_t>& corners) {
-    if (material != material_) faces_ << "usemtl " << (material_ = material) << "\n";
-    faces_ << "f";
-    for (const std::size_t c : corners) faces_ << " " << c;
-    faces_ << "\n";
-  }
-  std::string text_of(const std::string& head) const { return head + vertices_.str() + faces_.str(); }
-
- private:
-  std::map<std::array<long long, 3>, std::size_t> index_;
-  std::ostringstream vertices_, faces_;
-  std::string material_;
-};
 
 }  // namespace
 
@@ -134,7 +114,7 @@ CalibrationObject calibration_object(const tone::ToneMap& model, const std::stri
   ObjWriter obj;
   std::ostringstream mtl;
   const auto grey_material = [&](const std::string& name, double grey) {
-    mtl << "newmtl " << name << "\nKd " << text(grey) << " " << text(grey) << " " << text(grey) << "\n\n";
+    mtl << "newmtl " << name << "\nKd " << obj_number(grey) << " " << obj_number(grey) << " " << obj_number(grey) << "\n\n";
   };
   grey_material("marker_black", 0);
   grey_material("marker_white", 1);
@@ -220,7 +200,7 @@ CalibrationObject calibration_object(const tone::ToneMap& model, const std::stri
   obj.face("marker_white", cap);
 
   std::ostringstream head;
-  head << "# hatch3d calibration object: " << kShares << " blocks of " << text(kBlockWidth)
+  head << "# hatch3d calibration object: " << kShares << " blocks of " << obj_number(kBlockWidth)
        << " mm, one per white share, between two blocks of ArUco markers (4 x 4 dictionary, ids 0 .. " << next_marker - 1 << ")\n";
   head << "mtllib " << mtl_name << "\n";
   out.obj = obj.text_of(head.str());

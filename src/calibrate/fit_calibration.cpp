@@ -83,7 +83,10 @@ std::vector<std::array<double, 2>> sag_table(const Layout& layout, const std::ma
   std::vector<std::pair<double, double>> bands;  // (overhang, sag), by overhang
   for (const Patch& p : layout.patches) {
     const auto it = measured.find(p.id);
-    if (it == measured.end()) continue;
+    // The band of amplitude 0 overhangs nothing: its sag is the table's first row, 0 by
+    // definition (what it reads is the first millimetre's, the bed's layer and the blur of the
+    // band above).
+    if (it == measured.end() || p.amplitude_mm <= 0) continue;
     double y = 0;
     for (const double l : it->second) y += colour::luminance_of_lightness(l);
     y /= static_cast<double>(it->second.size());

@@ -153,7 +153,7 @@ std::string number(double v, int decimals) {
 
 PhotoMeasurement measure_photo(const Layout& layout, const texture::Photo& photo, const std::string& where) {
   if (layout.markers.empty())
-    throw InputError(where, "the layout has no markers (a sag sweep's?): measure its print with a colorimeter (--measurements)");
+    throw InputError(where, "the layout has no markers (written before calibrate print drew them?): measure its print with a colorimeter (--measurements), or print it again");
   const std::size_t pixel_count = photo.lightness.size();
   std::size_t clipped = 0;
   for (const auto c : photo.clipped) clipped += c;
