@@ -71,9 +71,9 @@ hatch3d_test(test_plate SOURCES test_plate.cpp obj_text.h LIBS hatch3d_pipeline 
 hatch3d_test(test_cli_plate SOURCES test_cli_plate.cpp cli_run.h gcode_moves.h obj_text.h LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_plate hatch3d)
 # Tone calibration: the fit of measured patches, the curves inverted, calibrate fit and slice --calibration.
-hatch3d_test(test_calibrate SOURCES test_calibrate.cpp cli_run.h obj_text.h LIBS hatch3d_calibrate hatch3d_tone)
+hatch3d_test(test_calibrate SOURCES test_calibrate.cpp calibration_targets.h cli_run.h obj_text.h LIBS hatch3d_calibrate hatch3d_tone)
 add_dependencies(test_calibrate hatch3d)
-hatch3d_test(test_calibrate_photo SOURCES test_calibrate_photo.cpp cli_run.h LIBS hatch3d_calibrate hatch3d_render hatch3d_texture hatch3d_tone)
+hatch3d_test(test_calibrate_photo SOURCES test_calibrate_photo.cpp calibration_targets.h cli_run.h LIBS hatch3d_calibrate hatch3d_render hatch3d_texture hatch3d_tone)
 add_dependencies(test_calibrate_photo hatch3d hatch3d_simulate_photo)
 hatch3d_test(test_pinned_cli SOURCES test_pinned_cli.cpp cli_run.h gcode_moves.h gcoder.h obj_text.h LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_pinned_cli hatch3d)

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -17,6 +18,8 @@
 #include <nlohmann/json.hpp>
 
 #include "calibrate/calibrate.h"
+#include "hatch/hatch.h"
+#include "calibration_targets.h"
 #include "cli_run.h"
 #include "core/colour.h"
 #include "core/error.h"
@@ -191,6 +194,47 @@ TEST(Calibration, MeasurementsOfAnotherPrintAndBadLinesAreInputErrors) {
 // calibrate print: one compact object (under 60 x 60 mm of bed, under 2 hours at the paper's
 // settings) whose 88 patches (11 shares on 8 surfaces) the layout names, and a G-code of it; an
 // output folder that does not exist is one line and no file.
+// The slope-aware blend has no seam: as a surface turns from facing straight down through a wall
+// to facing straight up (through the 80 degree limit of eq. 2 and the wall where the facing
+// changes), the offset it gets moves by little for a small turn, from every view the print can be
+// made for; and so does the share a calibration asks for, between and beyond its measured slopes.
+TEST(SlopeAwareBlend, NoSeamAsASurfaceTurnsThroughEverySlope) {
+  hatch::HatchSettings s;
+  for (const double view : {std::numeric_limits<double>::quiet_NaN(), 0.0, 35.0, 90.0, -60.0}) {
+    s.view_elevation_deg = view;
+    for (const double L : {0.1, 0.5, 0.9}) {
+      double previous = 0, worst = 0, at = 0;
+      for (int k = -1800; k <= 1800; ++k) {
+        const double a = k * 0.05 * M_PI / 180;
+        const double d = hatch::seen_offset(L, 0.1, {std::cos(a), 0, std::sin(a)}, hatch::Colour::white, s);
+        if (k > -1800 && std::abs(d - previous) > worst) worst = std::abs(d - previous), at = k * 0.05;
+        previous = d;
+      }
+      // 0.05 degrees: the steepest part (the sag's kink near a wall) moves it by micrometres.
+      EXPECT_LT(worst, 0.004) << "L " << L << ", view " << view << ": a jump of " << worst << " mm at " << at << " deg";
+    }
+  }
+  // A calibration measured at the paper's surfaces: the wall, 60, 45, 30 degrees and the top, up
+  // and down, each its own curve.
+  tone::Calibration c;
+  for (const auto& [slope, up] : std::vector<std::pair<double, bool>>{
+           {90, true}, {0, true}, {30, true}, {45, true}, {60, true}, {30, false}, {45, false}, {60, false}}) {
+    tone::CalibrationCurve curve{slope, up, {}, {}};
+    for (int k = 0; k <= 10; ++k) curve.share.push_back(k / 10.0), curve.lightness.push_back(printed(k / 10.0, {slope, up}));
+    c.curves.push_back(curve);
+  }
+  for (const double target : {0.35, 0.6, 0.85}) {
+    double previous = 0, worst = 0, at = 0;
+    for (int k = -1800; k <= 1800; ++k) {
+      const double a = k * 0.05 * M_PI / 180;
+      const double f = tone::calibrated_share(c, target, tone::surface_of_normal({std::cos(a), 0, std::sin(a)}));
+      if (k > -1800 && std::abs(f - previous) > worst) worst = std::abs(f - previous), at = k * 0.05;
+      previous = f;
+    }
+    EXPECT_LT(worst, 0.005) << "target " << target << ": the share jumps by " << worst << " at " << at << " deg";
+  }
+}
+
 TEST(CalibrateCli, PrintWritesACompactObjectItsLayoutAndGcode) {
   const std::string dir = test::out_dir();
   std::filesystem::create_directories(dir);
@@ -361,19 +405,7 @@ TEST(CalibrationRoundTrip, ASimulatedPrinterIsMeasuredFittedAndPrintsItsTargetsW
                 .code,
             0);
   const std::string again = measure_all(dir + "/again.gcode", "again");
-  // Each patch's target: the lightness of its tone in these filaments (its grey asked the model
-  // for its share, so the target is Murray-Davies of that share).
-  const calibrate::Layout layout = calibrate::read_layout(layout_path);
-  const tone::ToneMap model{tone::ToneSettings{}};
-  std::map<std::string, double> target;
-  for (const auto& p : layout.patches) target[p.id] = colour::lightness_of_luminance(model.luminance_of_share(p.share));
-  const auto mean_error = [&](const std::string& csv) {
-    double sum = 0;
-    std::size_t n = 0;
-    for (const auto& m : calibrate::read_measurements(csv)) sum += std::abs(m.lightness - target.at(m.id)), ++n;
-    return n ? sum / static_cast<double>(n) : 1.0;
-  };
-  const double before = mean_error(first), after = mean_error(again);
+  const double before = test::mean_patch_error(layout_path, first, 88), after = test::mean_patch_error(layout_path, again, 88);
   EXPECT_LE(after, 0.5 * before) << 100 * before << " L* before, " << 100 * after << " after";
   // A model that is not the calibration object: better, not as much.
   const std::string sphere = test::project_data("samples/sphere/sphere.obj");

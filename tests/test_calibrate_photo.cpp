@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "calibrate/calibrate.h"
+#include "calibration_targets.h"
 #include "cli_run.h"
 #include "core/colour.h"
 #include "core/error.h"
@@ -245,24 +246,14 @@ TEST(PhotoRoundTrip, EightPhotosInPerspectiveAreFittedAndTheFitPrintsTheTargetsW
     worst = std::max(worst, std::abs(r.at("measured_lightness").get<double>() - straight.at(r.at("id").get<std::string>())));
   EXPECT_LT(worst, 0.01) << "L*/100";
 
-  // Sliced again with the fit and measured again: each patch against its target (the lightness its
-  // share means in these filaments, Murray-Davies: its grey asked the model for that share).
+  // Sliced again with the fit and measured again: each patch against its target.
   ASSERT_EQ(test::run_cli("slice " + test::quoted(shoot.dir + "/calib.obj") + " -o " + test::quoted(shoot.dir + "/again.gcode") +
                           " --calibration " + test::quoted(tone_json) + " -q")
                 .code,
             0);
   shoot.photograph(shoot.dir + "/again.gcode", "again");
-  const calibrate::Layout layout = calibrate::read_layout(shoot.layout());
-  const tone::ToneMap model{tone::ToneSettings{}};
-  std::map<std::string, double> target;
-  for (const auto& p : layout.patches) target[p.id] = colour::lightness_of_luminance(model.luminance_of_share(p.share));
-  const auto mean_error = [&](const std::string& csv) {
-    double sum = 0;
-    std::size_t n = 0;
-    for (const auto& m : calibrate::read_measurements(csv)) sum += std::abs(m.lightness - target.at(m.id)), ++n;
-    return n == 88 ? sum / static_cast<double>(n) : 1.0;
-  };
-  const double before = mean_error(shoot.dir + "/first.csv"), after = mean_error(shoot.dir + "/again.csv");
+  const double before = test::mean_patch_error(shoot.layout(), shoot.dir + "/first.csv", 88),
+               after = test::mean_patch_error(shoot.layout(), shoot.dir + "/again.csv", 88);
   EXPECT_LE(after, 0.5 * before) << 100 * before << " L* before, " << 100 * after << " after";
 }
 

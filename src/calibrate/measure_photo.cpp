@@ -188,15 +188,15 @@ PhotoMeasurement measure_photo(const Layout& layout, const texture::Photo& photo
                     out.markers.end());
   if (out.markers.empty())
     throw InputError(where, "every marker found is in the photo twice: photograph one calibration print at a time");
-  std::map<int, const DetectedMarker*> found;
-  for (const DetectedMarker& d : out.markers) found.emplace(d.id, &d);
+  std::map<int, DetectedMarker> found;  // by id
+  for (const DetectedMarker& d : out.markers) found.emplace(d.id, d);
   // Markers only a few pixels across are found with corners too rough to place the camera by.
-  double largest_px = 0;
+  double side_px = 0;  // the largest marker side found
   for (const DetectedMarker& d : out.markers)
     for (std::size_t c = 0; c < 4; ++c)
-      largest_px = std::max(largest_px, std::hypot(d.corners[(c + 1) % 4][0] - d.corners[c][0], d.corners[(c + 1) % 4][1] - d.corners[c][1]));
-  if (largest_px < kLeastMarkerPx)
-    throw InputError(where, "the photo is too small: its markers are " + number(largest_px, 0) + " px across, at least " +
+      side_px = std::max(side_px, std::hypot(d.corners[(c + 1) % 4][0] - d.corners[c][0], d.corners[(c + 1) % 4][1] - d.corners[c][1]));
+  if (side_px < kLeastMarkerPx)
+    throw InputError(where, "the photo is too small: its markers are " + number(side_px, 0) + " px across, at least " +
                                 number(kLeastMarkerPx, 0) + " are needed (come closer or use more pixels)");
 
   // Where the camera is. With markers found on faces that are not parallel, the camera matrix of
@@ -204,11 +204,10 @@ PhotoMeasurement measure_photo(const Layout& layout, const texture::Photo& photo
   // markers are not found (a top's, smeared by its skin lines), and gives each face's angle to
   // the line of sight exactly enough to tell the print's surfaces apart (15 degrees). With one
   // face's markers only (a scan, say), that face is rectified by its own markers and the stretch
-  // of that homography tells its angle, with less precision.
-  // A marker found where the print does not put it (its corners misread from a smeared print)
-  // is left out while at least three markers on two faces remain; if the rest still do not fit,
-  // the layout is not this print's.
-  const auto spans_two_faces = [&](const std::map<int, const DetectedMarker*>& markers) {
+  // of that homography tells its angle, with less precision. A marker found where the print does
+  // not put it (its corners misread from a smeared print) is left out while at least three
+  // markers on two faces remain; if the rest still do not fit, the layout is not this print's.
+  const auto spans_two_faces = [&](const std::map<int, DetectedMarker>& markers) {
     std::vector<Point3> normals;
     for (const auto& [id, d] : markers) normals.push_back(outward_normal(*by_id[id]));
     for (const Point3& n : normals)
@@ -216,10 +215,6 @@ PhotoMeasurement measure_photo(const Layout& layout, const texture::Photo& photo
     return false;
   };
   const bool spatial = spans_two_faces(found);
-  double side_px = 0;  // the largest marker side found
-  for (const auto& [id, d] : found)
-    for (std::size_t c = 0; c < 4; ++c)
-      side_px = std::max(side_px, std::hypot(d->corners[(c + 1) % 4][0] - d->corners[c][0], d->corners[(c + 1) % 4][1] - d->corners[c][1]));
   Eigen::Matrix<double, 3, 4> camera = Eigen::Matrix<double, 3, 4>::Zero();
   Eigen::Vector4d centre_h = Eigen::Vector4d::Zero();
   double facing_sign = 1;
@@ -236,19 +231,19 @@ PhotoMeasurement measure_photo(const Layout& layout, const texture::Photo& photo
       std::vector<Point3> points;
       std::vector<Point2> pixels;
       for (const auto& [id, d] : found)
-        for (std::size_t c = 0; c < 4; ++c) points.push_back(by_id[id]->corners[c]), pixels.push_back(d->corners[c]);
+        for (std::size_t c = 0; c < 4; ++c) points.push_back(by_id[id]->corners[c]), pixels.push_back(d.corners[c]);
       camera = camera_matrix(points, pixels);
       double worst = 0;
       int worst_id = -1;
       for (const auto& [id, d] : found) {
         for (std::size_t c = 0; c < 4; ++c) {
           const Point2 q = project(camera, by_id[id]->corners[c]);
-          const double e = std::hypot(q[0] - d->corners[c][0], q[1] - d->corners[c][1]);
+          const double e = std::hypot(q[0] - d.corners[c][0], q[1] - d.corners[c][1]);
           if (e > worst) worst = e, worst_id = id;
         }
       }
       if (worst <= 0.15 * side_px) break;
-      std::map<int, const DetectedMarker*> rest = found;
+      std::map<int, DetectedMarker> rest = found;
       rest.erase(worst_id);
       if (rest.size() < 3 || !spans_two_faces(rest))
         throw InputError(where, "the markers do not lie where the layout puts them (" + number(worst, 0) +
@@ -310,7 +305,7 @@ PhotoMeasurement measure_photo(const Layout& layout, const texture::Photo& photo
       for (const Marker* m : markers) {
         const auto it = found.find(m->id);
         if (it == found.end()) continue;
-        for (std::size_t c = 0; c < 4; ++c) from.push_back(plane.of(m->corners[c])), to.push_back(it->second->corners[c]);
+        for (std::size_t c = 0; c < 4; ++c) from.push_back(plane.of(m->corners[c])), to.push_back(it->second.corners[c]);
       }
       h = homography(from, to);
       double worst = 0;
