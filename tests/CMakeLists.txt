@@ -50,6 +50,10 @@ hatch3d_test(test_cli_gcode SOURCES test_cli_gcode.cpp cli_run.h gcoder.h LIBS n
 add_dependencies(test_cli_gcode hatch3d)
 target_compile_definitions(test_cli_gcode PRIVATE HATCH3D_PRINTRUN_PATH="${HATCH3D_PRINTRUN_DIR}"
   HATCH3D_GCODE_READ="${CMAKE_CURRENT_SOURCE_DIR}/gcode_read.py")
+hatch3d_test(test_cli_flavours SOURCES test_cli_flavours.cpp cli_run.h gcoder.h LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_flavours hatch3d)
+target_compile_definitions(test_cli_flavours PRIVATE HATCH3D_PRINTRUN_PATH="${HATCH3D_PRINTRUN_DIR}"
+  HATCH3D_GCODE_READ="${CMAKE_CURRENT_SOURCE_DIR}/gcode_read.py" HATCH3D_GCODE_TOOLS="${CMAKE_CURRENT_SOURCE_DIR}/gcode_tools.py")
 # The appearance preview: the render stage on known inputs, and `hatch3d preview` end to end.
 hatch3d_test(test_render SOURCES test_render.cpp obj_text.h LIBS hatch3d_render PNG::PNG TBB::tbb)
 hatch3d_test(test_cli_preview SOURCES test_cli_preview.cpp cli_run.h LIBS hatch3d_render PNG::PNG nlohmann_json::nlohmann_json)

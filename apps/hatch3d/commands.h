@@ -23,6 +23,7 @@ Command add_slice_outlines_command(CLI::App& app);
 Command add_hatch_outlines_command(CLI::App& app);
 Command add_slice_command(CLI::App& app);
 Command add_settings_command(CLI::App& app);
+Command add_profiles_command(CLI::App& app);
 Command add_preview_command(CLI::App& app);
 Command add_study_command(CLI::App& app);
 Command add_study_case_command(CLI::App& app);

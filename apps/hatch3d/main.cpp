@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
                                                        hatch3d::cli::add_hatch_outlines_command(app),
                                                        hatch3d::cli::add_slice_command(app),
                                                        hatch3d::cli::add_settings_command(app),
+                                                       hatch3d::cli::add_profiles_command(app),
                                                        hatch3d::cli::add_preview_command(app),
                                                        hatch3d::cli::add_study_command(app),
                                                        hatch3d::cli::add_study_case_command(app),

@@ -31,11 +31,6 @@ std::int64_t um(double mm) { return std::llround(mm * kUnitsPerMm); }
 double mm(std::int64_t units) { return static_cast<double>(units) / kUnitsPerMm; }
 std::int64_t feed(double mm_per_s) { return std::llround(mm_per_s * kFUnitsPerMmS); }
 
-std::string temperature(double c) {
-  std::string s;
-  append_number(s, c, 1);
-  return s;
-}
 
 struct Insert {
   std::size_t at;    // before moves[at]
@@ -208,6 +203,10 @@ class BodyWriter {
   void start(int tool) {
     tool_ = tool;
     at_initial_[static_cast<std::size_t>(tool)] = true;
+    // What a tool change's placeholders know of the print while it is written: every tool, the
+    // first one; the layer height is the layer's own (set at each change).
+    info_.used.assign(m_.extruders.size(), true);
+    info_.first_tool = tool;
   }
 
   void layer(const LayerPlan& layer, std::size_t index, int tool, bool first_of_tool, bool is_fan_layer,
@@ -217,7 +216,7 @@ class BodyWriter {
     LayerStart start;
     if (printing) {
       if (tool != tool_) {
-        start = change_tool(layer, tool, first_of_tool);
+        start = change_tool(layer, index, tool, first_of_tool);
       } else {
         continue_tool(layer, tool, first_of_tool);
       }
@@ -279,19 +278,27 @@ class BodyWriter {
 
   // The layer starts with another tool: the old one retracts, lifts and goes to standby after the
   // change; the new one waits for its temperature and primes before it extrudes.
-  LayerStart change_tool(const LayerPlan& layer, int tool, bool first_of_tool) {
+  LayerStart change_tool(const LayerPlan& layer, std::size_t index, int tool, bool first_of_tool) {
     const Extruder& x = m_.extruders[static_cast<std::size_t>(tool)];
     const int old = tool_;
     const Extruder& ox = m_.extruders[static_cast<std::size_t>(old)];
     retract(old, ox.tool_change_retraction, ox.retraction_speed);
     lift(um(layer.z));
-    insert("T" + std::to_string(tool) + "\n");
+    ToolChange change;
+    change.previous = old;
+    change.next = tool;
+    change.layer = index;
+    change.z = layer.z;
+    change.next_temperature = first_of_tool ? x.initial_temperature : x.print_temperature;
+    info_.layer_height = layer.height;
+    change.previous_standby_temperature = ox.standby_temperature;
+    const ToolChangeText text = tool_change_code(m_, info_, change);
+    insert(text.select);
     if (!m_.relative_e) {
       insert("G92 E0\n");
       reset_e();
     }
-    insert("M109 S" + temperature(first_of_tool ? x.initial_temperature : x.print_temperature) + "\n");
-    insert("M104 T" + std::to_string(old) + " S" + temperature(ox.standby_temperature) + "\n");
+    if (!text.temperatures.empty()) insert(text.temperatures);
     LayerStart start;
     start.earliest_preheat = moves_.size();
     at_initial_[static_cast<std::size_t>(old)] = false;
@@ -310,7 +317,7 @@ class BodyWriter {
     lift(um(layer.z));
     if (at_initial_[static_cast<std::size_t>(tool)] && !first_of_tool) {
       // The first layer of this tool is done: from here on its print temperature.
-      if (x.initial_temperature != x.print_temperature) insert("M104 S" + temperature(x.print_temperature) + "\n");
+      if (x.initial_temperature != x.print_temperature) insert(active_temperature_code(m_, tool, x.print_temperature));
       at_initial_[static_cast<std::size_t>(tool)] = false;
     }
   }
@@ -348,7 +355,7 @@ class BodyWriter {
         for (std::size_t i = 0; i < k; ++i) left -= moves_[i].time;
         while (k < moves_.size() && left - moves_[k].time >= needed) left -= moves_[k++].time;
         preheat.at = k;
-        preheat.text = "M104 T" + std::to_string(next->extruder) + " S" + temperature(target) + "\n";
+        preheat.text = preheat_code(m_, next->extruder, target);
         pending_wait_ = std::max(0.0, needed - std::max(0.0, left));
       }
     }
@@ -518,6 +525,7 @@ class BodyWriter {
     }
   }
 
+  BodyInfo info_;
   const Machine& m_;
   EmitSummary& s_;
   std::vector<double> filament_area_;

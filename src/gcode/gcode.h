@@ -19,7 +19,14 @@
 
 namespace hatch3d::gcode {
 
-enum class Flavour { marlin, griffin };
+// The firmware the file is written for: its tool changes, temperature commands, start and end
+// code and header (README "Firmware flavours" names the documents each follows).
+//  marlin:         T<n>, M104/M109 (T<n> for another tool), M82/M83; the RepRap/Marlin header
+//  griffin:        Ultimaker 3/S5: Marlin's commands under Cura's Griffin header
+//  klipper:        T<n> as the printer's own macros (Klipper has none built in), M104/M109 T<n>
+//  reprapfirmware: M568 P<n> S<active> R<standby> tool temperatures, T<n> (the firmware runs
+//                  its tool-change macros and puts the old tool to standby), M116 to wait
+enum class Flavour { marlin, griffin, klipper, reprapfirmware };
 
 struct Extruder {
   double nozzle_diameter = 0.4;      // mm
@@ -56,6 +63,10 @@ struct Machine {
   double fan_speed = 1.0;        // 0..1, from fan_layer on
   int fan_layer = 1;
   std::string start_code, end_code;  // with {placeholders}, see start_end_code.cpp
+  // Replaces the flavour's tool selection and temperatures at a change (retraction, lift and the
+  // E reset stay hatch3d's), with {previous}, {next}, {layer}, {z}, {next_temperature},
+  // {previous_standby_temperature} and the start code's placeholders; empty: the flavour's.
+  std::string tool_change_code;
   std::vector<Extruder> extruders = std::vector<Extruder>(2);
 };
 

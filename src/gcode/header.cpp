@@ -50,8 +50,8 @@ std::string make_header(const BodyDigest& body, const Machine& m, const JobInfo&
   }
   const long long seconds = std::llround(s.time_s);
   std::string h;
-  if (m.flavour == Flavour::marlin) {
-    h += ";FLAVOR:Marlin\n";
+  if (m.flavour != Flavour::griffin) {
+    h += m.flavour == Flavour::marlin ? ";FLAVOR:Marlin\n" : m.flavour == Flavour::klipper ? ";FLAVOR:Klipper\n" : ";FLAVOR:RepRapFirmware\n";
     h += ";TIME:" + std::to_string(seconds) + "\n";
     h += ";Filament used: ";
     for (std::size_t t = 0; t < s.filament_mm.size(); ++t) {

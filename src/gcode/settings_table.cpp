@@ -16,8 +16,11 @@ const settings::Table<Machine>& settings_table() {
 
     t.section("machine");
     t.text("machine_name", &M::name, "the printer's name (for the G-code header)");
-    t.choice("gcode_flavour", &M::flavour, {{"marlin", Flavour::marlin}, {"griffin", Flavour::griffin}},
-             "G-code dialect: marlin (RepRap/Marlin) or griffin (Ultimaker 3/S5)");
+    t.choice("gcode_flavour", &M::flavour,
+             {{"marlin", Flavour::marlin}, {"griffin", Flavour::griffin}, {"klipper", Flavour::klipper},
+              {"reprapfirmware", Flavour::reprapfirmware}},
+             "G-code dialect: marlin (RepRap/Marlin), griffin (Ultimaker 3/S5), klipper (tool changes through the "
+             "printer's T<n> macros) or reprapfirmware (Duet: M568 tool temperatures, T<n> with its tool macros)");
     t.number("machine_width", &M::width, "mm", 10, 2000, "build plate size in X");
     t.number("machine_depth", &M::depth, "mm", 10, 2000, "build plate size in Y");
     t.number("machine_height", &M::height, "mm", 10, 2000, "build height in Z");
@@ -54,6 +57,10 @@ const settings::Table<Machine>& settings_table() {
     t.integer("fan_layer", &M::fan_layer, "", 0, 100000, "first layer (from 0) with the fan on");
     t.text("start_gcode", &M::start_code, "G-code run before the print, with {placeholders} (empty: the flavour's default)");
     t.text("end_gcode", &M::end_code, "G-code run after the print, with {placeholders} (empty: the flavour's default)");
+    t.text("tool_change_gcode", &M::tool_change_code,
+           "G-code that selects the next tool and sets its temperatures at a tool change, with {previous}, {next}, "
+           "{layer}, {z}, {next_temperature}, {previous_standby_temperature} and the start code's placeholders "
+           "(empty: the flavour's default; hatch3d still retracts and lifts before it)");
     return t;
   }();
   return table;

@@ -30,12 +30,13 @@ void validate(const Machine& m) {
   require(!m.extruders.empty(), "machine.extruders", "the machine needs at least one extruder");
   require(m.extruders.size() <= 16, "machine.extruders", "at most 16 extruders");
   for (std::size_t i = 0; i < m.extruders.size(); ++i) extruder_settings_table(static_cast<int>(i)).check(m.extruders[i]);
-  // An unknown {placeholder} in the start or end code is a mistake in the profile: found here,
+  // An unknown {placeholder} in the start, end or tool-change code is a mistake in the profile: found here,
   // before any layer is planned, not when the file is finished.
   detail::BodyInfo any;
   any.used.assign(m.extruders.size(), true);
   (void)detail::start_code(m, any);
   (void)detail::end_code(m, any);
+  if (m.extruders.size() > 1) (void)detail::tool_change_code(m, any, detail::ToolChange{0, 1, 1, 0.2, 210, 175});
 }
 
 }  // namespace hatch3d::gcode

@@ -35,6 +35,14 @@ namespace hatch3d::pipeline {
 std::string profile_path(const std::string& profile);
 // The names of the shipped profiles, sorted.
 std::vector<std::string> shipped_profiles();
+// A shipped profile as `hatch3d profiles` lists it: its file's name, the printer's name and
+// description, and what its settings say of the machine.
+struct ProfileInfo {
+  std::string id, name, description, flavour;
+  double width = 0, depth = 0, height = 0, filament_diameter = 0;
+};
+// Throws InputError(file, reason) for a profile that does not read.
+std::vector<ProfileInfo> shipped_profile_infos();
 // The defaults, then the profile (if not empty), then each "key=value" override in order.
 // Throws InputError naming the file or the override.
 settings::Settings read_settings(const std::string& profile, const std::vector<std::string>& overrides);

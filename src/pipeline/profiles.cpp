@@ -2,7 +2,10 @@
 // Printer profiles: the shipped ones by name, others by path; read on top of the defaults.
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <system_error>
+
+#include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "pipeline/pipeline.h"
@@ -22,6 +25,28 @@ std::vector<std::string> shipped_profiles() {
   }
   std::sort(names.begin(), names.end());
   return names;
+}
+
+std::vector<ProfileInfo> shipped_profile_infos() {
+  std::vector<ProfileInfo> out;
+  for (const std::string& id : shipped_profiles()) {
+    const std::string path = profile_path(id);
+    std::ifstream in(path);
+    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) throw InputError(path, "not a JSON profile");
+    const settings::Settings s = read_settings(id, {});
+    ProfileInfo info;
+    info.id = id;
+    info.name = j.value("name", id);
+    info.description = j.value("description", "");
+    info.flavour = s.text("gcode_flavour");
+    info.width = s.number("machine_width");
+    info.depth = s.number("machine_depth");
+    info.height = s.number("machine_height");
+    info.filament_diameter = s.number("extruder0.filament_diameter");
+    out.push_back(info);
+  }
+  return out;
 }
 
 std::string profile_path(const std::string& profile) {

@@ -120,6 +120,24 @@ std::string make_header(const BodyDigest& body, const Machine& machine, const Jo
 std::string start_code(const Machine& machine, const BodyInfo& info);
 std::string end_code(const Machine& machine, const BodyInfo& info);
 
+// A tool change: from `previous` to `next` at layer `layer` (from 0), height z mm.
+struct ToolChange {
+  int previous = 0, next = 0;
+  std::size_t layer = 0;
+  double z = 0;
+  double next_temperature = 0, previous_standby_temperature = 0;
+};
+// What selects the next tool and sets the temperatures, in the flavour's form (or the machine's
+// tool_change_gcode), in two parts: `select` before the E reset, `temperatures` after it.
+struct ToolChangeText {
+  std::string select, temperatures;
+};
+ToolChangeText tool_change_code(const Machine& machine, const BodyInfo& info, const ToolChange& change);
+// Heats `tool`, which waits at standby, to `temperature` ahead of its change.
+std::string preheat_code(const Machine& machine, int tool, double temperature);
+// Sets the active `tool`'s temperature (its first layer done: from initial to print).
+std::string active_temperature_code(const Machine& machine, int tool, double temperature);
+
 // For comments: one line, no control characters.
 std::string one_line(const std::string& text);
 
