@@ -279,6 +279,34 @@ TEST(PhotoRoundTrip, APhotoOfTheSagSweepGivesTheSagTableItWasPrintedWith) {
   EXPECT_GE(sag.sag_table.back()[0], 0.095);
 }
 
+// A phone's photo: the print some 5800 pixels across, its markers hundreds of pixels (the
+// detector's windows are sized for tens: it looks at a smaller copy and refines the corners in the
+// whole picture).
+TEST(PhotoRoundTrip, APhoneSizedPhotoIsMeasuredAsTheSmallOne) {
+  const PhotoShoot shoot(test::out_dir());
+  const std::string seen = shoot.render(shoot.dir + "/calib.gcode", "first", "front") + ".seen.png";
+  PhotoShoot::photo_of(seen, shoot.dir + "/small.png", "--tilt-x 5 --scale 1.2");
+  PhotoShoot::photo_of(seen, shoot.dir + "/large.png", "--tilt-x 5 --scale 8");
+  std::map<std::string, std::map<std::string, double>> lightness;
+  std::map<std::string, int> markers;
+  for (const char* name : {"small", "large"}) {
+    const std::string out = shoot.dir + "/" + name + ".json";
+    const test::CliRun fit = test::run_cli(shoot.fit_command({shoot.dir + "/" + name + ".png"}, out));
+    ASSERT_EQ(fit.code, 0) << name << ": " << fit.err;
+    EXPECT_NE(fit.err.find(": 11 patches on wall"), std::string::npos) << fit.err;
+    // The front view shows the markers of the wall and of the 60 and 45 degree slopes: at least 6.
+    const std::size_t by = fit.err.find(" by ");
+    ASSERT_NE(by, std::string::npos) << fit.err;
+    markers[name] = std::atoi(fit.err.c_str() + by + 4);
+    EXPECT_GE(markers[name], 6) << name << ": " << fit.err;
+    const nlohmann::json fitted = nlohmann::json::parse(test::slurp(out));
+    for (const auto& r : fitted.at("residuals")) lightness[name][r.at("id").get<std::string>()] = r.at("measured_lightness").get<double>();
+  }
+  EXPECT_GE(markers["large"], markers["small"]);
+  ASSERT_EQ(lightness["large"].size(), 11u);
+  for (const auto& [id, l] : lightness["small"]) EXPECT_NEAR(lightness["large"].at(id), l, 0.005) << id;
+}
+
 TEST(PhotoRoundTrip, BadPhotosAreOneLineExitTwoAndNothingWritten) {
   const PhotoShoot shoot(test::out_dir());
   const auto dir = [&]() { return shoot.dir; };

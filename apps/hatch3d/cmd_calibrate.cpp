@@ -73,7 +73,8 @@ int run_fit(const FitOptions& o) {
     std::string faces;
     for (const calibrate::PhotoFace& f : seen.faces)
       if (f.measured) faces += (faces.empty() ? "" : ", ") + f.face + " (" + one_decimal(f.angle_deg) + " deg, " + one_decimal(f.px_per_mm) + " px/mm)";
-    summary.push_back(o.photos[k] + ": " + std::to_string(seen.measurements.size()) + " patches on " + faces + "; what was measured: " + pictures[k]);
+    summary.push_back(o.photos[k] + ": " + std::to_string(seen.measurements.size()) + " patches on " + faces + " by " +
+                      std::to_string(seen.markers.size()) + " markers; what was measured: " + pictures[k]);
   }
   std::string where;  // the measurements, for messages
   for (const std::string& csv : o.measurements) where += (where.empty() ? "" : ", ") + csv;

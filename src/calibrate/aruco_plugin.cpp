@@ -3,6 +3,10 @@
 // corners, and drawn as cells for the calibration print.
 #include <opencv2/aruco.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
 
 #include <cstdio>
 #include <exception>
@@ -11,6 +15,8 @@
 #include "internal/aruco_plugin_abi.h"
 
 namespace {
+
+constexpr int kDetectionSize = 1600;  // px: the larger side markers are found at
 
 const cv::Ptr<cv::aruco::Dictionary>& dictionary() {
   static const cv::Ptr<cv::aruco::Dictionary> d = cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50);
@@ -42,7 +48,24 @@ extern "C" __attribute__((visibility("default"))) int hatch3d_aruco_detect_v1(co
     parameters->polygonalApproxAccuracyRate = 0.05;
     parameters->perspectiveRemovePixelPerCell = 8;
     parameters->perspectiveRemoveIgnoredMarginPerCell = 0.3;
-    cv::aruco::detectMarkers(image, dictionary(), corners, ids, parameters, rejected);
+    // The thresholds' windows are sized for markers of tens of pixels: a phone's photo, whose
+    // markers span hundreds, is found at most 1600 pixels across and its corners refined in the
+    // whole picture.
+    const int largest = std::max(width, height);
+    const double scale = largest > kDetectionSize ? static_cast<double>(kDetectionSize) / largest : 1.0;
+    if (scale < 1) {
+      cv::Mat small;
+      cv::resize(image, small, cv::Size(), scale, scale, cv::INTER_AREA);
+      cv::aruco::detectMarkers(small, dictionary(), corners, ids, parameters, rejected);
+      const int window = std::max(3, static_cast<int>(std::lround(1.5 / scale)));
+      for (auto& quad : corners) {
+        for (auto& c : quad) c *= static_cast<float>(1 / scale);
+        cv::cornerSubPix(image, quad, cv::Size(window, window), cv::Size(-1, -1),
+                         cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 0.01));
+      }
+    } else {
+      cv::aruco::detectMarkers(image, dictionary(), corners, ids, parameters, rejected);
+    }
     const int n = static_cast<int>(ids.size());
     for (int i = 0; i < n && i < capacity; ++i) {
       markers[i].id = ids[static_cast<size_t>(i)];

@@ -28,6 +28,7 @@ constexpr double kSquareOnOnePlaneDeg = 20;
 // The face seen most square on is taken when the next is at least this much farther.
 constexpr double kLeastAngleGap = 7.5;
 constexpr double kLeastMarkerPx = 20;
+constexpr std::size_t kLeastMarkersForCamera = 4;
 constexpr double kLeastPxPerMm = 5;    // a 4 mm patch's middle half is then 10 px across
 constexpr double kMostClipped = 0.02;  // of a patch's pixels
 constexpr double kPi = 3.14159265358979323846;
@@ -205,7 +206,7 @@ PhotoMeasurement measure_photo(const Layout& layout, const texture::Photo& photo
   // the line of sight exactly enough to tell the print's surfaces apart (15 degrees). With one
   // face's markers only (a scan, say), that face is rectified by its own markers and the stretch
   // of that homography tells its angle, with less precision. A marker found where the print does
-  // not put it (its corners misread from a smeared print) is left out while at least three
+  // not put it (its corners misread from a smeared print) is left out while at least four
   // markers on two faces remain; if the rest still do not fit, the layout is not this print's.
   const auto spans_two_faces = [&](const std::map<int, DetectedMarker>& markers) {
     std::vector<Point3> normals;
@@ -214,7 +215,9 @@ PhotoMeasurement measure_photo(const Layout& layout, const texture::Photo& photo
       if (dot(n, normals.front()) < std::cos(10 * kPi / 180)) return true;
     return false;
   };
-  const bool spatial = spans_two_faces(found);
+  // Four markers at least: fewer (three, two of them on one face) leave the camera's distance
+  // along the line of sight to the corners' noise.
+  const bool spatial = found.size() >= kLeastMarkersForCamera && spans_two_faces(found);
   Eigen::Matrix<double, 3, 4> camera = Eigen::Matrix<double, 3, 4>::Zero();
   Eigen::Vector4d centre_h = Eigen::Vector4d::Zero();
   double facing_sign = 1;
@@ -245,7 +248,7 @@ PhotoMeasurement measure_photo(const Layout& layout, const texture::Photo& photo
       if (worst <= 0.15 * side_px) break;
       std::map<int, DetectedMarker> rest = found;
       rest.erase(worst_id);
-      if (rest.size() < 3 || !spans_two_faces(rest))
+      if (rest.size() < kLeastMarkersForCamera || !spans_two_faces(rest))
         throw InputError(where, "the markers do not lie where the layout puts them (" + number(worst, 0) +
                                     " px off): is the layout of this print?");
       found = rest;
@@ -273,6 +276,7 @@ PhotoMeasurement measure_photo(const Layout& layout, const texture::Photo& photo
     const std::vector<const Patch*>* patches;
   };
   std::vector<Seen> seen;
+  std::string missing;  // why a face with some of its markers found was left out
   for (const auto& [face, markers] : on_face) {
     const auto& face_patches = patches_on[face];
     PhotoFace f;
@@ -280,6 +284,15 @@ PhotoMeasurement measure_photo(const Layout& layout, const texture::Photo& photo
     for (const Marker* m : markers)
       if (found.count(m->id)) f.markers_found.push_back(m->id);
     if (face_patches.empty() || (!spatial && f.markers_found.empty())) continue;
+    if (!spatial && f.markers_found.size() < markers.size()) {
+      // Rectified by its own markers, a face needs all of them.
+      for (const Marker* m : markers)
+        if (!found.count(m->id) && missing.empty())
+          missing = "marker " + std::to_string(m->id) + " on the " + face +
+                    " face is not found (covered, in shadow, or outside the picture?): with markers on one face only "
+                    "(or too few to place the camera), all of that face's rectify it";
+      continue;
+    }
     const Marker& first = *markers.front();
     const Plane plane{first.corners[0], unit(minus(first.corners[1], first.corners[0])), unit(minus(first.corners[3], first.corners[0]))};
     // The face's centre: the middle of its patches.
@@ -324,7 +337,7 @@ PhotoMeasurement measure_photo(const Layout& layout, const texture::Photo& photo
     f.px_per_mm = std::sqrt(s[0] * s[1]);
     seen.push_back({f, h, plane, &markers, &face_patches});
   }
-  if (seen.empty()) throw InputError(where, "no face with patches has a marker found");
+  if (seen.empty()) throw InputError(where, missing.empty() ? "no face with patches has a marker found" : missing);
   // One face per photo: the print's faces lie at least 15 degrees apart, so only the one seen
   // most square on is measured, when it is within the limit and the next is clearly farther (a
   // camera placed from few or misread markers can put two faces near square on).
@@ -342,13 +355,6 @@ PhotoMeasurement measure_photo(const Layout& layout, const texture::Photo& photo
   PhotoFace& f = best.face;
   const Homography& h = best.h;
   const Plane& plane = best.plane;
-  if (!spatial) {
-    for (const Marker* m : *best.markers)
-      if (std::find(f.markers_found.begin(), f.markers_found.end(), m->id) == f.markers_found.end())
-        throw InputError(where, "marker " + std::to_string(m->id) + " on the " + face +
-                                    " face is not found (covered, in shadow, or outside the picture?): with one face's markers "
-                                    "in the photo, all of them rectify it");
-  }
   if (f.px_per_mm < kLeastPxPerMm)
     throw InputError(where, "the photo is too small: the " + face + " face is " + number(f.px_per_mm, 1) + " px per mm, at least " +
                                 number(kLeastPxPerMm, 0) + " are needed (come closer or use more pixels)");
