@@ -14,6 +14,17 @@
 
 namespace hatch3d::test {
 
+// A ;TYPE: name, in either comment style (gcode_comments cura or prusa), as the report names
+// the feature: WALL-OUTER, WALL-INNER, SKIN, FILL, PRIME-TOWER, SKIRT, OOZE-SHIELD.
+inline std::string feature_of_type(const std::string& type) {
+  static const std::map<std::string, std::string> prusa = {
+      {"External perimeter", "WALL-OUTER"}, {"Perimeter", "WALL-INNER"}, {"Solid infill", "SKIN"},
+      {"Internal infill", "FILL"},          {"Wipe tower", "PRIME-TOWER"}, {"Skirt/Brim", "SKIRT"},
+      {"Ooze shield", "OOZE-SHIELD"}};
+  const auto it = prusa.find(type);
+  return it == prusa.end() ? type : it->second;
+}
+
 struct GMove {
   std::size_t line = 0;  // 1-based line number
   int tool = -1, layer = -1;
@@ -56,7 +67,7 @@ inline GcodeText read_moves(const std::string& text) {
     const auto semi = line.find(';');
     const std::string comment = semi == std::string::npos ? "" : line.substr(semi + 1);
     if (comment.rfind("LAYER:", 0) == 0) layer = std::atoi(comment.c_str() + 6);
-    if (comment.rfind("TYPE:", 0) == 0) feature = comment.substr(5);
+    if (comment.rfind("TYPE:", 0) == 0) feature = feature_of_type(comment.substr(5));
     std::istringstream words(line.substr(0, semi));
     std::string command;
     if (!(words >> command)) continue;

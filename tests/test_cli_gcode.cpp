@@ -45,6 +45,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_run.h"
+#include "gcode_moves.h"
 #include "gcoder.h"
 #include "test_paths.h"
 
@@ -326,7 +327,7 @@ Scan scan_gcode(const std::string& text, double z_hop) {
           s.extruding_z_um.resize(static_cast<std::size_t>(layer) + 1);
         }
       } else if (comment.rfind("TYPE:", 0) == 0) {
-        feature = comment.substr(5);
+        feature = test::feature_of_type(comment.substr(5));
       } else if (comment.rfind("TIME_ELAPSED:", 0) == 0) {
         s.last_time_elapsed = std::strtod(comment.c_str() + 13, nullptr);
       }
@@ -1146,7 +1147,7 @@ TEST(CliGcode, OozeShieldIsAWallAroundThePartOnEveryLayerByThatLayersTool) {
                                               test::quoted(report)),
                                   dir + "/shield");
   ASSERT_EQ(r.code, 0) << r.err;
-  // The report names the shield's time as its own; the G-code types it SKIRT, as viewers know it.
+  // The report names the shield's time as its own, and so does the G-code (;TYPE:Ooze shield).
   const nlohmann::json times = nlohmann::json::parse(test::slurp(report))["time_per_feature_s"];
   EXPECT_GT(times.value("OOZE-SHIELD", 0.0), 0.0) << times.dump();
   EXPECT_EQ(times.value("SKIRT", -1.0), 0.0) << "no skirt loops: " << times.dump();
@@ -1155,8 +1156,8 @@ TEST(CliGcode, OozeShieldIsAWallAroundThePartOnEveryLayerByThatLayersTool) {
   std::map<int, std::vector<std::array<double, 2>>> shield, part;
   std::map<int, std::set<int>> shield_tools, part_tools;
   for (const Bead& b : scan.beads) {
-    (b.feature == "SKIRT" ? shield : part)[b.layer].push_back({b.x, b.y});
-    (b.feature == "SKIRT" ? shield_tools : part_tools)[b.layer].insert(b.tool);
+    (b.feature == "OOZE-SHIELD" ? shield : part)[b.layer].push_back({b.x, b.y});
+    (b.feature == "OOZE-SHIELD" ? shield_tools : part_tools)[b.layer].insert(b.tool);
   }
   std::size_t checked = 0;
   for (const auto& [layer, points] : part) {

@@ -87,7 +87,7 @@ Printed printed(const test::GcodeText& g) {
     if (!m.extrudes()) continue;
     p.all.push_back(m);
     if (m.feature == "PRIME-TOWER") p.tower.add(m.x, m.y), p.tower.add(m.x0, m.y0);
-    else if (m.feature != "SKIRT") p.part_by_layer[m.layer].push_back(m);
+    else if (m.feature != "SKIRT" && m.feature != "OOZE-SHIELD") p.part_by_layer[m.layer].push_back(m);
   }
   return p;
 }

@@ -62,7 +62,7 @@ Printed printed(const test::GcodeText& g) {
     if (!m.extrudes()) continue;
     if (m.feature == "PRIME-TOWER") {
       p.tower.push_back(m);
-    } else if (m.feature != "SKIRT") {
+    } else if (m.feature != "SKIRT" && m.feature != "OOZE-SHIELD") {
       p.part.push_back(m);
     }
   }
@@ -170,7 +170,7 @@ TEST(PrimeTower, WithAnOozeShieldTheTowerKeepsClearOfTheShieldToo) {
   for (const test::GMove& m : s.g.moves) {
     if (!m.extrudes()) continue;
     if (m.feature == "PRIME-TOWER") p.tower.push_back(m);
-    if (m.feature == "SKIRT" && m.layer > 0) p.part.push_back(m);  // above the first layer, the shield's (;TYPE:SKIRT)
+    if (m.feature == "OOZE-SHIELD") p.part.push_back(m);  // the shield's, a feature of its own
   }
   ASSERT_FALSE(p.part.empty()) << "no shield found";
   EXPECT_GT(closest_approach(p) - 2 * kHalfWidth, 0.0);

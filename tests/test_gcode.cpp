@@ -543,13 +543,24 @@ TEST(Gcode, NumbersAreRoundedOnceWithoutNegativeZeroOrNaN) {
 }
 
 TEST(Gcode, WidthZeroSegmentsMoveWithoutExtruding) {
-  const Machine m = dual_machine();
+  Machine m = dual_machine();
+  m.comments = gcode::Comments::cura;  // Cura's ;TYPE: names
   const auto layers = tower({0});
-  const std::string text = [&] {
+  const auto written = [&](const Machine& machine) {
     const std::string file = temp_file("fill.gcode");
-    gcode::write_gcode(file, layers, m, {});
+    gcode::write_gcode(file, layers, machine, {});
     return slurp(file);
-  }();
+  };
+  const std::string text = written(m);
+  // PrusaSlicer's names for the same features, in the same order, each layer announced.
+  m.comments = gcode::Comments::prusa;
+  const std::string prusa = written(m);
+  EXPECT_EQ(count(prusa, ";LAYER_CHANGE\n;Z:"), count(prusa, ";LAYER:"));
+  EXPECT_LT(prusa.find(";TYPE:Wipe tower\n"), prusa.find(";TYPE:External perimeter\n"));
+  EXPECT_LT(prusa.find(";TYPE:External perimeter\n"), prusa.find(";TYPE:Perimeter\n"));
+  EXPECT_LT(prusa.find(";TYPE:Perimeter\n"), prusa.find(";TYPE:Internal infill\n"));
+  EXPECT_NE(prusa.find(";WIDTH:"), std::string::npos);
+  EXPECT_EQ(prusa.find(";TYPE:WALL-OUTER"), std::string::npos);
   // The fill's step from (9, -5) to (9, 5), bed (119, 105) -> (119, 115), at 40 mm/s.
   EXPECT_EQ(count(text, "G1 X119 Y115\n"), 1u) << text.substr(text.find(";TYPE:FILL"), 200);
   EXPECT_EQ(count(text, ";TYPE:PRIME-TOWER\n"), 1u);

@@ -211,7 +211,7 @@ class BodyWriter {
 
   void layer(const LayerPlan& layer, std::size_t index, int tool, bool first_of_tool, bool is_fan_layer,
              const LayerPlan* next, bool next_first_of_tool) {
-    begin_layer(index);
+    begin_layer(layer, index);
     const bool printing = has_segments(layer);
     LayerStart start;
     if (printing) {
@@ -265,10 +265,19 @@ class BodyWriter {
   };
 
   // A fresh layer: its moves start where the head is; with relative E, E counts from 0 again.
-  void begin_layer(std::size_t index) {
+  void begin_layer(const LayerPlan& layer, std::size_t index) {
     moves_.clear();
     inserts_.clear();
     x0_ = x_, y0_ = y_, z0_ = z_;
+    if (style_ == Comments::prusa) {
+      // PrusaSlicer's layer change, before the move up: the layer's top and its thickness.
+      std::string text = ";LAYER_CHANGE\n;Z:";
+      append_fixed(text, um(layer.z), 3);
+      text += "\n;HEIGHT:";
+      append_fixed(text, um(layer.height), 3);
+      insert(text + "\n");
+      last_width_ = -1;
+    }
     insert(";LAYER:" + std::to_string(index) + "\n");
     if (m_.relative_e) {
       insert("G92 E0\n");
@@ -462,7 +471,25 @@ class BodyWriter {
       if (hop) lift(z);
       if (static_cast<int>(path.feature) != feature) {
         feature = static_cast<int>(path.feature);
-        insert(std::string(";TYPE:") + toolpath::gcode_type_name(path.feature) + "\n");
+        insert(std::string(";TYPE:") + type_name(path.feature, style_) + "\n");
+      }
+      if (style_ == Comments::prusa) {
+        // The path's bead width as the viewers draw it: its mean over the extruding length.
+        double length = 0, area = 0;
+        for (std::size_t k = 0; k < n; ++k) {
+          if (!(path.width[k] > 0)) continue;
+          const Vec2& a = path.points[k];
+          const Vec2& b = path.points[(k + 1) % path.points.size()];
+          const double d = std::hypot(b[0] - a[0], b[1] - a[1]);
+          length += d, area += d * path.width[k];
+        }
+        const std::int64_t width = length > 0 ? um(area / length) : 0;
+        if (width > 0 && width != last_width_) {
+          std::string text = ";WIDTH:";
+          append_fixed(text, width, 3);
+          insert(text + "\n");
+          last_width_ = width;
+        }
       }
       const auto category = static_cast<std::uint8_t>(path.feature);
       for (std::size_t k = 0; k < n; ++k) {
@@ -525,9 +552,11 @@ class BodyWriter {
     }
   }
 
-  BodyInfo info_;
   const Machine& m_;
   EmitSummary& s_;
+  BodyInfo info_;
+  const Comments style_ = comment_style(m_);  // after m_: members are set in this order
+  std::int64_t last_width_ = -1;              // um: the last ;WIDTH: written in this layer
   std::vector<double> filament_area_;
   std::vector<double> retracted_;  // per tool: filament pulled back now, mm
   std::vector<bool> at_initial_;   // per tool: still at its first-layer temperature

@@ -28,6 +28,12 @@ namespace hatch3d::gcode {
 //                  its tool-change macros and puts the old tool to standby), M116 to wait
 enum class Flavour { marlin, griffin, klipper, reprapfirmware };
 
+// The comments viewers and hosts read: prusa (PrusaSlicer's and OrcaSlicer's G-code viewers:
+// ;LAYER_CHANGE, ;Z:, ;HEIGHT:, ;WIDTH: and ;TYPE: with PrusaSlicer's role names) or cura (;TYPE:
+// with Cura's names, as Cura's viewer and the Ultimaker firmware read them). Both keep ;LAYER:n,
+// which hosts (OctoPrint's layer display) count. automatic: cura for griffin, else prusa.
+enum class Comments { automatic, prusa, cura };
+
 struct Extruder {
   double nozzle_diameter = 0.4;      // mm
   double filament_diameter = 1.75;   // mm
@@ -46,6 +52,7 @@ struct Extruder {
 
 struct Machine {
   Flavour flavour = Flavour::marlin;
+  Comments comments = Comments::automatic;
   std::string name = "generic dual-extruder Marlin";
   double width = 220, depth = 220, height = 250;  // build volume, mm
   double origin_x = 110, origin_y = 110;  // where the layers' (0, 0) goes on the bed
@@ -69,6 +76,11 @@ struct Machine {
   std::string tool_change_code;
   std::vector<Extruder> extruders = std::vector<Extruder>(2);
 };
+
+// The comment style in force: `comments`, automatic resolved by the flavour.
+Comments comment_style(const Machine& machine);
+// A feature's ;TYPE: name in that style.
+const char* type_name(toolpath::Feature feature, Comments style);
 
 // Throws InputError(setting, reason) for absurd machines (and for plans with a tool it lacks).
 void validate(const Machine& machine);

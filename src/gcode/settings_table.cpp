@@ -21,6 +21,11 @@ const settings::Table<Machine>& settings_table() {
               {"reprapfirmware", Flavour::reprapfirmware}},
              "G-code dialect: marlin (RepRap/Marlin), griffin (Ultimaker 3/S5), klipper (tool changes through the "
              "printer's T<n> macros) or reprapfirmware (Duet: M568 tool temperatures, T<n> with its tool macros)");
+    t.choice("gcode_comments", &M::comments,
+             {{"auto", Comments::automatic}, {"prusa", Comments::prusa}, {"cura", Comments::cura}},
+             "comments for G-code viewers: prusa (;LAYER_CHANGE, ;Z:, ;HEIGHT:, ;WIDTH:, ;TYPE: with PrusaSlicer's role "
+             "names: PrusaSlicer's and OrcaSlicer's viewers), cura (;TYPE: with Cura's names) or auto (cura for griffin, "
+             "else prusa); ;LAYER:n in both");
     t.number("machine_width", &M::width, "mm", 10, 2000, "build plate size in X");
     t.number("machine_depth", &M::depth, "mm", 10, 2000, "build plate size in Y");
     t.number("machine_height", &M::height, "mm", 10, 2000, "build height in Z");

@@ -79,6 +79,7 @@ BeadRole role_of_type(std::string_view type) {
   for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   if (upper.find("TOWER") != std::string::npos) return BeadRole::prime_tower;  // ours, PrusaSlicer's "Wipe tower"
   if (starts_with(upper, "SKIRT")) return BeadRole::skirt;                     // ours, "Skirt/Brim"
+  if (upper.find("SHIELD") != std::string::npos) return BeadRole::skirt;       // the ooze shield: beside the part, not of it
   return BeadRole::part;
 }
 

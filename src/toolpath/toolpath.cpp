@@ -21,10 +21,6 @@ const char* feature_name(Feature feature) {
   return "UNKNOWN";
 }
 
-const char* gcode_type_name(Feature feature) {
-  return feature == Feature::ooze_shield ? feature_name(Feature::skirt) : feature_name(feature);
-}
-
 double bead_area(double width, double height) {
   constexpr double kPi = 3.14159265358979323846;
   if (width >= height) return kPi * 0.25 * height * height + height * (width - height);

@@ -28,9 +28,6 @@ enum class Feature : std::uint8_t { wall_outer, wall_inner, skin, fill, prime_to
 constexpr std::size_t kFeatureCount = 7;
 // The name reports use: WALL-OUTER, WALL-INNER, SKIN, FILL, PRIME-TOWER, SKIRT, OOZE-SHIELD.
 const char* feature_name(Feature feature);
-// The G-code ;TYPE: comment: the same, except that the ooze shield is SKIRT, the type Cura's
-// viewers and the Ultimaker firmware know for a wall beside the part (they have no shield type).
-const char* gcode_type_name(Feature feature);
 
 // One extrusion path. Segment i runs from points[i] to points[i + 1]; a closed path has one
 // more segment, from the last point back to the first.
