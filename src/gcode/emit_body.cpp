@@ -31,7 +31,6 @@ std::int64_t um(double mm) { return std::llround(mm * kUnitsPerMm); }
 double mm(std::int64_t units) { return static_cast<double>(units) / kUnitsPerMm; }
 std::int64_t feed(double mm_per_s) { return std::llround(mm_per_s * kFUnitsPerMmS); }
 
-
 struct Insert {
   std::size_t at;    // before moves[at]
   std::string text;  // whole lines
@@ -299,8 +298,8 @@ class BodyWriter {
     change.layer = index;
     change.z = layer.z;
     change.next_temperature = first_of_tool ? x.initial_temperature : x.print_temperature;
-    info_.layer_height = layer.height;
     change.previous_standby_temperature = ox.standby_temperature;
+    info_.layer_height = layer.height;
     const ToolChangeText text = tool_change_code(m_, info_, change);
     insert(text.select);
     if (!m_.relative_e) {

@@ -70,8 +70,9 @@ struct Machine {
   double fan_speed = 1.0;        // 0..1, from fan_layer on
   int fan_layer = 1;
   std::string start_code, end_code;  // with {placeholders}, see start_end_code.cpp
-  // Replaces the flavour's tool selection and temperatures at a change (retraction, lift and the
-  // E reset stay hatch3d's), with {previous}, {next}, {layer}, {z}, {next_temperature},
+  // Replaces the flavour's tool selection and temperatures at a change (retraction, lift, the E
+  // reset and, on reprapfirmware, setting back the standby temperature its pre-heat raised stay
+  // hatch3d's), with {previous}, {next}, {layer}, {z}, {next_temperature},
   // {previous_standby_temperature} and the start code's placeholders; empty: the flavour's.
   std::string tool_change_code;
   std::vector<Extruder> extruders = std::vector<Extruder>(2);

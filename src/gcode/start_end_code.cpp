@@ -159,6 +159,10 @@ ToolChangeText tool_change_code(const Machine& m, const BodyInfo& info, const To
                            {"z", number(c.z)},
                            {"next_temperature", temperature(c.next_temperature)},
                            {"previous_standby_temperature", temperature(c.previous_standby_temperature)}});
+    // On RepRapFirmware the pre-heat raised the next tool's standby temperature: set it back,
+    // whatever the macro does, so that the tool cools when it goes to standby again.
+    if (m.flavour == Flavour::reprapfirmware)
+      t.temperatures = "M568 P" + next + " R" + temperature(m.extruders[static_cast<std::size_t>(c.next)].standby_temperature) + "\n";
     return t;
   }
   switch (m.flavour) {
