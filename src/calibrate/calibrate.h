@@ -2,10 +2,11 @@
 // Stage 9, calibration: from what a calibration print's patches measured to the tone curves
 // slicing inverts (tone::Calibration).
 //
-// Input: a layout (each patch's id, the surface it lies on and the white share it asked for) and
-// measurements (each patch's L*, from a colorimeter as CSV). Output: one curve per surface (slope
+// Input: a layout (each patch's id, the surface it lies on and the white share it asked for, and
+// where the print's markers are) and measurements (each patch's L*: from a photo or scan through
+// its markers, from a render, or from a colorimeter as CSV). Output: one curve per surface (slope
 // and facing) of L*/100 against the share, monotone and smoothed, and each patch's residual.
-// It knows the tone stage and none after it.
+// It knows the tone, texture (images) and render (pictures) stages and none after them.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -58,12 +59,14 @@ struct Layout {
   double layer_height_mm = 0, dark_lightness = 0, light_lightness = 0;
 };
 
-// The calibration object: a row of blocks, one per requested share (0, 0.1, .. 1), each of the
-// same profile: a front wall, 60, 45 and 30 degree slopes facing up, a top, and at the back 60, 45
-// and 30 degree slopes facing down (overhangs), each face band 4 or 5.3 mm tall. Each block's
-// faces have one grey (material "share_NN") whose tone, through `model` (the print's tone model
-// without calibration), asks for the block's share. As OBJ and MTL text (`mtl_name` the OBJ's
-// mtllib) and the layout of its patches, placed.
+// The calibration object: a row of blocks of 4 mm, one per requested share (0, 0.1, .. 1), each of
+// the same profile: a front wall, 60, 45 and 30 degree slopes facing up, a top, and at the back 60,
+// 45 and 30 degree slopes facing down (overhangs), every face band at least 5.2 mm tall; at each
+// end a marker block with an ArUco marker (ids 0 .. 15, 4 x 4 dictionary, cells of 0.7 mm) on
+// each face. Each share block's faces have one grey (material "share_NN") whose tone, through
+// `model` (the print's tone model without calibration), asks for the block's share. As OBJ and
+// MTL text (`mtl_name` the OBJ's mtllib) and the layout of its patches and markers, placed.
+// Needs the OpenCV plugin (marker_cells); throws InputError without it.
 struct CalibrationObject {
   std::string obj, mtl;
   Layout layout;
@@ -71,13 +74,14 @@ struct CalibrationObject {
 };
 CalibrationObject calibration_object(const tone::ToneMap& model, const std::string& mtl_name);
 
-// The sag sweep of the paper's experiment: a wall 30 x 3 mm, 17 bands of 1 mm from the bed up,
+// The sag sweep of the paper's experiment: a wall 30 x 3 mm (with a marker block at each end of its
+// front: 41.2 mm in all), 17 bands of 1 mm from the bed up,
 // band k with white layers pushed out and black ones in by k x 0.01 mm (0 .. 0.16), printed with
 // the settings sag_sweep_settings gives (eq. 1 alone, with a sag ratio that makes share 1 the
 // largest amplitude). Each band's grey is the share that asks for its amplitude; the layout's
 // patches are the bands' fronts (amplitude_mm set), with the layer height and the filaments'
-// lightness. Measured (L* per band, seen square on from the front), calibrate fit turns it into
-// a sag table.
+// lightness, and the two markers (ids 0 and 1). Measured (L* per band, seen square on from the
+// front: a photo, preview --measure or a colorimeter), calibrate fit turns it into a sag table.
 CalibrationObject calibration_sweep(const tone::ToneMap& model, const std::string& mtl_name, double layer_height_mm);
 // The "key=value" overrides the sweep is sliced with at `layer_height_mm`: eq. 1 alone
 // (hatch_blend=sum, tone_model=paper, no diagonal weight), sag_ratio = 2 x 0.16 mm / h, no sag table.
