@@ -50,6 +50,9 @@ hatch3d_test(test_cli_gcode SOURCES test_cli_gcode.cpp cli_run.h gcoder.h LIBS n
 add_dependencies(test_cli_gcode hatch3d)
 target_compile_definitions(test_cli_gcode PRIVATE HATCH3D_PRINTRUN_PATH="${HATCH3D_PRINTRUN_DIR}"
   HATCH3D_GCODE_READ="${CMAKE_CURRENT_SOURCE_DIR}/gcode_read.py")
+# The HTML pages in Debian's chromium, headless.
+hatch3d_test(test_pages_browser SOURCES test_pages_browser.cpp cli_run.h LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_pages_browser hatch3d)
 hatch3d_test(test_cli_flavours SOURCES test_cli_flavours.cpp cli_run.h gcoder.h LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_flavours hatch3d)
 target_compile_definitions(test_cli_flavours PRIVATE HATCH3D_PRINTRUN_PATH="${HATCH3D_PRINTRUN_DIR}"

@@ -106,9 +106,12 @@ std::string layer_page(const std::string& kind, const std::string& title, const 
          "body{margin:0;font-family:sans-serif;background:#202020;color:#eee}\n"
          "header{display:flex;gap:12px;align-items:center;padding:8px 12px;height:40px;box-sizing:border-box}\n"
          "header input{flex:1}\n"
+         "header{position:relative;z-index:1;background:#202020}\n"
+         "main{touch-action:none;cursor:grab}\n"
          ".layer svg{display:block;margin:auto;width:auto;height:calc(100vh - 48px);max-width:100vw}\n" +
          extras.style + "</style>\n</head>\n<body>\n";
-  out += "<header><span>" + t + "</span><input type=\"range\" id=\"slider\" min=\"0\" max=\"" +
+  out += "<header><span>" + t + "</span><span title=\"wheel or + - to zoom, drag or arrows to pan, 0 to reset, "
+         "Page Up / Page Down or [ ] for the layer\">&#8982;</span><input type=\"range\" id=\"slider\" min=\"0\" max=\"" +
          std::to_string(layers.empty() ? 0 : layers.size() - 1) + "\" value=\"0\" step=\"1\"><span id=\"label\"></span>" +
          extras.header + "</header>\n";
   out += "<main>\n";
@@ -139,7 +142,58 @@ std::string layer_page(const std::string& kind, const std::string& title, const 
          "  if (layers.length) history.replaceState(null, '', '#' + layers[Number(slider.value)].dataset.index);\n"
          "});\n"
          "window.addEventListener('hashchange', from_address);\n"
-         "from_address();\n" +
+         "from_address();\n"
+         // Zoom and pan, one view for every layer (so that a layer change keeps the place looked
+         // at): the wheel zooms about the cursor, a drag pans, + and - zoom, the arrows pan, 0
+         // resets, Page Up / Page Down (or [ and ]) change the layer. 0.1 mm offsets need about x20.
+         "const main = document.querySelector('main');\n"
+         "const view = {s: 1, x: 0, y: 0};\n"
+         "function apply() {\n"
+         "  main.style.transformOrigin = '0 0';\n"
+         "  main.style.transform = `translate(${view.x}px, ${view.y}px) scale(${view.s})`;\n"
+         "  main.dataset.zoom = view.s.toFixed(3);\n"
+         "}\n"
+         "function zoom(f, cx, cy) {\n"
+         "  const s = Math.min(200, Math.max(1, view.s * f));\n"
+         "  view.x = cx - (cx - view.x) * s / view.s;\n"
+         "  view.y = cy - (cy - view.y) * s / view.s;\n"
+         "  view.s = s;\n"
+         "  if (s === 1) view.x = view.y = 0;\n"
+         "  apply();\n"
+         "}\n"
+         "main.style.overflow = 'visible';\n"
+         "document.body.style.overflow = 'hidden';\n"
+         "main.addEventListener('wheel', (e) => {\n"
+         "  e.preventDefault();\n"
+         "  const r = main.parentElement.getBoundingClientRect();\n"
+         "  zoom(Math.exp(-e.deltaY / 300), e.clientX - r.left, e.clientY - r.top - main.offsetTop);\n"
+         "}, {passive: false});\n"
+         "let drag = null;\n"
+         "main.addEventListener('pointerdown', (e) => { drag = {x: e.clientX - view.x, y: e.clientY - view.y}; });\n"
+         "window.addEventListener('pointermove', (e) => {\n"
+         "  if (!drag) return;\n"
+         "  view.x = e.clientX - drag.x; view.y = e.clientY - drag.y; apply();\n"
+         "});\n"
+         "window.addEventListener('pointerup', () => { drag = null; });\n"
+         "function step(d) {\n"
+         "  const i = Math.min(layers.length - 1, Math.max(0, Number(slider.value) + d));\n"
+         "  slider.value = i;\n"
+         "  slider.dispatchEvent(new Event('input'));\n"
+         "}\n"
+         "window.addEventListener('keydown', (e) => {\n"
+         "  if (e.target === slider && (e.key.startsWith('Arrow') || e.key.startsWith('Page'))) return;\n"
+         "  const c = {x: innerWidth / 2, y: innerHeight / 2};\n"
+         "  const moves = {ArrowLeft: [60, 0], ArrowRight: [-60, 0], ArrowUp: [0, 60], ArrowDown: [0, -60]};\n"
+         "  if (e.key === '+' || e.key === '=') zoom(1.25, c.x, c.y);\n"
+         "  else if (e.key === '-') zoom(0.8, c.x, c.y);\n"
+         "  else if (e.key === '0') { view.s = 1; view.x = view.y = 0; apply(); }\n"
+         "  else if (moves[e.key]) { view.x += moves[e.key][0]; view.y += moves[e.key][1]; apply(); }\n"
+         "  else if (e.key === 'PageUp' || e.key === ']') step(1);\n"
+         "  else if (e.key === 'PageDown' || e.key === '[') step(-1);\n"
+         "  else return;\n"
+         "  e.preventDefault();\n"
+         "});\n"
+         "apply();\n" +
          extras.script + "</script>\n</body>\n</html>\n";
   return out;
 }
