@@ -47,6 +47,20 @@ double printed(double f, const tone::Surface& s) {
   return colour::lightness_of_luminance(y);
 }
 
+// The printer's truth as curves, `steps` + 1 shares on each surface of the calibration print (the
+// wall, 60, 45 and 30 degree slopes up and down, the top).
+tone::Calibration printed_curves(int steps) {
+  tone::Calibration c;
+  for (const auto& [slope, up] : std::vector<std::pair<double, bool>>{
+           {90, true}, {0, true}, {30, true}, {45, true}, {60, true}, {30, false}, {45, false}, {60, false}}) {
+    tone::CalibrationCurve curve{slope, up, {}, {}};
+    for (int k = 0; k <= steps; ++k)
+      curve.share.push_back(k / double(steps)), curve.lightness.push_back(printed(k / double(steps), {slope, up}));
+    c.curves.push_back(curve);
+  }
+  return c;
+}
+
 // A layout with 11 shares on walls, on 30, 45 and 60 degree slopes facing up and down, and on tops.
 calibrate::Layout calibration_layout() {
   calibrate::Layout layout;
@@ -216,13 +230,7 @@ TEST(SlopeAwareBlend, NoSeamAsASurfaceTurnsThroughEverySlope) {
   }
   // A calibration measured at the paper's surfaces: the wall, 60, 45, 30 degrees and the top, up
   // and down, each its own curve.
-  tone::Calibration c;
-  for (const auto& [slope, up] : std::vector<std::pair<double, bool>>{
-           {90, true}, {0, true}, {30, true}, {45, true}, {60, true}, {30, false}, {45, false}, {60, false}}) {
-    tone::CalibrationCurve curve{slope, up, {}, {}};
-    for (int k = 0; k <= 10; ++k) curve.share.push_back(k / 10.0), curve.lightness.push_back(printed(k / 10.0, {slope, up}));
-    c.curves.push_back(curve);
-  }
+  const tone::Calibration c = printed_curves(10);
   for (const double target : {0.35, 0.6, 0.85}) {
     double previous = 0, worst = 0, at = 0;
     for (int k = -1800; k <= 1800; ++k) {
@@ -363,13 +371,7 @@ TEST(CalibrationRoundTrip, ASimulatedPrinterIsMeasuredFittedAndPrintsItsTargetsW
   std::filesystem::create_directories(dir);
   const std::string layers = " --set layer_height=0.2 --set first_layer_height=0.2 -q";
   // The printer's truth as curves (21 shares per surface).
-  tone::Calibration truth;
-  for (const auto& [slope, up] : std::vector<std::pair<double, bool>>{
-           {90, true}, {0, true}, {30, true}, {45, true}, {60, true}, {30, false}, {45, false}, {60, false}}) {
-    tone::CalibrationCurve c{slope, up, {}, {}};
-    for (int k = 0; k <= 20; ++k) c.share.push_back(k / 20.0), c.lightness.push_back(printed(k / 20.0, {slope, up}));
-    truth.curves.push_back(c);
-  }
+  const tone::Calibration truth = printed_curves(20);
   const std::string truth_path = dir + "/truth.json";
   std::ofstream(truth_path) << tone::calibration_json(truth);
   const std::string calib = dir + "/calib.gcode", layout_path = dir + "/calib.layout.json";

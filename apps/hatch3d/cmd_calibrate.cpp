@@ -205,8 +205,8 @@ Command add_calibrate_command(CLI::App& app) {
                   "together (a patch measured twice is averaged)");
   fit->add_option("--photo", o->photos,
                   "A photo or scan of the print (PNG, JPEG, or any format OpenImageIO reads; sRGB unless the file says "
-                  "linear), each face to be measured seen square on (within 14 degrees) with its two markers; several are "
-                  "read together. Beside the result OUT.PHOTO.png shows what was measured");
+                  "linear), the face to be measured seen square on (within 10 degrees; a scan of one face, within 20, with "
+                  "both its markers); several are read together. Beside the result OUT.PHOTO.png shows what was measured");
   fit->add_option("-o,--output", o->output, "The calibration to write (tone.json): give it to slice with --calibration")
       ->required();
   fit->add_flag("-q,--quiet", o->quiet, "Print no warnings or summary");

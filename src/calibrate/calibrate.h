@@ -142,9 +142,11 @@ std::vector<Measurement> measure_patches(const Layout& layout, const render::Cam
 
 // A photo (or scan) of the calibration print, measured: its markers found, each face that has a
 // marker rectified by the homography from the face's plane (mm) to the photo (pixels) that its
-// markers give, and the patches of each face seen square on (within 14 degrees, judged by how
-// unequally the homography stretches the face's two directions) averaged over their middle half
-// in each direction (away from the edges, where the next block's grey bleeds in).
+// markers give (or, with four markers or more on two faces, the camera their corners place), and
+// the patches of the one face seen most square on (within 10 degrees, the next at least 7.5
+// farther; a scan's face within 20, judged by how unequally its homography stretches the face's
+// two directions) averaged over their middle half in each direction (away from the edges, where
+// the next block's grey bleeds in).
 struct PhotoFace {
   std::string face;
   std::vector<int> markers_found;

@@ -22,6 +22,7 @@
 #include "calibrate/calibrate.h"
 #include "core/colour.h"
 #include "core/setting_table.h"
+#include "internal/marker_geometry.h"
 #include "internal/obj_writer.h"
 
 namespace hatch3d::calibrate {
@@ -34,12 +35,12 @@ constexpr int kShares = 11;          // 0, 0.1, .. 1
 constexpr double kBlockWidth = 4;    // mm along x
 constexpr double kHeight = 16;       // mm: the top
 constexpr double kBand = kHeight / 3;  // mm: each back band's height
-// A marker: 6 x 6 cells of 0.7 mm (its 4 x 4 bits and black border), a white margin of one cell
-// left and right (the marker block is 8 cells wide) and of at least 0.5 mm above and below.
-constexpr double kCell = 0.7;
-constexpr int kMarkerCells = 6;
-constexpr double kMarkerBlock = (kMarkerCells + 2) * kCell;
-constexpr double kLeastBand = kMarkerCells * kCell + 2 * 0.5;  // 5.2 mm: the wall and the front slopes
+// A band holds a marker (internal/marker_geometry.h) with a white margin of at least 0.5 mm above
+// and below.
+constexpr double kCell = detail::kMarkerCell;
+using detail::kMarkerBlock;
+using detail::kMarkerCells;
+constexpr double kLeastBand = detail::kMarkerSide + 2 * 0.5;  // 5.2 mm: the wall and the front slopes
 constexpr double kDegrees = 3.14159265358979323846 / 180;
 
 struct ProfileEdge {

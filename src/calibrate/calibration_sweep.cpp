@@ -13,6 +13,7 @@
 #include "calibrate/calibrate.h"
 #include "core/colour.h"
 #include "core/setting_table.h"
+#include "internal/marker_geometry.h"
 #include "internal/obj_writer.h"
 
 namespace hatch3d::calibrate {
@@ -22,11 +23,10 @@ constexpr int kBands = 17;              // amplitudes 0, 0.01 .. 0.16 mm
 constexpr double kStep = 0.01;          // mm
 constexpr double kLargest = kStep * (kBands - 1);
 constexpr double kWidth = 30, kDepth = 3, kBandHeight = 1;  // mm
-// A marker at each end of the front, as on the tone patches' object: 6 x 6 cells of 0.7 mm in a
-// block of 8 cells.
-constexpr double kCell = 0.7;
-constexpr int kMarkerCells = 6;
-constexpr double kMarkerBlock = (kMarkerCells + 2) * kCell;
+// A marker at each end of the front, as on the tone patches' object (internal/marker_geometry.h).
+constexpr double kCell = detail::kMarkerCell;
+using detail::kMarkerBlock;
+using detail::kMarkerCells;
 
 using detail::obj_number;
 using detail::ObjWriter;

@@ -13,6 +13,7 @@
 
 #include "calibrate/calibrate.h"
 #include "core/error.h"
+#include "internal/marker_geometry.h"
 
 namespace hatch3d::calibrate {
 namespace {
@@ -156,9 +157,6 @@ PhotoMeasurement measure_photo(const Layout& layout, const texture::Photo& photo
   if (layout.markers.empty())
     throw InputError(where, "the layout has no markers (written before calibrate print drew them?): measure its print with a colorimeter (--measurements), or print it again");
   const std::size_t pixel_count = photo.lightness.size();
-  std::size_t clipped = 0;
-  for (const auto c : photo.clipped) clipped += c;
-
   std::vector<std::uint8_t> grey(pixel_count);
   for (std::size_t k = 0; k < pixel_count; ++k) grey[k] = static_cast<std::uint8_t>(std::lround(255 * std::clamp(photo.lightness[k], 0.0f, 1.0f)));
   PhotoMeasurement out;
@@ -166,12 +164,17 @@ PhotoMeasurement measure_photo(const Layout& layout, const texture::Photo& photo
   const std::string size_text = std::to_string(photo.width) + " x " + std::to_string(photo.height) + " px";
   if (out.markers.empty()) {
     if (std::min(photo.width, photo.height) < 200)
-      throw InputError(where, "no marker found: the photo is too small (" + size_text + "); the print's 4.2 mm markers need 25 px or more each");
+      throw InputError(where, "no marker found: the photo is too small (" + size_text + "); the print's " +
+                                  number(detail::kMarkerSide, 1) + " mm markers need " + number(kLeastMarkerPx, 0) +
+                                  " px or more each");
+    std::size_t clipped = 0;
+    for (const auto c : photo.clipped) clipped += c;
     if (static_cast<double>(clipped) > 0.25 * static_cast<double>(pixel_count))
       throw InputError(where, "no marker found: the photo is overexposed (" + number(100.0 * static_cast<double>(clipped) / static_cast<double>(pixel_count), 0) +
                                   "% of its pixels clipped white); take it darker");
     throw InputError(where, "no marker found (" + size_text +
-                                "): the calibration print's markers must be in the picture, sharp, lit evenly and at least 25 px across");
+                                "): the calibration print's markers must be in the picture, sharp, lit evenly and at least " +
+                                number(kLeastMarkerPx, 0) + " px across");
   }
 
   std::map<int, const Marker*> by_id;
@@ -329,12 +332,11 @@ PhotoMeasurement measure_photo(const Layout& layout, const texture::Photo& photo
       if (worst > 0.15 * side_px)
         throw InputError(where, "the markers on the " + face + " face do not lie where the layout puts them (" + number(worst, 0) +
                                     " px off): is the layout of this print?");
-      const auto s = stretch(h, centre);
-      // A plane seen at angle a from square on is foreshortened by cos a across the line of sight.
-      f.angle_deg = std::acos(std::clamp(s[1] / s[0], 0.0, 1.0)) * 180 / kPi;
     }
     const auto s = stretch(h, centre);
     f.px_per_mm = std::sqrt(s[0] * s[1]);
+    // A plane seen at angle a from square on is foreshortened by cos a across the line of sight.
+    if (!spatial) f.angle_deg = std::acos(std::clamp(s[1] / s[0], 0.0, 1.0)) * 180 / kPi;
     seen.push_back({f, h, plane, &markers, &face_patches});
   }
   if (seen.empty()) throw InputError(where, missing.empty() ? "no face with patches has a marker found" : missing);

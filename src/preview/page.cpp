@@ -107,7 +107,7 @@ std::string layer_page(const std::string& kind, const std::string& title, const 
          "header{display:flex;gap:12px;align-items:center;padding:8px 12px;height:40px;box-sizing:border-box}\n"
          "header input{flex:1}\n"
          "header{position:relative;z-index:1;background:#202020}\n"
-         "main{touch-action:none;cursor:grab}\n"
+         "body{overflow:hidden}\nmain{touch-action:none;cursor:grab;overflow:visible}\n"
          ".layer svg{display:block;margin:auto;width:auto;height:calc(100vh - 48px);max-width:100vw}\n" +
          extras.style + "</style>\n</head>\n<body>\n";
   out += "<header><span>" + t + "</span><span title=\"wheel or + - to zoom, drag or arrows to pan, 0 to reset, "
@@ -161,8 +161,7 @@ std::string layer_page(const std::string& kind, const std::string& title, const 
          "  if (s === 1) view.x = view.y = 0;\n"
          "  apply();\n"
          "}\n"
-         "main.style.overflow = 'visible';\n"
-         "document.body.style.overflow = 'hidden';\n"
+
          "main.addEventListener('wheel', (e) => {\n"
          "  e.preventDefault();\n"
          "  const r = main.parentElement.getBoundingClientRect();\n"

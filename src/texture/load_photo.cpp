@@ -18,12 +18,7 @@ class PhotoSink : public detail::ImageSink {
   explicit PhotoSink(Photo& photo) : photo_(photo) {}
 
   void header(const detail::ImageHeader& h) override {
-    if (h.width <= 0 || h.height <= 0) throw detail::ImageError("image has zero size");
-    if (h.channels < 1 || h.channels > 4) throw detail::ImageError("image has no usable channels");
-    constexpr std::size_t kMaxPixels = std::size_t(1) << 27;
-    if (std::size_t(h.width) * std::size_t(h.height) > kMaxPixels)
-      throw detail::ImageError("image of " + std::to_string(h.width) + " x " + std::to_string(h.height) +
-                               " pixels is larger than the 134 megapixels a photo may have");
+    detail::check_header(h, "a photo");
     channels_ = h.channels;
     photo_.width = h.width;
     photo_.height = h.height;

@@ -43,6 +43,16 @@ std::string embedded_filename(const mesh::TextureRef& texture) {
 
 }  // namespace
 
+void detail::check_header(const ImageHeader& h, const char* what) {
+  if (h.width <= 0 || h.height <= 0) throw ImageError("image has zero size");
+  if (h.channels < 1 || h.channels > 4) throw ImageError("image has no usable channels");
+  constexpr std::size_t kMaxPixels = std::size_t(1) << 27;
+  if (std::size_t(h.width) * std::size_t(h.height) > kMaxPixels) {
+    throw ImageError("image of " + std::to_string(h.width) + " x " + std::to_string(h.height) +
+                     " pixels is larger than the 134 megapixels " + what + " may have");
+  }
+}
+
 std::string detail::one_line(std::string message) {
   for (char& c : message)
     if (c == '\n' || c == '\r') c = ' ';
@@ -69,14 +79,7 @@ class ToneSink : public detail::ImageSink {
       : image_(image), source_(source), tint_(tint) {}
 
   void header(const ImageHeader& h) override {
-    if (h.width <= 0 || h.height <= 0) throw ImageError("image has zero size");
-    if (h.channels < 1 || h.channels > 4) throw ImageError("image has no usable channels");
-    // A header can claim any size: refuse what cannot be meant for a texture (512 MB of tones).
-    constexpr std::size_t kMaxPixels = std::size_t(1) << 27;
-    if (std::size_t(h.width) * std::size_t(h.height) > kMaxPixels) {
-      throw ImageError("image of " + std::to_string(h.width) + " x " + std::to_string(h.height) +
-                       " pixels is larger than the 134 megapixels a texture may have");
-    }
+    detail::check_header(h, "a texture");
     channels_ = h.channels;
     image_.width = h.width;
     image_.height = h.height;

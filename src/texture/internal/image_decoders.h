@@ -53,6 +53,11 @@ bool decode_pnm(ImageBytes bytes, ImageSink& sink);  // binary P5 (grey) and P6 
 // reader. Throws ImageError, also when the plugin cannot be found.
 void decode_with_openimageio(const std::string& filename, ImageBytes bytes, ImageSink& sink);
 
+// A header a sink can take: a size, 1 to 4 channels, at most 134 megapixels (a header can claim
+// any size: what cannot be meant is refused before 512 MB of floats are asked for). `what` names
+// the image for the message ("a texture", "a photo"). Throws ImageError.
+void check_header(const ImageHeader& header, const char* what);
+
 // Error texts of the decoders may span several lines; InputError reasons are one line.
 std::string one_line(std::string message);
 
