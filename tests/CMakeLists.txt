@@ -17,6 +17,7 @@ endfunction()
 
 hatch3d_test(test_mesh SOURCES test_mesh_load.cpp test_mesh_validate.cpp test_mesh_off.cpp obj_text.h
   LIBS hatch3d_mesh nlohmann_json::nlohmann_json assimp::assimp)
+hatch3d_test(test_node_transforms SOURCES test_node_transforms.cpp LIBS hatch3d_mesh nlohmann_json::nlohmann_json)
 hatch3d_test(test_surface_mesh SOURCES test_surface_mesh.cpp LIBS hatch3d_mesh)
 # White-box tests of a stage's internal/ headers: only these reach past the public headers.
 target_include_directories(test_surface_mesh PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -2,6 +2,7 @@ add_library(hatch3d_mesh STATIC
   load_mesh.cpp
   import_obj.cpp
   import_assimp.cpp
+  read_gltf1_nodes.cpp
   import_off.cpp
   triangulate_polygon.cpp
   resolve_texture_path.cpp

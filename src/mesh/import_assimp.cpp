@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Every format but OBJ through assimp. Polygons are read untriangulated (we triangulate them
 // the same way as OBJ's); node transforms are applied in double; points and lines are skipped.
+// glTF 1.0 nodes take their matrices from read_gltf1_nodes (assimp 5.2 composes them wrongly).
 #include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
+#include <assimp/commonMetaData.h>
 #include <assimp/LogStream.hpp>
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
@@ -13,6 +15,7 @@
 #include <cmath>
 #include <limits>
 #include <filesystem>
+#include <optional>
 #include <set>
 
 #include "core/error.h"
@@ -21,7 +24,7 @@
 namespace hatch3d::mesh::detail {
 namespace {
 
-using Matrix = std::array<std::array<double, 4>, 4>;
+using Matrix = Matrix4;
 
 Matrix to_double(const aiMatrix4x4& m) {
   return {{{m.a1, m.a2, m.a3, m.a4}, {m.b1, m.b2, m.b3, m.b4}, {m.c1, m.c2, m.c3, m.c4}, {m.d1, m.d2, m.d3, m.d4}}};
@@ -141,6 +144,21 @@ struct SceneReader {
   std::size_t skipped_primitives = 0;
   std::vector<Vec3> corners;
   std::vector<std::array<std::uint32_t, 3>> local;
+  const std::vector<Gltf1Node>* gltf1_nodes = nullptr;  // glTF 1.0: the nodes in read_node's order
+  std::size_t next_gltf1_node = 0;
+
+  // The node's local matrix: assimp's, or for glTF 1.0 the spec's, after checking that the two
+  // walks meet the same node (ids longer than an aiString holds are not compared).
+  Matrix local_matrix(const aiNode& node) {
+    if (gltf1_nodes == nullptr) return to_double(node.mTransformation);
+    const Gltf1Node* n = next_gltf1_node < gltf1_nodes->size() ? &(*gltf1_nodes)[next_gltf1_node++] : nullptr;
+    if (n == nullptr || n->children != node.mNumChildren ||
+        (n->id.size() < sizeof(node.mName.data) && n->id != node.mName.C_Str())) {
+      throw InputError(path, "glTF 1.0: assimp's node tree differs from the file's at node \"" +
+                                 std::string(node.mName.C_Str()) + "\"");
+    }
+    return n->local;
+  }
 
   void read_materials() {
     for (unsigned i = 0; i < scene.mNumMaterials; ++i) {
@@ -193,7 +211,7 @@ struct SceneReader {
     if (!ancestors.insert(&node).second || ancestors.size() > 1024) {
       throw InputError(path, "the node hierarchy is cyclic or deeper than 1024 levels");
     }
-    const Matrix transform = multiply(parent, to_double(node.mTransformation));
+    const Matrix transform = multiply(parent, local_matrix(node));
     for (unsigned i = 0; i < node.mNumMeshes; ++i) {
       if (node.mMeshes[i] >= scene.mNumMeshes) throw InputError(path, "a node refers to a missing mesh");
       read_mesh(*scene.mMeshes[node.mMeshes[i]], transform);
@@ -274,6 +292,11 @@ struct SceneReader {
 }  // namespace
 
 FileConventions import_assimp(const std::string& path, TexturedMesh& out) {
+  const std::string ext = lower_extension(path);
+  const bool gltf = ext == "gltf" || ext == "glb";
+  // Before assimp, which overflows its stack on a cyclic glTF 1.0 node tree.
+  std::optional<std::vector<Gltf1Node>> gltf1_nodes;
+  if (gltf) gltf1_nodes = read_gltf1_nodes(path, ext == "glb");
   Assimp::Importer importer;
   // Points and lines cannot be printed as surfaces; keep them out of the scene.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
@@ -303,14 +326,22 @@ FileConventions import_assimp(const std::string& path, TexturedMesh& out) {
     throw InputError(path, "no faces (the file holds no complete mesh)");
   }
 
-  const std::string ext = lower_extension(path);
-  SceneReader reader{path, *scene, out, std::filesystem::path(path).parent_path().string(), ext == "gltf" || ext == "glb",
-                     {}, 0, {}, {}};
+  // Which importer read the file: assimp's glTF 1.0 one records a version starting with "1".
+  aiString version;
+  const bool read_as_gltf1 = gltf && scene->mMetaData != nullptr &&
+                             scene->mMetaData->Get(AI_METADATA_SOURCE_FORMAT_VERSION, version) && version.C_Str()[0] == '1';
+  if (read_as_gltf1 && !gltf1_nodes) throw InputError(path, "glTF 1.0: cannot read the nodes' transforms from the JSON");
+
+  SceneReader reader{path, *scene, out, std::filesystem::path(path).parent_path().string(), gltf,
+                     {}, 0, {}, {}, read_as_gltf1 ? &*gltf1_nodes : nullptr, 0};
   reader.read_materials();
   std::set<const aiNode*> ancestors;
   Matrix identity{};
   for (int i = 0; i < 4; ++i) identity[i][i] = 1.0;
   reader.read_node(*scene->mRootNode, identity, ancestors);
+  if (read_as_gltf1 && reader.next_gltf1_node != gltf1_nodes->size()) {
+    throw InputError(path, "glTF 1.0: assimp's node tree has fewer nodes than the file's scene");
+  }
   if (reader.skipped_primitives > 0) {
     out.report.warnings.push_back("skipped " + std::to_string(reader.skipped_primitives) + " points and lines");
   }

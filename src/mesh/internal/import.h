@@ -3,8 +3,11 @@
 // TexturedMesh "soup": triangles in file order, positions as the file gives them (not yet
 // welded, scaled or placed), per-corner UVs, materials and textures with resolved paths.
 #pragma once
+#include <array>
 #include <chrono>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "mesh/mesh.h"
 
@@ -42,6 +45,23 @@ FileConventions import_obj(const std::string& path, TexturedMesh& out);
 FileConventions import_off(const std::string& path, TexturedMesh& out);
 // Everything else through assimp (glTF 2.0, PLY, STL, 3MF, OFF, COLLADA, ...).
 FileConventions import_assimp(const std::string& path, TexturedMesh& out);
+
+// A 4 x 4 matrix by rows, applied to column vectors (p' = M p), as assimp's aiMatrix4x4.
+using Matrix4 = std::array<std::array<double, 4>, 4>;
+
+// One aiNode of assimp 5.2's glTF 1.0 importer: the node's id (the aiNode's name), its number
+// of children, and its local matrix as the spec composes it.
+struct Gltf1Node {
+  std::string id;
+  std::size_t children = 0;
+  Matrix4 local{};
+};
+
+// The nodes of a glTF 1.0 file (`binary`: a .glb) in the order assimp 5.2 makes aiNodes of them
+// (depth first, parent first; a synthetic "ROOT" above several scene nodes), with their local
+// matrices T·R·S per the spec (assimp composes R·S·T). Nothing when the file is not glTF 1.0 or
+// its JSON does not parse. Throws InputError for malformed transforms or node references, cycles.
+std::optional<std::vector<Gltf1Node>> read_gltf1_nodes(const std::string& path, bool binary);
 
 // Appends the triangles of a polygon as corner positions 0..n-1: ear clipping in the plane its
 // Newell normal faces most; a polygon that overlaps itself gets its remaining corners clipped
