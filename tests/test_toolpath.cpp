@@ -136,6 +136,7 @@ TEST(Toolpath, SkinOnlyNearTopAndBottomInfillBetween) {
 
 TEST(Toolpath, HorizontalHatchingWidthsAndSpeedsFromLightness) {
   ToolpathSettings s = no_tower();
+  s.max_deviation = 0;  // the samples themselves (simplified, the equal ones of a flat tone merge)
   const double L = 0.25;
   const SkinLightness grey = [L](double, double, double, bool) { return std::optional<double>(L); };
   const auto plans = plan_toolpaths(prism({square(0, 0, 20)}, 12), grey, s);

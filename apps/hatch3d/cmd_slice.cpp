@@ -26,6 +26,7 @@
 #include "gcode/gcode.h"
 #include "hatch/hatch.h"
 #include "preview/outlines.h"
+#include "render/render.h"
 #include "slice/slice.h"
 #include "toolpath/toolpath.h"
 
@@ -39,8 +40,15 @@ nlohmann::json summary_json(const gcode::EmitSummary& s) {
   features["TRAVEL"] = s.travel_time_s;
   features["RETRACT"] = s.retract_time_s;
   features["TOOL-CHANGE"] = s.tool_change_time_s;
-  return {{"estimated_time_s", s.time_s}, {"time_per_feature_s", features}, {"tool_changes", s.tool_changes},
-          {"retractions", s.retractions}};
+  // Lines per second at the planned speeds: over the whole print, and in its busiest second.
+  const double mean_rate = s.time_s > 0 ? static_cast<double>(s.lines) / s.time_s : 0.0;
+  return {{"estimated_time_s", s.time_s},
+          {"time_per_feature_s", features},
+          {"tool_changes", s.tool_changes},
+          {"retractions", s.retractions},
+          {"gcode_lines", s.lines},
+          {"gcode_bytes", s.bytes},
+          {"lines_per_second", {{"mean", mean_rate}, {"peak", s.peak_lines_per_second}}}};
 }
 
 }  // namespace
@@ -92,15 +100,41 @@ int run_slice(const std::vector<MeshOptions>& parts, const SliceCommandOptions& 
     }
     const std::size_t n = slicer.layer_count();
     gcode::GcodeWriter writer(o.output, setup.printer, job, n);
+    // Thumbnails are drawn from the beads a viewer sees from outside: outer walls and skins.
+    const std::vector<std::array<int, 2>> thumbnail_sizes = gcode::thumbnail_sizes(setup.printer.thumbnails);
+    std::vector<render::Bead> thumbnail_beads;
+    const auto keep_for_thumbnails = [&](const toolpath::LayerPlan& plan) {
+      if (thumbnail_sizes.empty()) return;
+      toolpath::LayerPlan seen;
+      seen.index = plan.index, seen.z = plan.z, seen.height = plan.height, seen.colour = plan.colour;
+      seen.extruder = plan.extruder;
+      for (const toolpath::Path& p : plan.paths) {
+        if (p.feature == toolpath::Feature::wall_outer || p.feature == toolpath::Feature::skin) seen.paths.push_back(p);
+      }
+      render::append_plan_beads(seen, thumbnail_beads);
+    };
     // The same print without hatching, for the time it costs (only for the report).
     std::optional<gcode::GcodeWriter> plain_writer;
     if (!o.report.empty() && hatched) plain_writer.emplace("", setup.printer, gcode::JobInfo{}, n);
     pipeline::PlanSink plain_sink;
     if (plain_writer) plain_sink = [&](toolpath::LayerPlan&& plan) { plain_writer->add(std::move(plan)); };
-    totals = pipeline::plan_layers(m, tones, tone_map, slicer, setup, [&](toolpath::LayerPlan&& plan) { writer.add(std::move(plan)); },
+    totals = pipeline::plan_layers(m, tones, tone_map, slicer, setup, [&](toolpath::LayerPlan&& plan) {
+                                     keep_for_thumbnails(plan);
+                                     writer.add(std::move(plan));
+                                   },
                          plain_sink, slice_report, s.progress);
     clock.lap(plain_writer ? "slice, hatch, toolpaths and estimate without hatching" : "slice, hatch and toolpaths");
-    summary = writer.finish();
+    std::vector<gcode::Thumbnail> thumbnails;
+    if (!thumbnail_sizes.empty()) {
+      render::BeadStyle style = render::filament_style(
+          {settings.colour("extruder0.colour"), settings.colour("extruder1.colour")}, "extruder0.colour");
+      style.sag_ratio = settings.number("sag_ratio");
+      const std::vector<render::Image> images = render::thumbnail_images(thumbnail_beads, style, thumbnail_sizes);
+      for (const render::Image& image : images) thumbnails.push_back({image.width, image.height, render::encode_png(image, "thumbnails")});
+      thumbnail_beads = {};
+      clock.lap("thumbnails");
+    }
+    summary = writer.finish(thumbnails);
     if (plain_writer) plain_summary = plain_writer->finish();
     clock.lap("gcode");
   }

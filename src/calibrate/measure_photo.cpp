@@ -232,6 +232,8 @@ PhotoMeasurement measure_photo(const Layout& layout, const texture::Photo& photo
     const Point3 u = unit(d);
     return Point3{facing_sign * u[0], facing_sign * u[1], facing_sign * u[2]};
   };
+  // Markers left out of the camera because they did not fit the others (the worst error of each).
+  std::vector<double> left_out_px;
   if (spatial) {
     for (;;) {
       std::vector<Point3> points;
@@ -255,6 +257,7 @@ PhotoMeasurement measure_photo(const Layout& layout, const texture::Photo& photo
         throw InputError(where, "the markers do not lie where the layout puts them (" + number(worst, 0) +
                                     " px off): is the layout of this print?");
       found = rest;
+      left_out_px.push_back(worst);
       out.markers.erase(std::remove_if(out.markers.begin(), out.markers.end(), [&](const DetectedMarker& m) { return m.id == worst_id; }),
                         out.markers.end());
     }
@@ -346,6 +349,12 @@ PhotoMeasurement measure_photo(const Layout& layout, const texture::Photo& photo
   std::sort(seen.begin(), seen.end(), [](const Seen& a, const Seen& b) { return a.face.angle_deg < b.face.angle_deg; });
   const double limit = spatial ? kSquareOnDeg : kSquareOnOnePlaneDeg;
   Seen& best = seen.front();
+  // Two markers or more that fit no camera the others place, and then no face square on: the
+  // layout is another print's (a misread marker is one, and the rest still place the camera well).
+  if (best.face.angle_deg > limit && left_out_px.size() >= 2)
+    throw InputError(where, "the markers do not lie where the layout puts them (" + std::to_string(left_out_px.size()) +
+                                " markers " + number(*std::min_element(left_out_px.begin(), left_out_px.end()), 0) +
+                                " px or more off): is the layout of this print?");
   if (best.face.angle_deg > limit)
     throw InputError(where, "no face is seen square on: the nearest, " + best.face.face + ", at " + number(best.face.angle_deg, 0) +
                                 " degrees (at most " + number(limit, 0) + "; photograph each face straight on)");

@@ -334,6 +334,15 @@ class BodyWriter {
   // their sum, the layer's time in motion.
   double tally_move_times() {
     double moving = 0;
+    // The most moves any one second of the layer holds (a window from each move's start): what
+    // the printer's planner and a host's serial line must keep up with.
+    std::size_t window_first = 0;
+    double window_time = 0;
+    for (std::size_t k = 0; k < moves_.size(); ++k) {
+      window_time += moves_[k].time;
+      while (window_time > 1.0 && window_first < k) window_time -= moves_[window_first++].time;
+      s_.peak_lines_per_second = std::max(s_.peak_lines_per_second, static_cast<double>(k + 1 - window_first));
+    }
     for (const Move& mv : moves_) {
       moving += mv.time;
       if (mv.category < toolpath::kFeatureCount) {
@@ -605,6 +614,7 @@ struct Emitter::State {
 
   void flush() {
     summary.lines += static_cast<std::size_t>(std::count(writer.out.begin(), writer.out.end(), '\n'));
+    summary.bytes += writer.out.size();
     if (sink && !writer.out.empty() && std::fwrite(writer.out.data(), 1, writer.out.size(), sink) != writer.out.size()) {
       throw InputError(where, "cannot write the temporary file of the layers (disk full?)");
     }
@@ -687,6 +697,7 @@ void Emitter::finish(std::string& prefix, std::string& suffix) {
   for (const std::string& line : st.job.settings) suffix += ";SETTING " + one_line(line) + "\n";
   st.summary.lines += static_cast<std::size_t>(std::count(prefix.begin(), prefix.end(), '\n') +
                                                std::count(suffix.begin(), suffix.end(), '\n'));
+  st.summary.bytes += prefix.size() + suffix.size();
 
   EmitSummary& s = st.summary;
   s.time_s = st.writer.elapsed();

@@ -75,7 +75,22 @@ struct Machine {
   // hatch3d's), with {previous}, {next}, {layer}, {z}, {next_temperature},
   // {previous_standby_temperature} and the start code's placeholders; empty: the flavour's.
   std::string tool_change_code;
+  // Pictures of the print for the header, "WxH,WxH" (thumbnail_sizes); empty: none.
+  std::string thumbnails;
   std::vector<Extruder> extruders = std::vector<Extruder>(2);
+};
+
+// The sizes a `thumbnails` setting asks for: "300x300,32x32" gives {300, 300}, {32, 32}; empty
+// text gives none. Throws InputError("thumbnails", reason) for anything else, or a side outside
+// 8..1024 pixels.
+std::vector<std::array<int, 2>> thumbnail_sizes(const std::string& text);
+
+// A picture of the print, PNG bytes, written into the header in the form PrusaSlicer writes and
+// hosts read (OctoPrint's thumbnail plugins, Moonraker for the slicers it knows):
+// "; thumbnail begin WxH LEN", the base64 text in lines of at most 78 characters, "; thumbnail end".
+struct Thumbnail {
+  int width = 0, height = 0;
+  std::string png;
 };
 
 // The comment style in force: `comments`, automatic resolved by the flavour.
@@ -96,6 +111,8 @@ struct EmitSummary {
   std::size_t layers = 0;                      // written: up to the last layer that prints
   std::size_t tool_changes = 0;
   std::size_t lines = 0;                       // lines of G-code written
+  std::size_t bytes = 0;                       // size of the file written
+  double peak_lines_per_second = 0;            // the most moves in any one second of a layer
   double time_s = 0;                           // estimated print time (trapezoidal, with jerk)
   std::array<double, toolpath::kFeatureCount> feature_time_s{};  // by toolpath::Feature
   double travel_time_s = 0, retract_time_s = 0, tool_change_time_s = 0;
@@ -132,7 +149,8 @@ class GcodeWriter {
   // Throws InputError(path, reason) for a layer that cannot be printed.
   void add(toolpath::LayerPlan layer);
   // Throws InputError(path, reason) for a print that cannot be (nothing to print, too large).
-  EmitSummary finish();
+  // `thumbnails` go into the header (pictures made from the same layers, by the caller).
+  EmitSummary finish(const std::vector<Thumbnail>& thumbnails = {});
 
  private:
   struct State;

@@ -42,7 +42,7 @@ std::string slice_uuid(const BodyDigest& body) {
 }  // namespace
 
 std::string make_header(const BodyDigest& body, const Machine& m, const JobInfo& job, const EmitSummary& s,
-                        const BodyInfo& info) {
+                        const BodyInfo& info, const std::vector<Thumbnail>& thumbnails) {
   std::string generated = std::string(";Generated with hatch3d ") + HATCH3D_VERSION + "\n";
   for (const SourceFile& source : job.sources) {
     generated += ";Source: " + one_line(source.path) + "\n";
@@ -60,7 +60,7 @@ std::string make_header(const BodyDigest& body, const Machine& m, const JobInfo&
     h += "\n;Layer height: " + number(info.layer_height) + "\n";
     h += ";MINX:" + number(s.min[0]) + "\n;MINY:" + number(s.min[1]) + "\n;MINZ:" + number(s.min[2]) + "\n";
     h += ";MAXX:" + number(s.max[0]) + "\n;MAXY:" + number(s.max[1]) + "\n;MAXZ:" + number(s.max[2]) + "\n";
-    return h + generated;
+    return h + generated + thumbnail_blocks(thumbnails);
   }
   h += ";START_OF_HEADER\n;HEADER_VERSION:0.1\n;FLAVOR:Griffin\n";
   h += ";GENERATOR.NAME:hatch3d\n";
@@ -85,7 +85,7 @@ std::string make_header(const BodyDigest& body, const Machine& m, const JobInfo&
        number(s.max[2]) + "\n";
   h += ";SLICE_UUID:" + slice_uuid(body) + "\n";
   h += ";END_OF_HEADER\n";
-  return h + generated;
+  return h + generated + thumbnail_blocks(thumbnails);
 }
 
 }  // namespace hatch3d::gcode::detail

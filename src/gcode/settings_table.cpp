@@ -60,6 +60,9 @@ const settings::Table<Machine>& settings_table() {
     t.number("bed_temperature", &M::bed_temperature, "C", 0, 150, "build plate temperature (0: not heated)");
     t.number("fan_speed", &M::fan_speed, "%", 0, 100, "part cooling fan from fan_layer on", 100);
     t.integer("fan_layer", &M::fan_layer, "", 0, 100000, "first layer (from 0) with the fan on");
+    t.text("thumbnails", &M::thumbnails,
+           "pictures of the print in the header, WxH pixels separated by commas (e.g. 300x300,32x32; empty: none): "
+           "the iso view in the filaments' colours, for hosts and printer screens");
     t.text("start_gcode", &M::start_code, "G-code run before the print, with {placeholders} (empty: the flavour's default)");
     t.text("end_gcode", &M::end_code, "G-code run after the print, with {placeholders} (empty: the flavour's default)");
     t.text("tool_change_gcode", &M::tool_change_code,

@@ -30,6 +30,7 @@ void validate(const Machine& m) {
   require(!m.extruders.empty(), "machine.extruders", "the machine needs at least one extruder");
   require(m.extruders.size() <= 16, "machine.extruders", "at most 16 extruders");
   for (std::size_t i = 0; i < m.extruders.size(); ++i) extruder_settings_table(static_cast<int>(i)).check(m.extruders[i]);
+  (void)thumbnail_sizes(m.thumbnails);
   // An unknown {placeholder} in the start, end or tool-change code is a mistake in the profile: found here,
   // before any layer is planned, not when the file is finished.
   detail::BodyInfo any;

@@ -48,7 +48,7 @@ void GcodeWriter::add(toolpath::LayerPlan layer) {
   state_->emitter->add(std::move(layer));
 }
 
-EmitSummary GcodeWriter::finish() {
+EmitSummary GcodeWriter::finish(const std::vector<Thumbnail>& thumbnails) {
   State& st = *state_;
   if (st.finished) throw InputError(st.path, "the G-code was finished already");
   st.finished = true;
@@ -71,8 +71,9 @@ EmitSummary GcodeWriter::finish() {
   digest.update(prefix.data(), prefix.size());
   for_each_block([&](const char* data, std::size_t n) { digest.update(data, n); });
   digest.update(suffix.data(), suffix.size());
-  const std::string header = detail::make_header(digest, st.machine, st.job, summary, st.emitter->info());
+  const std::string header = detail::make_header(digest, st.machine, st.job, summary, st.emitter->info(), thumbnails);
   summary.lines += static_cast<std::size_t>(std::count(header.begin(), header.end(), '\n'));
+  summary.bytes += header.size();
   if (st.path.empty()) return summary;
 
   write_file_atomically(st.path, [&](std::ostream& out) {

@@ -31,6 +31,7 @@ add_library(hatch3d_render STATIC
   comparison_image.cpp
   draw_text.cpp
   write_png.cpp
+  thumbnail_image.cpp
   internal/raster.h
   internal/fft.h
   internal/blur_several.h)

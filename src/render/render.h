@@ -328,6 +328,19 @@ Image comparison_image(const Render& target, const Render& print, const Comparis
 // its seen lightness, the rest `background_lightness` (L*/100). 8-bit grey.
 Image seen_image(const Comparison& comparison, const Render& print, double background_lightness = 0.3);
 
+// The print's thumbnail: exactly width x height RGBA pixels, the part (no tower or skirt) from
+// the iso view in the style's filament colours, centred and as large as fits, transparent around
+// it (and all of it for beads that show no part).
+Image thumbnail_image(const std::vector<Bead>& beads, const BeadStyle& style, int width, int height);
+// Thumbnails of several sizes: a smaller one of the same shape as a larger one is that one's
+// picture averaged down (in linear light), the rest drawn each.
+std::vector<Image> thumbnail_images(const std::vector<Bead>& beads, const BeadStyle& style,
+                                    const std::vector<std::array<int, 2>>& sizes);
+
+// The bytes of an 8-bit sRGB PNG (with an sRGB chunk) of `image`; the same image, the same bytes.
+// Throws InputError(where, reason).
+std::string encode_png(const Image& image, const std::string& where);
+
 // Writes an 8-bit sRGB PNG (with an sRGB chunk) through a temporary renamed over `path`.
 // Throws InputError(path, reason).
 void write_png(const std::string& path, const Image& image);

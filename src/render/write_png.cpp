@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Input: an 8-bit image and a path. Output: the PNG file, whole or not at all.
+// encode_png. Input: an 8-bit image. Output: its PNG file's bytes.
+// write_png. Input: an 8-bit image and a path. Output: the PNG file, whole or not at all.
 //
 // Encoded into memory first (libpng reports errors by longjmp, which must not cross C++
 // frames with destructors), then written through a temporary renamed over the path. No time
@@ -9,6 +10,7 @@
 #include <csetjmp>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/atomic_file.h"
@@ -69,18 +71,23 @@ bool encode(const Image& image, const std::vector<png_bytep>& rows, Writer& w) {
 
 }  // namespace
 
-void write_png(const std::string& path, const Image& image) {
+std::string encode_png(const Image& image, const std::string& where) {
   if (image.width <= 0 || image.height <= 0 || image.channels < 1 || image.channels > 4 ||
       image.pixels.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) *
                                  static_cast<std::size_t>(image.channels)) {
-    throw InputError(path, "internal error: an image of inconsistent size");
+    throw InputError(where, "internal error: an image of inconsistent size");
   }
   std::vector<png_bytep> rows(static_cast<std::size_t>(image.height));
   const std::size_t stride = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.channels);
   for (std::size_t y = 0; y < rows.size(); ++y) rows[y] = const_cast<png_bytep>(image.pixels.data() + y * stride);
   Writer w;
-  if (!encode(image, rows, w)) throw InputError(path, std::string("cannot encode the PNG: ") + (w.message[0] ? w.message : "out of memory"));
-  write_file_atomically(path, [&](std::ostream& out) { out.write(w.bytes.data(), static_cast<std::streamsize>(w.bytes.size())); });
+  if (!encode(image, rows, w)) throw InputError(where, std::string("cannot encode the PNG: ") + (w.message[0] ? w.message : "out of memory"));
+  return std::move(w.bytes);
+}
+
+void write_png(const std::string& path, const Image& image) {
+  const std::string bytes = encode_png(image, path);
+  write_file_atomically(path, [&](std::ostream& out) { out.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
 }
 
 }  // namespace hatch3d::render

@@ -231,6 +231,13 @@ LayerPlan plan_layer(const hatch::HatchedLayer& layer, const LayerAreas& a, cons
   return plan;
 }
 
+// The outer wall carries the tone: there the path's deviation is an error of the hatching offset,
+// and an offset error d changes the white share seen by up to d / (2 a) (eq. 1, a = A h / 2 = 0.08
+// mm at the paper's 0.1 mm layers): a quarter of the default 0.01 mm is at most 1.6 % of share,
+// under one L*, where the whole 0.01 mm would be 6 % (measured on the plaque sample: its front's
+// tone error grew by 9 % at 0.01 mm, by 1 % at 0.0025 mm).
+constexpr double kOuterWallDeviationShare = 0.25;
+
 }  // namespace
 
 std::vector<LayerPlan> plan_toolpaths(const std::vector<hatch::HatchedLayer>& layers, const SkinLightness& lightness,
@@ -271,6 +278,9 @@ std::vector<LayerPlan> plan_toolpaths(const std::vector<hatch::HatchedLayer>& la
   tbb::parallel_for(begin, end, [&](std::size_t i) {
     plans[i - begin] = plan_layer(layers[i], areas[i], skirt && i == begin ? &skirt_around : nullptr,
                                   shield_of(layers[i].index), lightness, settings);
+    // After the order and the travels: simplifying keeps each path's ends, so they still hold.
+    for (Path& p : plans[i - begin].paths)
+      simplify_path(p, p.feature == Feature::wall_outer ? settings.max_deviation * kOuterWallDeviationShare : settings.max_deviation);
   });
   // Travel length, for the report.
   for (auto& plan : plans) {

@@ -86,6 +86,10 @@ struct ToolpathSettings {
   double infill_angle_deg = 45;
   bool connect_infill = true;         // join neighbouring infill lines where the join is inside
   bool combing = true;                // travel inside the part where possible, without retraction
+  // Every path is simplified within this distance once it is planned (simplify_path), the outer
+  // wall within a quarter of it (there a deviation is an error of the hatching offset, so of the
+  // tone); 0: every point of the outlines is printed.
+  double max_deviation = 0.01;        // mm
   // Prime tower: a square printed on every layer by that layer's tool, before the part.
   bool prime_tower = true;
   double prime_tower_x = 0, prime_tower_y = 0;  // its centre, in the same frame as the layers
@@ -151,6 +155,12 @@ std::size_t skin_context_layers(const ToolpathSettings& settings, double thinnes
 // normal), clipped to the regions: the pieces inside, as 2-point segments ordered along each line.
 std::vector<std::array<Vec2, 2>> clip_lines(const std::vector<polygon::Region>& regions, double angle_deg,
                                             double spacing, double phase = 0);
+
+// Drops the points of `path` that lie within max_deviation (mm) of the path without them
+// (Douglas-Peucker): the first and last points and every point where the width or the speed
+// changes stay, and no old point ends farther than max_deviation from the new path. A loop that
+// would keep fewer than three points, and max_deviation <= 0, leave the path as it is.
+void simplify_path(Path& path, double max_deviation);
 
 // Whether the straight travel a -> b crosses any boundary of the regions.
 bool crosses_boundary(const std::vector<polygon::Region>& regions, const Vec2& a, const Vec2& b);

@@ -114,7 +114,10 @@ struct BodyDigest {
 
 // The flavour's header for a finished body.
 std::string make_header(const BodyDigest& body, const Machine& machine, const JobInfo& job,
-                        const EmitSummary& summary, const BodyInfo& info);
+                        const EmitSummary& summary, const BodyInfo& info, const std::vector<Thumbnail>& thumbnails);
+
+// The thumbnails' comment blocks (Thumbnail's form), each followed by a bare ";" line.
+std::string thumbnail_blocks(const std::vector<Thumbnail>& thumbnails);
 
 // Start and end code with {placeholders} substituted (the flavour's default when empty).
 std::string start_code(const Machine& machine, const BodyInfo& info);
