@@ -15,12 +15,13 @@
 namespace hatch3d::test {
 
 // A ;TYPE: name, in either comment style (gcode_comments cura or prusa), as the report names
-// the feature: WALL-OUTER, WALL-INNER, SKIN, FILL, PRIME-TOWER, SKIRT, OOZE-SHIELD.
+// the feature: WALL-OUTER, WALL-INNER, SKIN, FILL, PRIME-TOWER, SKIRT, OOZE-SHIELD, TOP-SKIN (Cura's
+// style writes the top skin as SKIN).
 inline std::string feature_of_type(const std::string& type) {
   static const std::map<std::string, std::string> prusa = {
       {"External perimeter", "WALL-OUTER"}, {"Perimeter", "WALL-INNER"}, {"Solid infill", "SKIN"},
       {"Internal infill", "FILL"},          {"Wipe tower", "PRIME-TOWER"}, {"Skirt/Brim", "SKIRT"},
-      {"Ooze shield", "OOZE-SHIELD"}};
+      {"Ooze shield", "OOZE-SHIELD"}, {"Top solid infill", "TOP-SKIN"}};
   const auto it = prusa.find(type);
   return it == prusa.end() ? type : it->second;
 }

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -165,6 +166,46 @@ TEST(Flavours, AToolChangeMacroGetsItsPlaceholdersAndAnUnknownOneIsRefused) {
   EXPECT_EQ(refused.err.rfind("error: tool_change_gcode: unknown placeholder {nozzle} (known: {previous}, {next}", 0), 0u) << refused.err;
   EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
   EXPECT_FALSE(std::filesystem::exists(bad));
+}
+
+// The ;TYPE: of each layer's skin lines, in file order, with the layer they are on.
+std::vector<std::pair<int, std::string>> skin_types(const std::string& text) {
+  std::vector<std::pair<int, std::string>> out;
+  std::istringstream in(text);
+  int layer = -1;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(";LAYER:", 0) == 0) layer = std::atoi(line.c_str() + 7);
+    if (line == ";TYPE:Top solid infill" || line == ";TYPE:Solid infill" || line == ";TYPE:SKIN") out.emplace_back(layer, line.substr(6));
+  }
+  return out;
+}
+
+// PrusaSlicer's and OrcaSlicer's viewers colour the top solid infill apart: the hatched top skin
+// (the last layer of the cube, horizontally hatched) is it, every other skin solid infill; in
+// Cura's style, which has no such type, all are SKIN; the report times the top skin on its own.
+TEST(Viewers, TheHatchedTopSkinIsTopSolidInfillTheOtherSkinsSolidInfill) {
+  const std::string dir = test::out_dir();
+  std::filesystem::create_directories(dir);
+  const std::string cube = test::quoted(test::project_data("samples/cube/cube.obj"));
+  std::string texts[2];
+  int k = 0;
+  for (const char* style : {"prusa", "cura"}) {
+    const std::string gcode = dir + "/" + style + ".gcode";
+    const test::CliRun run = test::run_cli("slice " + cube + " --set layer_height=0.2 --set gcode_comments=" + style + " -o " +
+                                           test::quoted(gcode) + " --report " + test::quoted(gcode + ".json") + " -q");
+    ASSERT_EQ(run.code, 0) << run.err;
+    texts[k++] = test::slurp(gcode);
+    const nlohmann::json report = nlohmann::json::parse(test::slurp(gcode + ".json"));
+    EXPECT_GT(report.at("time_per_feature_s").at("TOP-SKIN").get<double>(), 0) << style;
+    EXPECT_GT(report.at("time_per_feature_s").at("SKIN").get<double>(), 0) << style;
+  }
+  const auto prusa = skin_types(texts[0]), cura = skin_types(texts[1]);
+  ASSERT_FALSE(prusa.empty());
+  int last = 0;
+  for (const auto& [layer, type] : prusa) last = std::max(last, layer);
+  for (const auto& [layer, type] : prusa) EXPECT_EQ(type, layer == last ? "Top solid infill" : "Solid infill") << "layer " << layer;
+  ASSERT_EQ(cura.size(), prusa.size());
+  for (const auto& [layer, type] : cura) EXPECT_EQ(type, "SKIN") << "layer " << layer;
 }
 
 }  // namespace

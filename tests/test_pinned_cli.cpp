@@ -345,12 +345,13 @@ TEST(PinnedEndToEnd, HatchedSkinRunsAtConstantFlowWithinTheSpeedLimits) {
     const double lo = setting(s, "min_speed"), hi = setting(s, "max_speed"), c = setting(s, "hatch_flow");
     int top = -1;
     for (const test::GMove& m : s.g.moves)
-      if (m.extrudes() && m.feature == "SKIN") top = std::max(top, m.layer);
+      if (m.extrudes() && m.feature == "TOP-SKIN") top = std::max(top, m.layer);
     ASSERT_GT(top, 0);
     const double feed_step = 0.1 / 60;  // F is printed in 0.1 mm/min
     std::size_t at_lo = 0, at_hi = 0, between = 0;
     for (const test::GMove& m : s.g.moves) {
-      if ((m.layer != 0 && m.layer != top) || m.feature != "SKIN" || !m.extrudes()) continue;
+      // The hatched skins: the bottom layer's (SKIN) and the top's (TOP-SKIN).
+      if (!((m.layer == 0 && m.feature == "SKIN") || (m.layer == top && m.feature == "TOP-SKIN")) || !m.extrudes()) continue;
       const double d = setting(s, "extruder" + std::to_string(m.tool) + ".filament_diameter");
       EXPECT_GE(m.feed, lo - feed_step) << "line " << m.line;
       EXPECT_LE(m.feed, hi + feed_step) << "line " << m.line;

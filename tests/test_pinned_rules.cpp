@@ -162,7 +162,7 @@ TEST(PinnedHorizontalHatching, EachSegmentsWidthIsFromTheToneAveragedOverIt) {
     std::size_t checked = 0, off = 0;
     double worst = 0;
     for (const toolpath::Path& p : plan.paths) {
-      if (p.feature != toolpath::Feature::skin) continue;
+      if (p.feature != toolpath::Feature::skin && p.feature != toolpath::Feature::top_skin) continue;
       for (std::size_t k = 0; k < p.segment_count(); ++k) {
         const Vec2& a = p.points[k];
         const Vec2& b = p.points[k + 1];

@@ -116,7 +116,8 @@ TEST(Toolpath, SkinOnlyNearTopAndBottomInfillBetween) {
   // 0.6 mm of skin = 6 layers at each end; the middle layers are infill only.
   for (std::size_t i = 0; i < plans.size(); ++i) {
     const bool skin_expected = i < 6 || i >= 34;
-    EXPECT_EQ(extruded_length(plans[i], Feature::skin) > 0, skin_expected) << "layer " << i;
+    EXPECT_EQ(extruded_length(plans[i], Feature::skin) + extruded_length(plans[i], Feature::top_skin) > 0, skin_expected)
+        << "layer " << i;
     EXPECT_EQ(extruded_length(plans[i], Feature::fill) > 0, !skin_expected) << "layer " << i;
   }
   // Dense skin fills the inner area: length x line width ~ area inside the walls.
@@ -147,7 +148,9 @@ TEST(Toolpath, HorizontalHatchingWidthsAndSpeedsFromLightness) {
     const double v = std::clamp(s.hatch_flow / bead_area(w, 0.1), s.min_speed, s.max_speed);  // eq. 5
     std::size_t hatched = 0;
     for (const Path& path : p.paths) {
-      if (path.feature != Feature::skin) continue;
+      if (path.feature != Feature::skin && path.feature != Feature::top_skin) continue;
+      // The top's hatched skin is a feature of its own (viewers' "Top solid infill"), the bottom's is skin.
+      EXPECT_EQ(path.feature, i == 11 ? Feature::top_skin : Feature::skin) << "layer " << i;
       for (std::size_t k = 0; k < path.segment_count(); ++k) {
         if (std::abs(path.width[k] - w) > 1e-12) continue;
         ++hatched;
@@ -250,7 +253,8 @@ TEST(Toolpath, OutlinesOnTheSameFacetsAreSkinnedByTheRule) {
   const auto plans = plan_toolpaths(layers, nullptr, no_tower());
   for (std::size_t i = 0; i < plans.size(); ++i) {
     const bool skin_expected = i < 6 || i >= 34;
-    EXPECT_EQ(extruded_length(plans[i], Feature::skin) > 0, skin_expected) << "layer " << i;
+    EXPECT_EQ(extruded_length(plans[i], Feature::skin) + extruded_length(plans[i], Feature::top_skin) > 0, skin_expected)
+        << "layer " << i;
     EXPECT_EQ(extruded_length(plans[i], Feature::fill) > 0, !skin_expected) << "layer " << i;
   }
   // Under the top (hatched) layer, dense skin fills the inner area.

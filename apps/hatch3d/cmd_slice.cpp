@@ -109,7 +109,9 @@ int run_slice(const std::vector<MeshOptions>& parts, const SliceCommandOptions& 
       seen.index = plan.index, seen.z = plan.z, seen.height = plan.height, seen.colour = plan.colour;
       seen.extruder = plan.extruder;
       for (const toolpath::Path& p : plan.paths) {
-        if (p.feature == toolpath::Feature::wall_outer || p.feature == toolpath::Feature::skin) seen.paths.push_back(p);
+        if (p.feature == toolpath::Feature::wall_outer || p.feature == toolpath::Feature::skin ||
+            p.feature == toolpath::Feature::top_skin)
+          seen.paths.push_back(p);
       }
       render::append_plan_beads(seen, thumbnail_beads);
     };

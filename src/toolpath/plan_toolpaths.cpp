@@ -70,7 +70,7 @@ void add_hatched_skin(const Regions& regions, bool upward, const hatch::HatchedL
     const double length = std::hypot(dx, dy);
     const std::size_t pieces = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(length / s.hatch_sampling - 1e-9)));
     Path p;
-    p.feature = Feature::skin;
+    p.feature = upward ? Feature::top_skin : Feature::skin;
     std::vector<double> tone(pieces + 1);
     for (std::size_t k = 0; k <= pieces; ++k) {
       const double t = static_cast<double>(k) / static_cast<double>(pieces);

@@ -17,6 +17,7 @@ const char* feature_name(Feature feature) {
     case Feature::prime_tower: return "PRIME-TOWER";
     case Feature::skirt: return "SKIRT";
     case Feature::ooze_shield: return "OOZE-SHIELD";
+    case Feature::top_skin: return "TOP-SKIN";
   }
   return "UNKNOWN";
 }

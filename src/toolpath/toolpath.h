@@ -24,9 +24,11 @@ namespace hatch3d::toolpath {
 
 using Vec2 = std::array<double, 2>;
 
-enum class Feature : std::uint8_t { wall_outer, wall_inner, skin, fill, prime_tower, skirt, ooze_shield };
-constexpr std::size_t kFeatureCount = 7;
-// The name reports use: WALL-OUTER, WALL-INNER, SKIN, FILL, PRIME-TOWER, SKIRT, OOZE-SHIELD.
+// top_skin: the outermost skin under a surface facing up, where horizontal hatching prints the
+// tone (without horizontal hatching every skin is `skin`); the hatched bottom skin is `skin`.
+enum class Feature : std::uint8_t { wall_outer, wall_inner, skin, fill, prime_tower, skirt, ooze_shield, top_skin };
+constexpr std::size_t kFeatureCount = 8;
+// The name reports use: WALL-OUTER, WALL-INNER, SKIN, FILL, PRIME-TOWER, SKIRT, OOZE-SHIELD, TOP-SKIN.
 const char* feature_name(Feature feature);
 
 // One extrusion path. Segment i runs from points[i] to points[i + 1]; a closed path has one
