@@ -101,6 +101,22 @@ TEST_P(Profiles, ToolChangesTemperaturesAndBedAsTheFirmwareNeeds) {
                              : flavour == "reprapfirmware"                                    ? ";FLAVOR:RepRapFirmware"
                                                                                               : ";FLAVOR:Marlin";
   EXPECT_NE(text.find(header + "\n"), std::string::npos) << name;
+  // Klipper's print_stats learns the layers (SET_PRINT_STATS_INFO, its G-Codes document): the
+  // total before the first layer, then each layer from 1, as Mainsail and Fluidd show them.
+  const std::vector<std::string> stats = commands(text, "SET_PRINT_STATS_INFO");
+  if (flavour == "klipper") {
+    const std::size_t layers = std::count_if(stats.begin(), stats.end(), [](const std::string& l) { return l.find("CURRENT_LAYER=") != std::string::npos; });
+    const std::size_t count_at = text.find(";LAYER_COUNT:");
+    ASSERT_NE(count_at, std::string::npos);
+    const int total = std::atoi(text.c_str() + count_at + 13);
+    ASSERT_FALSE(stats.empty());
+    EXPECT_EQ(stats.front(), "SET_PRINT_STATS_INFO TOTAL_LAYER=" + std::to_string(total));
+    EXPECT_LT(text.find("SET_PRINT_STATS_INFO TOTAL_LAYER="), text.find(";LAYER:0\n"));
+    EXPECT_EQ(layers, static_cast<std::size_t>(total));
+    EXPECT_EQ(stats.back(), "SET_PRINT_STATS_INFO CURRENT_LAYER=" + std::to_string(total));
+  } else {
+    EXPECT_TRUE(stats.empty()) << name << ": Klipper's command in another firmware's file";
+  }
   // Placeholders filled; every move on the bed.
   EXPECT_EQ(h["unfilled_braces"].get<int>(), 0) << name;
   const auto& b = h.at("bbox");

@@ -278,6 +278,9 @@ class BodyWriter {
       last_width_ = -1;
     }
     insert(";LAYER:" + std::to_string(index) + "\n");
+    // Klipper's print_stats (its G-Codes document, SET_PRINT_STATS_INFO): the layer Mainsail,
+    // Fluidd and the printer's screen show, counted from 1.
+    if (m_.flavour == Flavour::klipper) insert("SET_PRINT_STATS_INFO CURRENT_LAYER=" + std::to_string(index + 1) + "\n");
     if (m_.relative_e) {
       insert("G92 E0\n");
       reset_e();
@@ -688,6 +691,7 @@ void Emitter::finish(std::string& prefix, std::string& suffix) {
   prefix += m.relative_e ? "M83 ;relative extrusion mode\n" : "M82 ;absolute extrusion mode\n";
   if (!has_tool_command(prefix)) prefix += "T" + std::to_string(st.info.first_tool) + "\n";
   prefix += ";LAYER_COUNT:" + std::to_string(written) + "\n";
+  if (m.flavour == Flavour::klipper) prefix += "SET_PRINT_STATS_INFO TOTAL_LAYER=" + std::to_string(written) + "\n";
 
   st.writer.finish();
   suffix = std::move(st.writer.out);
