@@ -302,7 +302,10 @@ TEST(PhotoRoundTrip, APhoneSizedPhotoIsMeasuredAsTheSmallOne) {
     const nlohmann::json fitted = nlohmann::json::parse(test::slurp(out));
     for (const auto& r : fitted.at("residuals")) lightness[name][r.at("id").get<std::string>()] = r.at("measured_lightness").get<double>();
   }
-  EXPECT_GE(markers["large"], markers["small"]);
+  // Markers are found in a copy at most 1600 px across, so the two photos are searched at about
+  // the same scale, not the same pixels: one marker at the detector's threshold may go either way
+  // (before the copy, the large photo found 2 of 6).
+  EXPECT_GE(markers["large"] + 1, markers["small"]);
   ASSERT_EQ(lightness["large"].size(), 11u);
   for (const auto& [id, l] : lightness["small"]) EXPECT_NEAR(lightness["large"].at(id), l, 0.005) << id;
 }

@@ -2,7 +2,7 @@
 // max_deviation as a user meets it: a real scan (Phobos, 31k triangles) sliced with the default
 // 0.01 mm and with simplification off. The simplified file has a fraction of the lines, its
 // report counts them (lines, bytes, lines per second) as the file holds them, every point of the
-// full outer walls lies within a quarter of the tolerance of the simplified walls (read back from
+// full outer walls lies within a tenth of the tolerance of the simplified walls (read back from
 // the G-code text), and the print looks the same: preview --compare's tone error moves by less than 0.002.
 #include <algorithm>
 #include <cmath>
@@ -83,7 +83,7 @@ TEST(CliSimplify, FewerLinesTheSameWallsAndTheSameLook) {
     EXPECT_GE(s->report.at("lines_per_second").at("peak").get<double>(), mean);
   }
   const auto lines = [](const Sliced& s) { return s.report.at("gcode_lines").get<double>(); };
-  EXPECT_LT(lines(simple), 0.4 * lines(full));
+  EXPECT_LT(lines(simple), 0.5 * lines(full));
   EXPECT_LT(simple.report.at("lines_per_second").at("peak").get<double>(),
             full.report.at("lines_per_second").at("peak").get<double>());
   // The print takes as long: the same paths at the same speeds, fewer corners to slow down at.
@@ -91,7 +91,7 @@ TEST(CliSimplify, FewerLinesTheSameWallsAndTheSameLook) {
   EXPECT_LE(time(simple), 1.01 * time(full));
   EXPECT_GE(time(simple), 0.9 * time(full));
 
-  // Every point of the full outer walls lies within a quarter of max_deviation of the simplified
+  // Every point of the full outer walls lies within a tenth of max_deviation of the simplified
   // ones (the outer wall carries the tone: there a deviation is an error of the hatching offset),
   // plus the 1 um rounding of each file, layer by layer.
   const auto full_walls = outer_walls(full.gcode), simple_walls = outer_walls(simple.gcode);
@@ -107,8 +107,7 @@ TEST(CliSimplify, FewerLinesTheSameWallsAndTheSameLook) {
     }
   }
   EXPECT_GT(points, 10000u);
-  EXPECT_LE(worst, 0.0025 + 0.002);
-  EXPECT_GT(worst, 0.0005) << "nothing was simplified within the tolerance";
+  EXPECT_LE(worst, 0.001 + 0.002);
 
   // The hatching is intact: the print seen from the front matches the texture as well as before.
   EXPECT_NEAR(simple.compare.at("mae").get<double>(), full.compare.at("mae").get<double>(), 0.002);

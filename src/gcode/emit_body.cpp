@@ -454,7 +454,7 @@ class BodyWriter {
     const double oy = m_.origin_y - (m_.apply_nozzle_offsets ? x.offset_y : 0);
     const std::int64_t z = um(layer.z);
     const double area = filament_area_[static_cast<std::size_t>(tool_)];
-    int feature = -1;  // every layer names its first feature
+    std::string type;  // every layer names its first feature
     auto bx = [&](const Vec2& p) { return um(p[0] + ox); };
     auto by = [&](const Vec2& p) { return um(p[1] + oy); };
     for (const Path& path : layer.paths) {
@@ -480,9 +480,10 @@ class BodyWriter {
       for (const Vec2& p : path.travel_via) travel(bx(p), by(p));
       travel(bx(path.points[0]), by(path.points[0]));
       if (hop) lift(z);
-      if (static_cast<int>(path.feature) != feature) {
-        feature = static_cast<int>(path.feature);
-        insert(std::string(";TYPE:") + type_name(path.feature, style_) + "\n");
+      // A comment where the name changes (Cura's style names the top skin and the skin alike).
+      if (const char* name = type_name(path.feature, style_); type != name) {
+        type = name;
+        insert(";TYPE:" + type + "\n");
       }
       if (style_ == Comments::prusa) {
         // The path's bead width as the viewers draw it: its mean over the extruding length.

@@ -233,10 +233,11 @@ LayerPlan plan_layer(const hatch::HatchedLayer& layer, const LayerAreas& a, cons
 
 // The outer wall carries the tone: there the path's deviation is an error of the hatching offset,
 // and an offset error d changes the white share seen by up to d / (2 a) (eq. 1, a = A h / 2 = 0.08
-// mm at the paper's 0.1 mm layers): a quarter of the default 0.01 mm is at most 1.6 % of share,
-// under one L*, where the whole 0.01 mm would be 6 % (measured on the plaque sample: its front's
-// tone error grew by 9 % at 0.01 mm, by 1 % at 0.0025 mm).
-constexpr double kOuterWallDeviationShare = 0.25;
+// mm at the paper's 0.1 mm layers). A tenth of the default 0.01 mm is the G-code's own resolution
+// (1 um, 0.6 % of share at most): the hatching as before, up to the rounding every point gets
+// anyway. Measured: the whole 0.01 mm raised the plaque sample's front tone error by 9 %, a
+// quarter of it the paper's fig. 5 gradient's by a third (0.009 -> 0.012); a tenth changes neither.
+constexpr double kOuterWallDeviationShare = 0.1;
 
 }  // namespace
 

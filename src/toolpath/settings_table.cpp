@@ -41,7 +41,7 @@ const settings::Table<ToolpathSettings>& settings_table() {
     t.section("travel");
     t.flag("combing", &S::combing, "travel inside the part where possible, without retracting");
     t.number("max_deviation", &S::max_deviation, "mm", 0, 1,
-             "simplify every path within this distance, the outer wall (which carries the tone) within a quarter of it: "
+             "simplify every path within this distance, the outer wall (which carries the tone) within a tenth of it: "
              "fewer G-code lines, the hatching intact; 0: off");
 
     t.section("prime tower & skirt");

@@ -89,8 +89,8 @@ struct ToolpathSettings {
   bool connect_infill = true;         // join neighbouring infill lines where the join is inside
   bool combing = true;                // travel inside the part where possible, without retraction
   // Every path is simplified within this distance once it is planned (simplify_path), the outer
-  // wall within a quarter of it (there a deviation is an error of the hatching offset, so of the
-  // tone); 0: every point of the outlines is printed.
+  // wall within a tenth of it (there a deviation is an error of the hatching offset, so of the
+  // tone: a tenth of the default is the G-code's 1 um); 0: every point of the outlines is printed.
   double max_deviation = 0.01;        // mm
   // Prime tower: a square printed on every layer by that layer's tool, before the part.
   bool prime_tower = true;
