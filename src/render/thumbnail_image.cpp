@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/colour.h"
 #include "render/render.h"
 
 namespace hatch3d::render {
@@ -44,17 +45,18 @@ Image thumbnail_image(const std::vector<Bead>& beads, const BeadStyle& style, in
   camera.top = 0.5 * (lo[1] + hi[1]) + height / px_per_mm / 2;
   Shading shading;
   shading.background = {0.5, 0.5, 0.5};
+  const double background = colour::srgb_to_linear(0.5);
   shading.supersampling = 4;  // 16 samples a pixel: layers finer than a pixel mix as they do to the eye
   const Render r = render_beads(beads, camera, part_only, shading);
   for (std::size_t i = 0; i < static_cast<std::size_t>(width) * static_cast<std::size_t>(height); ++i) {
     const double a = std::clamp(static_cast<double>(r.coverage[i]), 0.0, 1.0);
     if (a <= 0) continue;
-    // The renderer mixed edge pixels with the background: take it out again, so the edge blends
-    // with whatever the host draws behind the picture.
+    // The renderer mixed edge pixels with the background in linear light: take it out again, so
+    // the edge blends with whatever the host draws behind the picture.
     for (int c = 0; c < 3; ++c) {
-      const double mixed = r.rgb[3 * i + static_cast<std::size_t>(c)] / 255.0;
-      const double own = std::clamp((mixed - (1 - a) * 0.5) / a, 0.0, 1.0);
-      image.pixels[4 * i + static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(std::lround(own * 255));
+      const double mixed = colour::srgb_to_linear(r.rgb[3 * i + static_cast<std::size_t>(c)] / 255.0);
+      const double own = colour::clamp_unit((mixed - (1 - a) * background) / a);
+      image.pixels[4 * i + static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(std::lround(colour::linear_to_srgb(own) * 255));
     }
     image.pixels[4 * i + 3] = static_cast<std::uint8_t>(std::lround(a * 255));
   }
@@ -62,9 +64,6 @@ Image thumbnail_image(const std::vector<Bead>& beads, const BeadStyle& style, in
 }
 
 namespace {
-
-double to_linear(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
-double to_srgb(double c) { return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1 / 2.4) - 0.055; }
 
 // Area-averaged resampling of an RGBA picture to a smaller one of the same shape: each output
 // pixel the mean of the source area it covers, in linear light weighted by coverage (alpha).
@@ -81,7 +80,7 @@ Image averaged_down(const Image& from, int width, int height) {
           const double w = wy * (std::min<double>(i + 1, x1) - std::max<double>(i, x0));
           const std::size_t k = 4 * (static_cast<std::size_t>(j) * static_cast<std::size_t>(from.width) + static_cast<std::size_t>(i));
           const double a = from.pixels[k + 3] / 255.0;
-          for (int c = 0; c < 3; ++c) sum[c] += w * a * to_linear(from.pixels[k + static_cast<std::size_t>(c)] / 255.0);
+          for (int c = 0; c < 3; ++c) sum[c] += w * a * colour::srgb_to_linear(from.pixels[k + static_cast<std::size_t>(c)] / 255.0);
           sum[3] += w * a;
           area += w;
         }
@@ -89,7 +88,7 @@ Image averaged_down(const Image& from, int width, int height) {
       if (!(area > 0) || !(sum[3] > 0)) continue;
       const std::size_t k = 4 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x));
       for (int c = 0; c < 3; ++c)
-        out.pixels[k + static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(std::lround(255 * std::clamp(to_srgb(sum[c] / sum[3]), 0.0, 1.0)));
+        out.pixels[k + static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(std::lround(255 * colour::linear_to_srgb(colour::clamp_unit(sum[c] / sum[3]))));
       out.pixels[k + 3] = static_cast<std::uint8_t>(std::lround(255 * std::clamp(sum[3] / area, 0.0, 1.0)));
     }
   }
