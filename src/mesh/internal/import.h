@@ -39,7 +39,8 @@ struct FileConventions {
   UpAxis up = UpAxis::z;
 };
 
-// OBJ through our own one-pass reader, MTL through tinyobjloader (double precision, exact corner indices).
+// OBJ through our own reader (chunks parsed in parallel, as one pass would read them), MTL
+// through tinyobjloader (double precision, exact corner indices).
 FileConventions import_obj(const std::string& path, TexturedMesh& out);
 // OFF through our own reader (ASCII [ST][C][N]OFF: double coordinates, comments, vertex and face colours).
 FileConventions import_off(const std::string& path, TexturedMesh& out);
