@@ -280,7 +280,7 @@ class ChunkParser {
       if (!std::isfinite(v[k])) check_letters();  // 1e999 is no NaN: require_finite_positions names it
     }
     if (n < 3) bad(" has fewer than three coordinates");
-    if (v_ >= c_.v) throw std::logic_error("OBJ: the file changed while it was read");
+    if (v_ >= c_.v) fail("the file changed while it was read");
     positions_[c_.first_v + v_] = {v[0], v[1], v[2]};
     ++v_;
     if (n == 6 && c_.every_vertex_colored) {
@@ -297,7 +297,7 @@ class ChunkParser {
       c = parse_double(c, end, uv[k]);
       if (!c) fail("texture coordinate " + std::to_string(c_.first_vt + vt_ + 1) + " is not a number");
     }
-    if (vt_ >= c_.vt) throw std::logic_error("OBJ: the file changed while it was read");
+    if (vt_ >= c_.vt) fail("the file changed while it was read");
     texcoords_[c_.first_vt + vt_] = uv;
     ++vt_;
   }
