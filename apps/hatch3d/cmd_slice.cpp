@@ -100,28 +100,15 @@ int run_slice(const std::vector<MeshOptions>& parts, const SliceCommandOptions& 
     }
     const std::size_t n = slicer.layer_count();
     gcode::GcodeWriter writer(o.output, setup.printer, job, n);
-    // Thumbnails are drawn from the beads a viewer sees from outside: outer walls and skins.
     const std::vector<std::array<int, 2>> thumbnail_sizes = gcode::thumbnail_sizes(setup.printer.thumbnails);
     std::vector<render::Bead> thumbnail_beads;
-    const auto keep_for_thumbnails = [&](const toolpath::LayerPlan& plan) {
-      if (thumbnail_sizes.empty()) return;
-      toolpath::LayerPlan seen;
-      seen.index = plan.index, seen.z = plan.z, seen.height = plan.height, seen.colour = plan.colour;
-      seen.extruder = plan.extruder;
-      for (const toolpath::Path& p : plan.paths) {
-        if (p.feature == toolpath::Feature::wall_outer || p.feature == toolpath::Feature::skin ||
-            p.feature == toolpath::Feature::top_skin)
-          seen.paths.push_back(p);
-      }
-      render::append_plan_beads(seen, thumbnail_beads);
-    };
     // The same print without hatching, for the time it costs (only for the report).
     std::optional<gcode::GcodeWriter> plain_writer;
     if (!o.report.empty() && hatched) plain_writer.emplace("", setup.printer, gcode::JobInfo{}, n);
     pipeline::PlanSink plain_sink;
     if (plain_writer) plain_sink = [&](toolpath::LayerPlan&& plan) { plain_writer->add(std::move(plan)); };
     totals = pipeline::plan_layers(m, tones, tone_map, slicer, setup, [&](toolpath::LayerPlan&& plan) {
-                                     keep_for_thumbnails(plan);
+                                     if (!thumbnail_sizes.empty()) render::append_plan_beads(plan, thumbnail_beads, render::seen_in_thumbnail);
                                      writer.add(std::move(plan));
                                    },
                          plain_sink, slice_report, s.progress);

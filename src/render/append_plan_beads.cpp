@@ -6,9 +6,10 @@ namespace hatch3d::render {
 
 // The plans are in the model's frame already (the G-code stage adds the machine transform), so
 // this is what the G-code would say before it rounds coordinates to 1 um and E to 1e-5 mm.
-void append_plan_beads(const toolpath::LayerPlan& plan, std::vector<Bead>& beads) {
+void append_plan_beads(const toolpath::LayerPlan& plan, std::vector<Bead>& beads, bool (*keep)(toolpath::Feature)) {
   if (!(plan.height > 0)) return;
   for (const toolpath::Path& path : plan.paths) {
+    if (keep && !keep(path.feature)) continue;
     const std::size_t n = path.segment_count();
     if (n == 0 || path.width.size() < n) continue;
     // The ooze shield is drawn as the skirt is: beside the part, shown with --show-tower.

@@ -105,8 +105,13 @@ GcodeRead read_gcode(const std::string& path, const GcodeOptions& options = {});
 std::array<colour::Srgb, 2> tool_colours(const GcodeRead& read);
 
 // The beads of one layer plan (width > 0 segments; z = the layer's z, height its height, tool
-// its extruder; prime tower and skirt paths get their roles). Appended to `beads`.
-void append_plan_beads(const toolpath::LayerPlan& plan, std::vector<Bead>& beads);
+// its extruder; prime tower and skirt paths get their roles). Appended to `beads`; with `keep`,
+// only the paths whose feature it accepts.
+void append_plan_beads(const toolpath::LayerPlan& plan, std::vector<Bead>& beads,
+                       bool (*keep)(toolpath::Feature) = nullptr);
+
+// The features a thumbnail is drawn from: what shows from outside (outer walls and skins).
+bool seen_in_thumbnail(toolpath::Feature feature);
 
 // ---------------------------------------------------------------------------------------------
 // Camera

@@ -16,6 +16,11 @@
 
 namespace hatch3d::render {
 
+bool seen_in_thumbnail(toolpath::Feature feature) {
+  using toolpath::Feature;
+  return feature == Feature::wall_outer || feature == Feature::skin || feature == Feature::top_skin;
+}
+
 Image thumbnail_image(const std::vector<Bead>& beads, const BeadStyle& style, int width, int height) {
   Image image{width, height, 4, std::vector<std::uint8_t>(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4, 0)};
   BeadStyle part_only = style;
