@@ -442,6 +442,73 @@ TEST(WindingAtLeast, IntersectionAndDifferenceMatchClipper) {
   }
 }
 
+// The Boolean operations check no ring of their inputs against itself (resolved rings are
+// simple): their answers must be exactly, point for point, those of the full resolution of the
+// same rings. Grid rings (touching, overlapping, vertices on edges) and alike noisy circles.
+Regions regions_of(const std::vector<Ring>& rings) { return to_regions(resolve_positive_winding(rings)); }
+
+std::vector<Ring> rings_of(const Regions& regions, bool reverse) {
+  std::vector<Ring> rings;
+  for (const Region& r : regions) {
+    for (const auto* points : [&] {
+           std::vector<const std::vector<Vec2>*> all{&r.outer};
+           for (const auto& h : r.holes) all.push_back(&h);
+           return all;
+         }()) {
+      Ring ring;
+      ring.points = *points;
+      if (reverse) std::reverse(ring.points.begin(), ring.points.end());
+      ring.ids.assign(ring.points.size(), 0);
+      rings.push_back(std::move(ring));
+    }
+  }
+  return rings;
+}
+
+void expect_same_regions(const Regions& got, const Regions& want, int trial, const char* what) {
+  ASSERT_EQ(got.size(), want.size()) << what << ", trial " << trial;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    ASSERT_EQ(got[i].outer, want[i].outer) << what << ", trial " << trial;
+    ASSERT_EQ(got[i].holes, want[i].holes) << what << ", trial " << trial;
+  }
+}
+
+TEST(RegionBooleans, EqualTheFullResolutionOfTheSameRings) {
+  std::mt19937 random(29);
+  std::uniform_int_distribution<int> count(3, 10), rings(1, 3);
+  std::uniform_real_distribution<double> shift(-0.02, 0.02);
+  int met = 0;
+  for (int trial = 0; trial < 1200; ++trial) {
+    std::vector<Ring> a, b;
+    if (trial % 3 == 2) {  // alike outlines, as neighbouring layers' are
+      a.push_back(noisy_circle(0, 0, 5, 60, 0.2, 0.3, random));
+      b.push_back(noisy_circle(shift(random), shift(random), 5 + shift(random), 60, 0.2, 0.3, random));
+      b.push_back(noisy_circle(shift(random), 0, 2, 24, 0.2, 0.3, random));
+      b.back() = reversed(b.back());
+    } else {
+      std::uniform_int_distribution<int> coordinate(0, 2 + trial % 6);
+      for (auto* set : {&a, &b})
+        for (int r = rings(random); r > 0; --r) {
+          std::vector<Vec2> points;
+          for (int k = count(random); k > 0; --k) points.push_back({double(coordinate(random)), double(coordinate(random))});
+          set->push_back(make_ring(points));
+        }
+    }
+    const Regions ra = regions_of(a), rb = regions_of(b);
+    if (ra.empty() || rb.empty()) continue;
+    std::vector<Ring> both = rings_of(ra, false), minus = both;
+    for (const Ring& r : rings_of(rb, false)) both.push_back(r);
+    for (const Ring& r : rings_of(rb, true)) minus.push_back(r);
+    ResolveStats stats;
+    const Regions full_union = to_regions(resolve_positive_winding(both, &stats));
+    met += stats.crossings > 0;
+    expect_same_regions(unite(ra, rb), full_union, trial, "union");
+    expect_same_regions(intersect(ra, rb), to_regions(resolve_winding_at_least(both, 2)), trial, "intersection");
+    expect_same_regions(subtract(ra, rb), to_regions(resolve_positive_winding(minus)), trial, "difference");
+  }
+  EXPECT_GT(met, 600);  // most pairs meet: the operations were not all answered whole
+}
+
 TEST(WindingAtLeast, ThreeSquaresMeetInOneCell) {
   const auto out = resolve_winding_at_least({square(0, 0, 2), square(1, 0, 2), square(0, 1, 2)}, 3);
   ASSERT_EQ(out.size(), 1u);

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Region arithmetic (polygon.h): Union, Intersect and Difference through the positive-winding
-// resolution, and the constant offset that walls, skins and skirts are made of.
+// resolution, and the constant offset that walls, skins and skirts are made of. The Boolean
+// operations' inputs are resolved sets, whose rings are simple: none is checked against itself.
 #include <algorithm>
 #include <cmath>
 
+#include "internal/resolve_simple_rings.h"
 #include "polygon/polygon.h"
 
 namespace hatch3d::polygon {
@@ -48,7 +50,7 @@ Regions intersect(const std::vector<const Regions*>& sets) {
   if (distinct.size() == 1) return *distinct.front();
   std::vector<Ring> rings;
   for (const auto* set : distinct) add_rings(*set, false, rings);
-  return to_regions(resolve_winding_at_least(rings, static_cast<int>(distinct.size())));
+  return to_regions(detail::resolve_simple_rings(rings, static_cast<int>(distinct.size())));
 }
 
 Regions intersect(const Regions& a, const Regions& b) { return intersect(std::vector<const Regions*>{&a, &b}); }
@@ -59,7 +61,7 @@ Regions subtract(const Regions& a, const Regions& b) {
   std::vector<Ring> rings;
   add_rings(a, false, rings);
   add_rings(b, true, rings);
-  return to_regions(resolve_positive_winding(rings));
+  return to_regions(detail::resolve_simple_rings(rings, 1));
 }
 
 Regions unite(const Regions& a, const Regions& b) {
@@ -68,7 +70,7 @@ Regions unite(const Regions& a, const Regions& b) {
   std::vector<Ring> rings;
   add_rings(a, false, rings);
   add_rings(b, false, rings);
-  return to_regions(resolve_positive_winding(rings));
+  return to_regions(detail::resolve_simple_rings(rings, 1));
 }
 
 // ---- Offset: every edge moved by d along its outward (right-hand) normal, corners joined.

@@ -40,6 +40,7 @@
 
 #include "core/arithmetic.h"
 #include "polygon/polygon.h"
+#include "internal/resolve_simple_rings.h"
 
 namespace hatch3d::polygon {
 namespace {
@@ -107,9 +108,13 @@ struct DisjointSets {
 // allocates nothing but its result (fresh pages cost more than the arithmetic here).
 class Resolver {
  public:
-  std::vector<Ring> run(const std::vector<Ring>& rings, int min_winding, Arithmetic arithmetic, ResolveStats& stats) {
+  // rings_simple: every input ring is known to be simple (each is a ring of a resolved set), so
+  // none is checked against itself; pairs of rings are all checked.
+  std::vector<Ring> run(const std::vector<Ring>& rings, int min_winding, Arithmetic arithmetic, ResolveStats& stats,
+                        bool rings_simple = false) {
     min_winding_ = min_winding;
     arithmetic_ = arithmetic;
+    rings_simple_ = rings_simple;
     reset();
     load(rings);
     std::vector<Ring> out;
@@ -140,6 +145,7 @@ class Resolver {
  private:
   int min_winding_ = 1;
   Arithmetic arithmetic_ = Arithmetic::exact;
+  bool rings_simple_ = false;
   bool floating() const { return arithmetic_ == Arithmetic::floating_point; }
   int orient(const Vec2& p, const Vec2& q, const Vec2& r) const {
     return floating() ? floating_orientation(p, q, r) : orientation(p, q, r);
@@ -307,7 +313,10 @@ class Resolver {
       ring_boxes_.push_back(nodes_[root_.back()].box);
       ring_boxes_.back().index = r;
     }
-    for (std::uint32_t r = 0; r < ring_count(); ++r) self(root_[r]);
+    // A simple ring meets itself only where consecutive edges share their vertex, which self()
+    // would confirm edge pair by edge pair (a third of a Boolean operation's time).
+    if (!rings_simple_)
+      for (std::uint32_t r = 0; r < ring_count(); ++r) self(root_[r]);
     if (ring_count() > 1) {
       scratch_boxes_.assign(ring_boxes_.begin(), ring_boxes_.end());  // box_intersection_d reorders
       CGAL::box_self_intersection_d(scratch_boxes_.begin(), scratch_boxes_.end(),
@@ -934,17 +943,19 @@ std::vector<Ring> resolve_positive_winding(const std::vector<Ring>& rings, Resol
   return resolve_winding_at_least(rings, 1, stats, arithmetic);
 }
 
-std::vector<Ring> resolve_winding_at_least(const std::vector<Ring>& rings, int min_winding, ResolveStats* stats,
-                                           Arithmetic arithmetic) {
+namespace {
+
+std::vector<Ring> resolve(const std::vector<Ring>& rings, int min_winding, ResolveStats* stats, Arithmetic arithmetic,
+                          bool rings_simple) {
   if (min_winding < 1) throw std::invalid_argument("resolve_winding_at_least: min_winding must be >= 1");
   thread_local Resolver resolver;
   ResolveStats local;
-  std::vector<Ring> out = resolver.run(rings, min_winding, arithmetic, local);
+  std::vector<Ring> out = resolver.run(rings, min_winding, arithmetic, local, rings_simple);
   // Crossing points were rounded to doubles. In a needle thinner than that rounding the rounded
   // boundary can cross itself; the output is then resolved again (its own winding is 1 inside)
-  // until nothing meets. Usually the first check finds nothing and keeps every ring whole.
-  // (The floating-point baseline has no such check: it takes its first answer, as code that
-  // trusts its tolerance does.)
+  // until nothing meets, every ring checked against itself too. Usually the first check finds
+  // nothing and keeps every ring whole. (The floating-point baseline has no such check: it takes
+  // its first answer, as code that trusts its tolerance does.)
   const bool check = arithmetic == Arithmetic::exact;
   for (int pass = 0, crossed = check && local.crossings > 0; crossed && pass < 8; ++pass) {
     ResolveStats again;
@@ -955,5 +966,18 @@ std::vector<Ring> resolve_winding_at_least(const std::vector<Ring>& rings, int m
   if (resolver.points() > Resolver::kKeep) resolver = Resolver();  // do not keep a huge workspace
   return out;
 }
+
+}  // namespace
+
+std::vector<Ring> resolve_winding_at_least(const std::vector<Ring>& rings, int min_winding, ResolveStats* stats,
+                                           Arithmetic arithmetic) {
+  return resolve(rings, min_winding, stats, arithmetic, false);
+}
+
+namespace detail {
+std::vector<Ring> resolve_simple_rings(const std::vector<Ring>& rings, int min_winding) {
+  return resolve(rings, min_winding, nullptr, Arithmetic::exact, true);
+}
+}  // namespace detail
 
 }  // namespace hatch3d::polygon
