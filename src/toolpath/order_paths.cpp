@@ -166,6 +166,11 @@ class EntryGrid {
 
 Vec2 order_paths(std::vector<Path>& paths, std::size_t fixed_first, const Vec2& start,
                  const std::vector<polygon::Region>& part, const TravelSettings& settings) {
+  return order_paths(paths, fixed_first, start, geometry::BoundaryIndex(part), settings);
+}
+
+Vec2 order_paths(std::vector<Path>& paths, std::size_t fixed_first, const Vec2& start,
+                 const geometry::BoundaryIndex& boundary, const TravelSettings& settings) {
   fixed_first = std::min(fixed_first, paths.size());
   std::vector<Path> ordered;
   ordered.reserve(paths.size());
@@ -193,7 +198,6 @@ Vec2 order_paths(std::vector<Path>& paths, std::size_t fixed_first, const Vec2& 
   paths = std::move(ordered);
 
   // Travel decisions, in print order.
-  const geometry::BoundaryIndex boundary(part);
   constexpr double kTolerance = 1e-9;  // mm: a point this close to an outline lies on it
   Vec2 from = start;
   for (Path& path : paths) {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "core/error.h"
 #include "internal/areas.h"
@@ -198,7 +199,10 @@ LayerPlan plan_layer(const hatch::HatchedLayer& layer, const LayerAreas& a, cons
     part.insert(part.end(), tower.begin(), tower.end());
   }
   const Vec2 start = s.prime_tower ? Vec2{s.prime_tower_x, s.prime_tower_y} : Vec2{0, 0};
-  Vec2 at = order_paths(fixed, fixed.size(), start, part, travel);
+  // The boundary indices are built once: the part's for the fixed paths (and for a lone island
+  // when there is no tower: then the part is that island), each island's for both its groups.
+  const geometry::BoundaryIndex part_index(part);
+  Vec2 at = order_paths(fixed, fixed.size(), start, part_index, travel);
   plan.paths = std::move(fixed);
   std::vector<bool> done(islands.size() + 1, false);
   for (std::size_t visited = 0; visited <= islands.size(); ++visited) {
@@ -217,7 +221,10 @@ LayerPlan plan_layer(const hatch::HatchedLayer& layer, const LayerAreas& a, cons
     done[best] = true;
     // Travel decisions against this island alone: the same answers (its paths lie inside it,
     // and a travel from elsewhere crosses its boundary either way), at a fraction of the cost.
-    const Regions island = best < islands.size() ? Regions{islands[best]} : part;
+    const bool whole_part = best == islands.size() || (islands.size() == 1 && part.size() == 1);
+    std::optional<geometry::BoundaryIndex> island_index;
+    if (!whole_part) island_index.emplace(Regions{islands[best]});
+    const geometry::BoundaryIndex& island = whole_part ? part_index : *island_index;
     for (auto* group : {&walls[best], &rest[best]}) {
       if (group->empty()) continue;
       at = order_paths(*group, 0, at, island, travel);

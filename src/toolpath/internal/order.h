@@ -4,6 +4,7 @@
 #include <array>
 #include <vector>
 
+#include "geometry_boundary_index.h"
 #include "toolpath/toolpath.h"
 
 namespace hatch3d::toolpath {
@@ -28,5 +29,8 @@ struct TravelSettings {
 // Returns the end point of the last path (or start if there are none).
 Vec2 order_paths(std::vector<Path>& paths, std::size_t fixed_first, const Vec2& start,
                  const std::vector<polygon::Region>& part, const TravelSettings& settings);
+// The same against the part's boundary index, built once for several calls.
+Vec2 order_paths(std::vector<Path>& paths, std::size_t fixed_first, const Vec2& start,
+                 const geometry::BoundaryIndex& part, const TravelSettings& settings);
 
 }  // namespace hatch3d::toolpath
