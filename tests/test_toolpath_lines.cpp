@@ -102,6 +102,71 @@ std::vector<Vec2> noisy_star(std::mt19937& rng, std::size_t n, double radius, do
   return ring;
 }
 
+// covers_apart against the region arithmetic: it says yes exactly when the difference is empty
+// and no two boundary edges meet (checked pair by pair with the kernel). Alike noisy outlines
+// shifted and scaled (as neighbouring layers and the inner area are), holes in either set
+// (one inside the inner area breaks the cover without any edge meeting), and a shared vertex.
+polygon::Regions resolved(const std::vector<std::vector<Vec2>>& rings) {
+  std::vector<polygon::Ring> in;
+  for (const auto& r : rings) in.push_back({r, std::vector<std::uint32_t>(r.size(), 0)});
+  return polygon::to_regions(polygon::resolve_positive_winding(in));
+}
+
+bool boundaries_meet(const polygon::Regions& a, const polygon::Regions& b) {
+  std::vector<const std::vector<Vec2>*> ra, rb;
+  for (const auto& r : a) {
+    ra.push_back(&r.outer);
+    for (const auto& h : r.holes) ra.push_back(&h);
+  }
+  for (const auto& r : b) {
+    rb.push_back(&r.outer);
+    for (const auto& h : r.holes) rb.push_back(&h);
+  }
+  for (const auto* p : ra)
+    for (const auto* q : rb)
+      for (std::size_t i = 0; i < p->size(); ++i)
+        for (std::size_t j = 0; j < q->size(); ++j)
+          if (polygon::segments_meet((*p)[i], (*p)[(i + 1) % p->size()], (*q)[j], (*q)[(j + 1) % q->size()])) return true;
+  return false;
+}
+
+TEST(CoversApart, SaysYesExactlyWhenTheDifferenceIsEmptyAndTheBoundariesApart) {
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> scale(0.75, 1.08), shift(-0.6, 0.6), unit(0, 1);
+  int yes = 0, no = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<std::vector<Vec2>> outer_rings = {noisy_star(rng, 300, 10, 0.2, 0.3)};
+    const double f = scale(rng), dx = shift(rng), dy = shift(rng);
+    std::vector<Vec2> inner_ring;
+    // Half the time the same outline shrunk (mostly covered), else another one (mostly not).
+    const std::vector<Vec2> shape = trial % 2 ? outer_rings.front() : noisy_star(rng, 200, 10, 0.2, 0.3);
+    for (const Vec2& p : shape) inner_ring.push_back({f * p[0] + dx, f * p[1] + dy});
+    std::vector<std::vector<Vec2>> inner_rings = {inner_ring};
+    const double kind = unit(rng);
+    if (kind < 0.2) outer_rings.push_back(reversed(rectangle(-1, -1, 1, 1)));          // a hole inside inner
+    else if (kind < 0.35) inner_rings.push_back(reversed(rectangle(-2, -2, 2, 2)));    // inner with a hole
+    else if (kind < 0.45) outer_rings.push_back(reversed(rectangle(-30, -30, -20, -20)));  // a hole far away
+    const polygon::Regions outer = resolved(outer_rings), inner = resolved(inner_rings);
+    ASSERT_FALSE(outer.empty());
+    ASSERT_FALSE(inner.empty());
+    const bool want = polygon::subtract(inner, outer).empty() && !boundaries_meet(inner, outer);
+    const geometry::BoundaryIndex index(outer);
+    ASSERT_EQ(geometry::covers_apart(index, outer, inner), want) << "trial " << trial;
+    (want ? yes : no) += 1;
+  }
+  EXPECT_GT(yes, 50);
+  EXPECT_GT(no, 50);
+
+  // Inside and touching at one vertex: the difference is empty, but the boundaries meet.
+  const polygon::Regions big = resolved({rectangle(0, 0, 10, 10)}), touching = resolved({{{0, 0}, {5, 2}, {2, 5}}});
+  EXPECT_TRUE(polygon::subtract(touching, big).empty());
+  EXPECT_FALSE(geometry::covers_apart(geometry::BoundaryIndex(big), big, touching));
+  const polygon::Regions apart = resolved({{{1, 1}, {5, 2}, {2, 5}}});
+  EXPECT_TRUE(geometry::covers_apart(geometry::BoundaryIndex(big), big, apart));
+  EXPECT_FALSE(geometry::covers_apart(geometry::BoundaryIndex(apart), apart, big));
+  EXPECT_FALSE(geometry::covers_apart(geometry::BoundaryIndex({}), {}, apart));
+}
+
 // The U used by several tests: [0, 28] x [0, 20] without the notch [10, 19] x [5, 20].
 Region u_shape() { return {{{0, 0}, {28, 0}, {28, 20}, {19, 20}, {19, 5}, {10, 5}, {10, 20}, {0, 20}}, {}}; }
 bool in_notch_interior(const Vec2& p) { return p[0] > 10 + 1e-9 && p[0] < 19 - 1e-9 && p[1] > 5 + 1e-9; }

@@ -72,6 +72,7 @@ BoundaryIndex::BoundaryIndex(const std::vector<polygon::Region>& regions) {
       y0_ = std::min(y0_, (*p)[1]), y1_ = std::max(y1_, (*p)[1]);
     }
   }
+  box_scale_ = std::max({std::fabs(x0_), std::fabs(x1_), std::fabs(y0_), std::fabs(y1_), x1_ - x0_, y1_ - y0_});
   // About one cell per edge (outlines are curves: most cells stay empty, the busy ones hold a
   // few edges), at most ~1024 a side so a huge sparse box cannot exhaust memory.
   const double w = x1_ - x0_, h = y1_ - y0_;
@@ -119,9 +120,7 @@ long BoundaryIndex::cell_y(double y) const {
 // A distance far above the rounding of cell indices and of y along a segment (~1e-16 of the
 // coordinates) and far below any feature: widening every visit by it makes visits conservative.
 double BoundaryIndex::rounding_slack(const Vec2& a, const Vec2& b) const {
-  const double scale = std::max({std::fabs(x0_), std::fabs(x1_), std::fabs(y0_), std::fabs(y1_), x1_ - x0_, y1_ - y0_,
-                                 std::fabs(a[0]), std::fabs(a[1]), std::fabs(b[0]), std::fabs(b[1])});
-  return 1e-10 * scale;
+  return 1e-10 * std::max({box_scale_, std::fabs(a[0]), std::fabs(a[1]), std::fabs(b[0]), std::fabs(b[1])});
 }
 
 // Visits every cell the segment (widened by margin) passes through: column by column, the rows
@@ -147,6 +146,18 @@ void BoundaryIndex::for_each_cell(const Vec2& a, const Vec2& b, double margin, F
     const long iy0 = cell_y(ylo - m), iy1 = cell_y(yhi + m);
     for (long iy = iy0; iy <= iy1; ++iy) visit(static_cast<std::size_t>(iy * nx_ + ix));
   }
+}
+
+bool BoundaryIndex::none_near(const Vec2& lo, const Vec2& hi) const {
+  if (edges_.empty()) return true;
+  const double m = rounding_slack(lo, hi);
+  if (hi[0] + m < x0_ || lo[0] - m > x1_ || hi[1] + m < y0_ || lo[1] - m > y1_) return true;
+  const long ix0 = cell_x(lo[0] - m), ix1 = cell_x(hi[0] + m), iy0 = cell_y(lo[1] - m), iy1 = cell_y(hi[1] + m);
+  for (long iy = iy0; iy <= iy1; ++iy) {
+    const auto row = static_cast<std::size_t>(iy * nx_);
+    if (cell_start_[row + static_cast<std::size_t>(ix0)] != cell_start_[row + static_cast<std::size_t>(ix1) + 1]) return false;
+  }
+  return true;
 }
 
 bool BoundaryIndex::meets(const Vec2& a, const Vec2& b) const {

@@ -223,8 +223,9 @@ LayerPlan plan_layer(const hatch::HatchedLayer& layer, const LayerAreas& a, cons
     // and a travel from elsewhere crosses its boundary either way), at a fraction of the cost.
     const bool whole_part = best == islands.size() || (islands.size() == 1 && part.size() == 1);
     std::optional<geometry::BoundaryIndex> island_index;
-    if (!whole_part) island_index.emplace(Regions{islands[best]});
-    const geometry::BoundaryIndex& island = whole_part ? part_index : *island_index;
+    const bool lone_island = islands.size() == 1 && a.outline_index;  // the outline's own index (skin_areas built it)
+    if (!whole_part && !lone_island) island_index.emplace(Regions{islands[best]});
+    const geometry::BoundaryIndex& island = whole_part ? part_index : lone_island ? *a.outline_index : *island_index;
     for (auto* group : {&walls[best], &rest[best]}) {
       if (group->empty()) continue;
       at = order_paths(*group, 0, at, island, travel);

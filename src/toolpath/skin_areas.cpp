@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include "internal/areas.h"
 
@@ -44,8 +45,16 @@ std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& laye
     if (s.horizontal_hatching && s.dense_under_hatched_skin) count = std::max<std::size_t>(count, 2);
     return count;
   };
+  // Each outline's boundary index, built once when first wanted (by any layer's skin test).
+  std::vector<std::shared_ptr<const geometry::BoundaryIndex>> indices(n);
+  std::vector<std::once_flag> built(n);
+  auto outline_index = [&](std::size_t j) -> const std::shared_ptr<const geometry::BoundaryIndex>& {
+    std::call_once(built[j], [&] { indices[j] = std::make_shared<const geometry::BoundaryIndex>(layers[j].regions); });
+    return indices[j];
+  };
   tbb::parallel_for(begin, end, [&](std::size_t i) {
     LayerAreas& a = areas[i];
+    a.outline_index = outline_index(i);
     if (a.inner.empty()) return;
     // Skin is what is not covered by every one of the next `up` layers above (`down` below), all
     // of it where the stack has fewer: inner - (L1 n ... n Lk) = (inner - L1) u ... u (inner - Lk).
@@ -54,7 +63,13 @@ std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& laye
     // resolve k nearly coincident outlines at once, the polygon resolver's slowest case (the
     // alike outlines of a hatched cylinder took most of a second per layer).
     const std::size_t up = layers_for(s.top_skin_thickness, i), down = layers_for(s.bottom_skin_thickness, i);
-    auto uncovered_by = [&](std::size_t j) { return polygon::subtract(a.inner, layers[j].regions); };
+    // Mostly the neighbour holds the inner area with room to spare, and the difference is empty:
+    // an exact test against the neighbour's index says so without the resolution (which would
+    // also answer empty: its rings meet nothing and all wind 0 inside), the same answer.
+    auto uncovered_by = [&](std::size_t j) -> Regions {
+      if (geometry::covers_apart(*outline_index(j), layers[j].regions, a.inner)) return {};
+      return polygon::subtract(a.inner, layers[j].regions);
+    };
     Regions next_up, next_down;  // inner - the layer just above / below (all of it at the stack's ends)
     auto exposed = [&](std::size_t count, bool above, Regions& next) -> Regions {
       next = (above ? i + 1 < n : i > 0) ? uncovered_by(above ? i + 1 : i - 1) : a.inner;

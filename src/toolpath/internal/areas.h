@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Internal to the toolpath stage: what each layer's area is used for.
 #pragma once
+#include <memory>
 #include <vector>
 
+#include "geometry_boundary_index.h"
 #include "toolpath/toolpath.h"
 
 namespace hatch3d::toolpath {
@@ -16,6 +18,9 @@ struct LayerAreas {
   Regions hatched_bottom;      // outermost bottom skin (the layer below does not cover it)
   Regions skin;                // the rest of the skin: dense lines
   Regions infill;              // sparse infill
+  // The boundary index of the layer's outline (its regions), built for the skins' containment
+  // tests and kept for travel planning.
+  std::shared_ptr<const geometry::BoundaryIndex> outline_index;
 };
 
 // Walls by constant insets of each layer's (hatched) outline; skin where the layers within the

@@ -35,6 +35,9 @@ class BoundaryIndex {
 
   // Whether the closed segment a-b shares a point with any boundary edge (exact).
   bool meets(const Vec2& a, const Vec2& b) const;
+  // Whether no boundary edge can meet the box [lo, hi] (every grid cell it overlaps is empty);
+  // false says only that one might (exact when true: cells are visited conservatively).
+  bool none_near(const Vec2& lo, const Vec2& hi) const;
   // Every contact of a-b with the boundary: one per edge crossed or touched, the two ends of a
   // collinear overlap; unsorted.
   std::vector<Contact> contacts(const Vec2& a, const Vec2& b) const;
@@ -69,9 +72,17 @@ class BoundaryIndex {
   std::vector<bool> ring_is_outer_;
   std::vector<Edge> edges_;
   double x0_ = 0, y0_ = 0, x1_ = 0, y1_ = 0, cell_ = 1;
+  double box_scale_ = 0;  // the largest coordinate or extent of the box: rounding_slack's scale
   long nx_ = 0, ny_ = 0;
   std::vector<std::uint32_t> cell_start_, cell_edges_;  // per cell (row-major): edges whose path visits it
   std::vector<std::uint32_t> row_start_, row_edges_;    // per row: edges whose y-range reaches it
 };
+
+// Whether `outer` (indexed by outer_index, built from it) holds `inner` with no point of their
+// boundaries in common, decided exactly: then inner - outer is empty. False when either set is
+// empty, when the boundaries meet anywhere (even where outer would still cover: undecided), or
+// when inner reaches outside. One pass over inner's edges against the index.
+bool covers_apart(const BoundaryIndex& outer_index, const std::vector<polygon::Region>& outer,
+                  const std::vector<polygon::Region>& inner);
 
 }  // namespace hatch3d::toolpath::geometry
