@@ -36,6 +36,7 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
   struct Rolling {  // hatched layers [first, first + layers.size()) of the stack
     std::size_t first = 0;
     std::vector<hatch::HatchedLayer> layers;
+    toolpath::PlanningCache cache;  // what one window's planning leaves for the next
   };
   Rolling rolling, plain_rolling;
   const hatch::HatchSettings hatch_with = setup.hatched ? setup.hatching : hatch::without_hatching(setup.hatching);
@@ -58,6 +59,7 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
       if (lo <= r->first) continue;
       r->layers.erase(r->layers.begin(), r->layers.begin() + static_cast<std::ptrdiff_t>(std::min(lo - r->first, r->layers.size())));
       r->first = lo;
+      r->cache.forget_below(lo);
     }
   };
   toolpath::ToolpathSettings quiet = planning;
@@ -87,7 +89,8 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
     const std::size_t b = std::min(n, a + window);
     const std::size_t lo = a > context ? a - context : 0, hi = std::min(n, b + context);
     advance(lo, hi);
-    for (auto& plan : toolpath::plan_toolpaths(rolling.layers, skin, quiet, a - rolling.first, b - rolling.first, shield_rings)) {
+    for (auto& plan :
+         toolpath::plan_toolpaths(rolling.layers, skin, quiet, a - rolling.first, b - rolling.first, shield_rings, &rolling.cache)) {
       totals.hatched_skin_segments += plan.stats.hatched_skin_segments;
       totals.clamped_segments += plan.stats.clamped_segments;
       sink(std::move(plan));
@@ -95,7 +98,7 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
     if (plain_sink) {
       for (auto& plan :
            toolpath::plan_toolpaths(plain_rolling.layers, skin, plain_planning, a - plain_rolling.first, b - plain_rolling.first,
-                                    shield_rings))
+                                    shield_rings, &plain_rolling.cache))
         plain_sink(std::move(plan));
     }
   }

@@ -30,17 +30,20 @@ double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
 
 }  // namespace
 
-BoundaryIndex::BoundaryIndex(const std::vector<polygon::Region>& regions) {
-  auto add_ring = [this](const std::vector<Vec2>& points, int region, bool outer) {
+BoundaryIndex::BoundaryIndex(const std::vector<polygon::Region>& regions, bool with_arcs) {
+  auto add_ring = [this, with_arcs](const std::vector<Vec2>& points, int region, bool outer) {
     if (points.size() < 2) return;
     const auto r = static_cast<std::uint32_t>(rings_.size());
     rings_.push_back(points);
-    std::vector<double> arc = {0.0};
-    arc.reserve(points.size() + 1);
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      const Vec2& a = points[i];
-      const Vec2& b = points[(i + 1) % points.size()];
-      arc.push_back(arc.back() + std::hypot(b[0] - a[0], b[1] - a[1]));
+    std::vector<double> arc;
+    if (with_arcs) {
+      arc.reserve(points.size() + 1);
+      arc.push_back(0.0);
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        const Vec2& a = points[i];
+        const Vec2& b = points[(i + 1) % points.size()];
+        arc.push_back(arc.back() + std::hypot(b[0] - a[0], b[1] - a[1]));
+      }
     }
     ring_arc_.push_back(std::move(arc));
     ring_region_.push_back(region);
@@ -148,16 +151,21 @@ void BoundaryIndex::for_each_cell(const Vec2& a, const Vec2& b, double margin, F
   }
 }
 
-bool BoundaryIndex::none_near(const Vec2& lo, const Vec2& hi) const {
-  if (edges_.empty()) return true;
+void BoundaryIndex::edges_near(const Vec2& lo, const Vec2& hi, std::vector<std::array<Vec2, 2>>& out) const {
+  out.clear();
+  if (edges_.empty()) return;
   const double m = rounding_slack(lo, hi);
-  if (hi[0] + m < x0_ || lo[0] - m > x1_ || hi[1] + m < y0_ || lo[1] - m > y1_) return true;
+  if (hi[0] + m < x0_ || lo[0] - m > x1_ || hi[1] + m < y0_ || lo[1] - m > y1_) return;
   const long ix0 = cell_x(lo[0] - m), ix1 = cell_x(hi[0] + m), iy0 = cell_y(lo[1] - m), iy1 = cell_y(hi[1] + m);
   for (long iy = iy0; iy <= iy1; ++iy) {
     const auto row = static_cast<std::size_t>(iy * nx_);
-    if (cell_start_[row + static_cast<std::size_t>(ix0)] != cell_start_[row + static_cast<std::size_t>(ix1) + 1]) return false;
+    const std::uint32_t first = cell_start_[row + static_cast<std::size_t>(ix0)];
+    const std::uint32_t last = cell_start_[row + static_cast<std::size_t>(ix1) + 1];
+    for (std::uint32_t k = first; k < last; ++k) {
+      const Edge& e = edges_[cell_edges_[k]];
+      if (!boxes_disjoint(lo, hi, e.a, e.b)) out.push_back({e.a, e.b});
+    }
   }
-  return true;
 }
 
 bool BoundaryIndex::meets(const Vec2& a, const Vec2& b) const {

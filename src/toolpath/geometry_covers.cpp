@@ -7,6 +7,7 @@
 // inside outer, with a neighbourhood in outer: condition 2) or on outer's boundary inside inner
 // (but every ring of outer lies outside inner: condition 3). Each condition is also necessary.
 #include <algorithm>
+#include <cmath>
 
 #include "internal/geometry_boundary_index.h"
 #include "polygon/polygon.h"
@@ -31,14 +32,22 @@ bool covers_apart(const BoundaryIndex& outer_index, const std::vector<polygon::R
     return !l.on_boundary && l.region >= 0;
   });
   if (!inside) return false;
-  // 3: one vertex of every ring of outer lies outside inner.
+  // 3: one vertex of every ring of outer lies outside inner. With condition 1 a ring lies wholly
+  // on one side, so any vertex will do: one outside inner's bounding box needs no location.
+  Vec2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
+  for (const polygon::Region& r : inner)
+    for (const Vec2& p : r.outer) lo = {std::min(lo[0], p[0]), std::min(lo[1], p[1])}, hi = {std::max(hi[0], p[0]), std::max(hi[1], p[1])};
   const bool apart = rings_of(outer, [&](const std::vector<Vec2>& ring) {
+    for (const Vec2& p : ring)
+      if (p[0] < lo[0] || p[0] > hi[0] || p[1] < lo[1] || p[1] > hi[1]) return true;
     return ring.empty() || polygon::locate(inner, ring.front()) == polygon::Location::outside;
   });
   if (!apart) return false;
-  // 1: no edge of inner meets an edge of outer. Runs of edges whose box has no outer edge
-  // in its cells are cleared at once (most of them: inner lies walls inside its own outline).
-  constexpr std::size_t kRun = 16;
+  // 1: no edge of inner meets an edge of outer. The outer edges near a run of inner edges are
+  // gathered once for the run (by their boxes); mostly there are none (inner lies walls inside
+  // its own outline), else each edge of the run is decided against them.
+  constexpr std::size_t kRun = 8;
+  std::vector<std::array<Vec2, 2>> near;
   return rings_of(inner, [&](const std::vector<Vec2>& ring) {
     const std::size_t n = ring.size();
     for (std::size_t first = 0; first < n; first += kRun) {
@@ -49,9 +58,12 @@ bool covers_apart(const BoundaryIndex& outer_index, const std::vector<polygon::R
         lo = {std::min(lo[0], p[0]), std::min(lo[1], p[1])};
         hi = {std::max(hi[0], p[0]), std::max(hi[1], p[1])};
       }
-      if (outer_index.none_near(lo, hi)) continue;
-      for (std::size_t i = first; i < last; ++i)
-        if (outer_index.meets(ring[i], ring[(i + 1) % n])) return false;
+      outer_index.edges_near(lo, hi, near);
+      for (std::size_t i = first; i < last && !near.empty(); ++i) {
+        const Vec2 &a = ring[i], &b = ring[(i + 1) % n];
+        for (const auto& e : near)
+          if (!polygon::boxes_disjoint(a, b, e[0], e[1]) && polygon::segments_meet(a, b, e[0], e[1])) return false;
+      }
     }
     return true;
   });

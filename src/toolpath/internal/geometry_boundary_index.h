@@ -8,6 +8,7 @@
 // the geometry kernel's exact predicates (polygon.h). Only contact positions (parameters, points)
 // are rounded. Const queries may run concurrently.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -31,13 +32,15 @@ struct Location {
 
 class BoundaryIndex {
  public:
-  explicit BoundaryIndex(const std::vector<polygon::Region>& regions);
+  // with_arcs = false leaves out the rings' arc lengths (ring_arc is then empty): for an index
+  // only asked about contacts and locations, never for comb routes.
+  explicit BoundaryIndex(const std::vector<polygon::Region>& regions, bool with_arcs = true);
 
   // Whether the closed segment a-b shares a point with any boundary edge (exact).
   bool meets(const Vec2& a, const Vec2& b) const;
-  // Whether no boundary edge can meet the box [lo, hi] (every grid cell it overlaps is empty);
-  // false says only that one might (exact when true: cells are visited conservatively).
-  bool none_near(const Vec2& lo, const Vec2& hi) const;
+  // The boundary edges whose boxes meet the box [lo, hi] (every edge that can meet a segment
+  // inside it; some more than once), into `out` (cleared first).
+  void edges_near(const Vec2& lo, const Vec2& hi, std::vector<std::array<Vec2, 2>>& out) const;
   // Every contact of a-b with the boundary: one per edge crossed or touched, the two ends of a
   // collinear overlap; unsorted.
   std::vector<Contact> contacts(const Vec2& a, const Vec2& b) const;
