@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
+#include <utility>
 
 #include "polygon/polygon.h"
 
@@ -30,22 +32,11 @@ double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
 
 }  // namespace
 
-BoundaryIndex::BoundaryIndex(const std::vector<polygon::Region>& regions, bool with_arcs) {
-  auto add_ring = [this, with_arcs](const std::vector<Vec2>& points, int region, bool outer) {
+BoundaryIndex::BoundaryIndex(const std::vector<polygon::Region>& regions) {
+  auto add_ring = [this](const std::vector<Vec2>& points, int region, bool outer) {
     if (points.size() < 2) return;
     const auto r = static_cast<std::uint32_t>(rings_.size());
     rings_.push_back(points);
-    std::vector<double> arc;
-    if (with_arcs) {
-      arc.reserve(points.size() + 1);
-      arc.push_back(0.0);
-      for (std::size_t i = 0; i < points.size(); ++i) {
-        const Vec2& a = points[i];
-        const Vec2& b = points[(i + 1) % points.size()];
-        arc.push_back(arc.back() + std::hypot(b[0] - a[0], b[1] - a[1]));
-      }
-    }
-    ring_arc_.push_back(std::move(arc));
     ring_region_.push_back(region);
     ring_is_outer_.push_back(outer);
     for (std::size_t i = 0; i < points.size(); ++i) {
@@ -60,7 +51,7 @@ BoundaryIndex::BoundaryIndex(const std::vector<polygon::Region>& regions, bool w
     for (const auto& hole : region.holes) points += hole.size(), ++rings;
   }
   edges_.reserve(points);
-  rings_.reserve(rings), ring_arc_.reserve(rings), ring_region_.reserve(rings), ring_is_outer_.reserve(rings);
+  rings_.reserve(rings), ring_region_.reserve(rings), ring_is_outer_.reserve(rings);
   for (std::size_t g = 0; g < regions.size(); ++g) {
     add_ring(regions[g].outer, static_cast<int>(g), true);
     for (const auto& hole : regions[g].holes) add_ring(hole, static_cast<int>(g), false);
@@ -94,8 +85,16 @@ BoundaryIndex::BoundaryIndex(const std::vector<polygon::Region>& regions, bool w
     const long lo = cell_y(std::min(e.a[1], e.b[1]) - slack), hi = cell_y(std::max(e.a[1], e.b[1]) + slack);
     for (long r = lo; r <= hi; ++r) visit(static_cast<std::size_t>(r));
   };
-  for (const Edge& e : edges_) {
-    for_each_cell(e.a, e.b, 0.0, [&](std::size_t c) { ++cell_start_[c + 1]; });
+  // One visit per edge, remembered (cell, edge) in edge order; a counting sort then lists each
+  // cell's edges in edge order, as two visiting passes (count, fill) would.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> visits;  // (cell, edge)
+  visits.reserve(2 * edges_.size());
+  for (std::uint32_t i = 0; i < edges_.size(); ++i) {
+    const Edge& e = edges_[i];
+    for_each_cell(e.a, e.b, 0.0, [&](std::size_t c) {
+      ++cell_start_[c + 1];
+      visits.emplace_back(static_cast<std::uint32_t>(c), i);
+    });
     rows_of(e, [&](std::size_t r) { ++row_start_[r + 1]; });
   }
   for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
@@ -104,10 +103,28 @@ BoundaryIndex::BoundaryIndex(const std::vector<polygon::Region>& regions, bool w
   row_edges_.resize(row_start_.back());
   std::vector<std::uint32_t> cell_fill(cell_start_.begin(), cell_start_.end() - 1);
   std::vector<std::uint32_t> row_fill(row_start_.begin(), row_start_.end() - 1);
-  for (std::uint32_t i = 0; i < edges_.size(); ++i) {
-    for_each_cell(edges_[i].a, edges_[i].b, 0.0, [&](std::size_t c) { cell_edges_[cell_fill[c]++] = i; });
-    rows_of(edges_[i], [&](std::size_t r) { row_edges_[row_fill[r]++] = i; });
-  }
+  for (const auto& [c, i] : visits) cell_edges_[cell_fill[c]++] = i;
+  for (std::uint32_t i = 0; i < edges_.size(); ++i) rows_of(edges_[i], [&](std::size_t r) { row_edges_[row_fill[r]++] = i; });
+}
+
+const std::vector<double>& BoundaryIndex::ring_arc(std::size_t r) const {
+  // Only comb routes ask, on few of the indices built: computed on the first question (once,
+  // for every ring, so concurrent const queries stay safe).
+  std::call_once(arcs_once_, [this] {
+    ring_arc_.resize(rings_.size());
+    for (std::size_t k = 0; k < rings_.size(); ++k) {
+      const std::vector<Vec2>& points = rings_[k];
+      std::vector<double>& arc = ring_arc_[k];
+      arc.reserve(points.size() + 1);
+      arc.push_back(0.0);
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        const Vec2& a = points[i];
+        const Vec2& b = points[(i + 1) % points.size()];
+        arc.push_back(arc.back() + std::hypot(b[0] - a[0], b[1] - a[1]));
+      }
+    }
+  });
+  return ring_arc_[r];
 }
 
 long BoundaryIndex::cell_x(double x) const {

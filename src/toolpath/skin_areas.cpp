@@ -64,11 +64,7 @@ std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& laye
   std::vector<std::once_flag> built(n);
   auto outline_index = [&](std::size_t j) -> const std::shared_ptr<const geometry::BoundaryIndex>& {
     if (indices[j]) return indices[j];  // from the cache: not written while the loops run
-    // Only the window's own layers plan travels (comb routes need the arcs); a context layer
-    // kept in the cache will be a window's own later.
-    std::call_once(built[j], [&] {
-      indices[j] = std::make_shared<const geometry::BoundaryIndex>(layers[j].regions, cache || (begin <= j && j < end));
-    });
+    std::call_once(built[j], [&] { indices[j] = std::make_shared<const geometry::BoundaryIndex>(layers[j].regions); });
     return indices[j];
   };
   tbb::parallel_for(begin, end, [&](std::size_t i) {

@@ -10,6 +10,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <mutex>
 #include <vector>
 
 #include "hatch/hatch.h"
@@ -32,9 +33,7 @@ struct Location {
 
 class BoundaryIndex {
  public:
-  // with_arcs = false leaves out the rings' arc lengths (ring_arc is then empty): for an index
-  // only asked about contacts and locations, never for comb routes.
-  explicit BoundaryIndex(const std::vector<polygon::Region>& regions, bool with_arcs = true);
+  explicit BoundaryIndex(const std::vector<polygon::Region>& regions);
 
   // Whether the closed segment a-b shares a point with any boundary edge (exact).
   bool meets(const Vec2& a, const Vec2& b) const;
@@ -56,7 +55,7 @@ class BoundaryIndex {
   const std::vector<Vec2>& ring(std::size_t r) const { return rings_[r]; }
   int ring_region(std::size_t r) const { return ring_region_[r]; }
   // Arc length along ring r from its first point to point i (i = size: the whole ring).
-  const std::vector<double>& ring_arc(std::size_t r) const { return ring_arc_[r]; }
+  const std::vector<double>& ring_arc(std::size_t r) const;
 
  private:
   struct Edge {
@@ -70,7 +69,8 @@ class BoundaryIndex {
   long cell_y(double y) const;
 
   std::vector<std::vector<Vec2>> rings_;
-  std::vector<std::vector<double>> ring_arc_;
+  mutable std::vector<std::vector<double>> ring_arc_;  // made by the first ring_arc call
+  mutable std::once_flag arcs_once_;
   std::vector<int> ring_region_;
   std::vector<bool> ring_is_outer_;
   std::vector<Edge> edges_;
