@@ -6,5 +6,5 @@ hatch3d_public_headers(hatch3d_pipeline pipeline pipeline.h)
 target_link_libraries(hatch3d_pipeline
   PUBLIC hatch3d_settings hatch3d_gcode hatch3d_toolpath hatch3d_hatch hatch3d_slice hatch3d_texture hatch3d_tone
     hatch3d_mesh hatch3d_core
-  PRIVATE hatch3d_warnings)
+  PRIVATE TBB::tbb hatch3d_warnings)
 target_compile_definitions(hatch3d_pipeline PRIVATE HATCH3D_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -1,5 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include <tbb/task_group.h>
+
 #include <algorithm>
+#include <exception>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -84,24 +87,48 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
     shields = toolpath::ooze_shields(points, heights, planning);
   }
   const toolpath::OozeShields* shield_rings = planning.ooze_shield ? &shields : nullptr;
+  // The sinks (writing G-code: serial) take one window's plans while the next window is planned,
+  // one window at a time and in order, so neither core waits for the writing.
+  tbb::task_group writing;
+  std::vector<toolpath::LayerPlan> to_write, plain_to_write;
+  // Before an exception leaves, the writing must stop using this frame.
+  struct WaitOnUnwind {
+    tbb::task_group& group;
+    ~WaitOnUnwind() {
+      if (std::uncaught_exceptions() > 0) {
+        group.cancel();
+        try {
+          group.wait();
+        } catch (...) {  // the first exception is already on its way
+        }
+      }
+    }
+  } guard{writing};
   for (std::size_t a = 0; a < n; a += window) {
     if (progress) progress("slicing, hatching, planning", static_cast<double>(a) / static_cast<double>(n));
     const std::size_t b = std::min(n, a + window);
     const std::size_t lo = a > context ? a - context : 0, hi = std::min(n, b + context);
     advance(lo, hi);
-    for (auto& plan :
-         toolpath::plan_toolpaths(rolling.layers, skin, quiet, a - rolling.first, b - rolling.first, shield_rings, &rolling.cache)) {
+    std::vector<toolpath::LayerPlan> plans =
+        toolpath::plan_toolpaths(rolling.layers, skin, quiet, a - rolling.first, b - rolling.first, shield_rings, &rolling.cache);
+    for (const auto& plan : plans) {
       totals.hatched_skin_segments += plan.stats.hatched_skin_segments;
       totals.clamped_segments += plan.stats.clamped_segments;
-      sink(std::move(plan));
     }
+    std::vector<toolpath::LayerPlan> plain_plans;
     if (plain_sink) {
-      for (auto& plan :
-           toolpath::plan_toolpaths(plain_rolling.layers, skin, plain_planning, a - plain_rolling.first, b - plain_rolling.first,
-                                    shield_rings, &plain_rolling.cache))
-        plain_sink(std::move(plan));
+      plain_plans = toolpath::plan_toolpaths(plain_rolling.layers, skin, plain_planning, a - plain_rolling.first,
+                                             b - plain_rolling.first, shield_rings, &plain_rolling.cache);
     }
+    writing.wait();  // the window before is written (a sink's exception comes out here)
+    to_write = std::move(plans);
+    plain_to_write = std::move(plain_plans);
+    writing.run([&] {
+      for (auto& plan : to_write) sink(std::move(plan));
+      for (auto& plan : plain_to_write) plain_sink(std::move(plan));
+    });
   }
+  writing.wait();
   if (progress) progress("slicing, hatching, planning", 1.0);
   return totals;
 }
