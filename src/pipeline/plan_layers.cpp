@@ -39,7 +39,6 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
   struct Rolling {  // hatched layers [first, first + layers.size()) of the stack
     std::size_t first = 0;
     std::vector<hatch::HatchedLayer> layers;
-    toolpath::PlanningCache cache;  // what one window's planning leaves for the next
   };
   Rolling rolling, plain_rolling;
   const hatch::HatchSettings hatch_with = setup.hatched ? setup.hatching : hatch::without_hatching(setup.hatching);
@@ -62,7 +61,6 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
       if (lo <= r->first) continue;
       r->layers.erase(r->layers.begin(), r->layers.begin() + static_cast<std::ptrdiff_t>(std::min(lo - r->first, r->layers.size())));
       r->first = lo;
-      r->cache.forget_below(lo);
     }
   };
   toolpath::ToolpathSettings quiet = planning;
@@ -110,7 +108,7 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
     const std::size_t lo = a > context ? a - context : 0, hi = std::min(n, b + context);
     advance(lo, hi);
     std::vector<toolpath::LayerPlan> plans =
-        toolpath::plan_toolpaths(rolling.layers, skin, quiet, a - rolling.first, b - rolling.first, shield_rings, &rolling.cache);
+        toolpath::plan_toolpaths(rolling.layers, skin, quiet, a - rolling.first, b - rolling.first, shield_rings);
     for (const auto& plan : plans) {
       totals.hatched_skin_segments += plan.stats.hatched_skin_segments;
       totals.clamped_segments += plan.stats.clamped_segments;
@@ -118,7 +116,7 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
     std::vector<toolpath::LayerPlan> plain_plans;
     if (plain_sink) {
       plain_plans = toolpath::plan_toolpaths(plain_rolling.layers, skin, plain_planning, a - plain_rolling.first,
-                                             b - plain_rolling.first, shield_rings, &plain_rolling.cache);
+                                             b - plain_rolling.first, shield_rings);
     }
     writing.wait();  // the window before is written (a sink's exception comes out here)
     to_write = std::move(plans);

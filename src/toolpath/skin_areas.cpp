@@ -20,15 +20,8 @@ std::size_t skin_context_layers(const ToolpathSettings& s, double thinnest_layer
   return std::max<std::size_t>(count, 1);  // horizontal hatching looks at the next layer
 }
 
-PlanningCache::PlanningCache() : impl_(std::make_unique<Impl>()) {}
-PlanningCache::~PlanningCache() = default;
-void PlanningCache::forget_below(std::size_t layer_index) {
-  auto& m = impl_->outline_index;
-  m.erase(m.begin(), m.lower_bound(layer_index));
-}
-
 std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& layers, const ToolpathSettings& s,
-                                    std::size_t begin, std::size_t end, PlanningCache* cache) {
+                                    std::size_t begin, std::size_t end) {
   const std::size_t n = layers.size();
   end = std::min(end, n);
   begin = std::min(begin, end);
@@ -53,17 +46,9 @@ std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& laye
     return count;
   };
   // Each outline's boundary index, built once when first wanted (by any layer's skin test).
-  // A cached index is of the same outline (the cache's stack is this one): the same index.
   std::vector<std::shared_ptr<const geometry::BoundaryIndex>> indices(n);
-  if (cache) {
-    for (std::size_t j = 0; j < n; ++j) {
-      const auto it = cache->impl().outline_index.find(layers[j].index);
-      if (it != cache->impl().outline_index.end()) indices[j] = it->second;
-    }
-  }
   std::vector<std::once_flag> built(n);
   auto outline_index = [&](std::size_t j) -> const std::shared_ptr<const geometry::BoundaryIndex>& {
-    if (indices[j]) return indices[j];  // from the cache: not written while the loops run
     std::call_once(built[j], [&] { indices[j] = std::make_shared<const geometry::BoundaryIndex>(layers[j].regions); });
     return indices[j];
   };
@@ -106,10 +91,6 @@ std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& laye
     Regions not_infill = polygon::unite(a.skin, polygon::unite(a.hatched_top, a.hatched_bottom));
     a.infill = polygon::subtract(a.inner, not_infill);
   });
-  if (cache) {
-    for (std::size_t j = 0; j < n; ++j)
-      if (indices[j]) cache->impl().outline_index.emplace(layers[j].index, indices[j]);
-  }
   return areas;
 }
 

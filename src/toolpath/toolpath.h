@@ -12,7 +12,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
-#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -133,28 +132,9 @@ using OozeShields = std::vector<std::vector<Vec2>>;
 // skirt goes on the layer whose index is 0 (around the shield too). With settings.ooze_shield,
 // `shields` gives every layer's shield (ooze_shields over the whole stack); if null, they are
 // made from `layers` alone, which is right only when `layers` is the whole stack.
-// Work kept from one plan_toolpaths call to the next over the same stack (the boundary index of
-// each layer's outline, which the skins of the layers around it test against): windows of a
-// stack share their context layers. Keyed by layer index; forget_below drops what no later
-// window needs. One call at a time.
-class PlanningCache {
- public:
-  PlanningCache();
-  ~PlanningCache();
-  PlanningCache(const PlanningCache&) = delete;
-  PlanningCache& operator=(const PlanningCache&) = delete;
-  void forget_below(std::size_t layer_index);
-  struct Impl;
-  Impl& impl() { return *impl_; }
-
- private:
-  std::unique_ptr<Impl> impl_;
-};
-
 std::vector<LayerPlan> plan_toolpaths(const std::vector<hatch::HatchedLayer>& layers, const SkinLightness& lightness,
                                       const ToolpathSettings& settings, std::size_t begin = 0,
-                                      std::size_t end = static_cast<std::size_t>(-1), const OozeShields* shields = nullptr,
-                                      PlanningCache* cache = nullptr);
+                                      std::size_t end = static_cast<std::size_t>(-1), const OozeShields* shields = nullptr);
 
 // The ooze shield of every layer of a stack from the points of each layer's outlines
 // (layer_points[i], layer i's, bottom up) and the layers' heights: each shield holds its

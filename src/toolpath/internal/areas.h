@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Internal to the toolpath stage: what each layer's area is used for.
 #pragma once
-#include <map>
 #include <memory>
 #include <vector>
 
@@ -27,13 +26,7 @@ struct LayerAreas {
 // Walls by constant insets of each layer's (hatched) outline; skin where the layers within the
 // skin thicknesses above or below do not all cover; infill in the rest. In parallel.
 // Only layers [begin, end) get areas (the others, context for their skins, stay empty).
-// With a cache, outline indices come from it where it has them and go into it.
 std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& layers, const ToolpathSettings& settings,
-                                    std::size_t begin = 0, std::size_t end = static_cast<std::size_t>(-1),
-                                    PlanningCache* cache = nullptr);
-
-struct PlanningCache::Impl {
-  std::map<std::size_t, std::shared_ptr<const geometry::BoundaryIndex>> outline_index;  // by layer index
-};
+                                    std::size_t begin = 0, std::size_t end = static_cast<std::size_t>(-1));
 
 }  // namespace hatch3d::toolpath
