@@ -18,7 +18,7 @@
 // tbb::global_control, as in bench_slice):
 //   BM_Load      mesh::load_mesh + texture::prepare_tones of the file (the pipeline's `load`)
 //   BM_Slice     slice::slice_mesh of the whole stack (the pipeline slices the same layers a
-//                window of 32 at a time through slice::Slicer)
+//                window of kLayerWindow at a time through slice::Slicer)
 //   BM_Offset    hatch::displace_loop of every loop of every layer with the hatch offsets
 //                (eq. 1-3 from the texture and the normals), in parallel over layers as
 //                hatch_layers does: the hatch stage's displacement
@@ -29,7 +29,7 @@
 //   BM_Toolpath  toolpath::plan_toolpaths of the whole hatched stack (walls, skins with their
 //                insets, infill, tower, skirt, travel; the skin probe is built before timing)
 //   BM_ToolpathWindowed  the same plans as the pipeline makes them: plan_toolpaths on windows of
-//                32 layers, each call given its window plus skin_context_layers() on each side
+//                kLayerWindow layers, each call given its window plus skin_context_layers() on each side
 //                (pipeline::plan_layers; the windows' copies of the
 //                hatched layers are made before timing)
 //   BM_Emit      gcode::GcodeWriter: every layer plan added, then finish(), to a file in $TMPDIR
