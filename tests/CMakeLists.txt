@@ -85,6 +85,10 @@ add_dependencies(test_cli_tower hatch3d)
 hatch3d_test(test_plate SOURCES test_plate.cpp obj_text.h LIBS hatch3d_pipeline hatch3d_mesh)
 hatch3d_test(test_cli_plate SOURCES test_cli_plate.cpp cli_run.h gcode_moves.h obj_text.h LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_plate hatch3d)
+# hatch3d_export_stl (the benchmark's STL for the peers): the STL is the mesh slice loads, per hatch3d info.
+hatch3d_test(test_export_stl SOURCES test_export_stl.cpp cli_run.h obj_text.h LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_export_stl hatch3d hatch3d_export_stl)
+target_compile_definitions(test_export_stl PRIVATE HATCH3D_EXPORT_STL="$<TARGET_FILE:hatch3d_export_stl>")
 # Tone calibration: the fit of measured patches, the curves inverted, calibrate fit and slice --calibration.
 hatch3d_test(test_calibrate SOURCES test_calibrate.cpp calibration_targets.h cli_run.h obj_text.h LIBS hatch3d_calibrate hatch3d_tone)
 add_dependencies(test_calibrate hatch3d)
