@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <algorithm>
+#include <array>
 #include <cctype>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -88,20 +91,40 @@ class ToneSink : public detail::ImageSink {
 
   void row(int y, const float* p) override {
     float* out = image_.tone.data() + std::size_t(y) * image_.width;
-    // Layouts: 1 = grey, 2 = grey + alpha, 3 = RGB, 4 = RGBA.
-    for (int x = 0; x < image_.width; ++x, p += channels_) {
-      mesh::Rgba c;
-      if (channels_ <= 2) {
-        c = {p[0], p[0], p[0], channels_ == 2 ? p[1] : 1.0};
-      } else {
-        c = {p[0], p[1], p[2], channels_ == 4 ? p[3] : 1.0};
-      }
-      for (int i = 0; i < 4; ++i) c[i] *= tint_[i];
-      out[x] = static_cast<float>(tone_of_color(c, source_));
-    }
+    for (int x = 0; x < image_.width; ++x, p += channels_) out[x] = tone_of(p);
   }
 
  private:
+  // A pixel's tone, remembered by its stored values (bit for bit) in a small direct-mapped
+  // table: textures repeat values (8-bit grey has 256), and the colour conversion (powers and
+  // a cube root per pixel) was most of a texture's load. The same function of the same values:
+  // the same tones.
+  float tone_of(const float* p) {
+    std::array<std::uint32_t, 4> key{};
+    for (int i = 0; i < channels_; ++i) std::memcpy(&key[static_cast<std::size_t>(i)], p + i, sizeof(float));
+    std::uint32_t h = 2166136261u;
+    for (const std::uint32_t k : key) h = (h ^ k) * 16777619u;
+    Memo& m = memo_[(h ^ (h >> 15)) & (kMemo - 1)];
+    if (m.used && m.key == key) return m.tone;
+    // Layouts: 1 = grey, 2 = grey + alpha, 3 = RGB, 4 = RGBA.
+    mesh::Rgba c;
+    if (channels_ <= 2) {
+      c = {p[0], p[0], p[0], channels_ == 2 ? p[1] : 1.0};
+    } else {
+      c = {p[0], p[1], p[2], channels_ == 4 ? p[3] : 1.0};
+    }
+    for (int i = 0; i < 4; ++i) c[i] *= tint_[i];
+    m = {key, static_cast<float>(tone_of_color(c, source_)), true};
+    return m.tone;
+  }
+  struct Memo {
+    std::array<std::uint32_t, 4> key{};
+    float tone = 0;
+    bool used = false;
+  };
+  static constexpr std::size_t kMemo = 4096;
+  std::vector<Memo> memo_ = std::vector<Memo>(kMemo);
+
   ToneImage& image_;
   ToneSource source_;
   mesh::Rgba tint_;
