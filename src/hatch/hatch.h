@@ -97,6 +97,17 @@ double diagonal_offset(double white_share, double layer_height, const Vec3& norm
 // (D = (2L - 1) s).
 double seen_offset(double white_share, double layer_height, const Vec3& normal, Colour colour,
                    const HatchSettings& settings);
+// The same in two steps, for the many samples of one outline segment: what depends only on the
+// surface and the layer (the seen function at its kinks), then the offset for each white share.
+// seen_offset(L, h, n, c, s) is seen_profile(h, n, s, p) then seen_offset(p, L, c, s), bit for
+// bit. seen_profile fills `profile` in place (its vectors' memory is reused).
+struct SeenProfile {
+  bool seen = false;          // false: not seen from the view (or no hatching): the static offset
+  double seen_per_layer = 0;  // P, what shows of one layer projected
+  std::vector<double> at, g;  // offsets D at the kinks, increasing, and seen(D) there
+};
+void seen_profile(double layer_height, const Vec3& normal, const HatchSettings& settings, SeenProfile& profile);
+double seen_offset(const SeenProfile& profile, double white_share, Colour colour, const HatchSettings& settings);
 // The offset of the settings' blend: seen_offset, or the paper's sum C + (dv - C) w_v + (dd - C) k.
 double hatch_offset(double white_share, double layer_height, const Vec3& normal, Colour colour,
                     const HatchSettings& settings);

@@ -65,11 +65,16 @@ std::vector<HatchedLayer> hatch_layers(const slice::LayerStack& stack, const Lig
     h.z_top = layer.z_top;
     h.colour = layer_colour(layer.index, settings);
     const double height = layer.z_top - layer.z_bottom;
+    const bool seen_blend = settings.blend == Blend::seen;
+    SeenProfile profile;  // a segment's samples come one after another: one profile for them
     for (const slice::Loop& loop : layer.loops) {
+      std::size_t profile_of = static_cast<std::size_t>(-1);
       const OffsetAt offset = [&](std::size_t i, double t) {
         const slice::OutlineSegment& s = loop.segments[i];
         if (s.triangle == slice::kNone) return settings.static_offset_mm;  // a joined gap: no surface
-        return hatch_offset(lightness(s, t), height, s.normal, h.colour, settings);
+        if (!seen_blend) return hatch_offset(lightness(s, t), height, s.normal, h.colour, settings);
+        if (profile_of != i) seen_profile(height, s.normal, settings, profile), profile_of = i;
+        return seen_offset(profile, lightness(s, t), h.colour, settings);
       };
       h.displaced.push_back(displace_loop(loop, offset, settings, h.stats));
     }

@@ -102,8 +102,9 @@ double diagonal_offset(double L, double h, const Vec3& n, Colour colour, const H
   return s.static_offset_mm + 0.5 * (2 * L - 1) * h * slope * colour_sign(colour);
 }
 
-double seen_offset(double L, double h, const Vec3& n, Colour colour, const HatchSettings& s) {
-  if (!s.vertical && !s.diagonal) return s.static_offset_mm;
+void seen_profile(double h, const Vec3& n, const HatchSettings& s, SeenProfile& profile) {
+  profile.seen = false;
+  if (!s.vertical && !s.diagonal) return;  // the static offset
   const double horizontal = std::hypot(n[0], n[1]);
   const double rise = std::abs(n[2]);
   const double max_slope = s.max_slope_deg * kPi / 180.0;
@@ -138,9 +139,8 @@ double seen_offset(double L, double h, const Vec3& n, Colour colour, const Hatch
     seen_per_layer = step * std::sin(elevation) - h * std::cos(elevation);
     sides_seen = false;
   }
-  if (!(seen_per_layer > 1e-9 * h)) return s.static_offset_mm;  // not seen from there
+  if (!(seen_per_layer > 1e-9 * h)) return;  // not seen from there
   const double sin_e = std::sin(elevation), cos_e = std::cos(elevation);
-  const double target = (2 * L - 1) * seen_per_layer;
   const double tread = s.diagonal ? sin_e : 0.0;  // what the design relies on
   const double side = s.vertical && sides_seen ? cos_e : 0.0;
   const auto sag = [&](double o) { return sag_of_overhang(o, h, s); };
@@ -152,7 +152,7 @@ double seen_offset(double L, double h, const Vec3& n, Colour colour, const Hatch
   // D; found exactly between the two kinks that bracket the target.
   const double full_sag = std::max(overhang_for_sag(h, s), 0.0);
   const double cap = 2 * (step + h) + full_sag;
-  thread_local std::vector<double> at;
+  std::vector<double>& at = profile.at;
   at.assign({-cap, 0.0, cap});
   const auto kink = [&](double o) {
     for (const double d : {step + o, -(step + o), o - step, step - o})
@@ -162,9 +162,18 @@ double seen_offset(double L, double h, const Vec3& n, Colour colour, const Hatch
   kink(full_sag);
   for (const auto& row : s.sag_table) kink(row[1]);
   std::sort(at.begin(), at.end());
-  thread_local std::vector<double> g;
+  std::vector<double>& g = profile.g;
   g.resize(at.size());
   for (std::size_t i = 0; i < at.size(); ++i) g[i] = seen(at[i]);
+  profile.seen = true;
+  profile.seen_per_layer = seen_per_layer;
+}
+
+double seen_offset(const SeenProfile& profile, double L, Colour colour, const HatchSettings& s) {
+  if (!profile.seen) return s.static_offset_mm;
+  const std::vector<double>& at = profile.at;
+  const std::vector<double>& g = profile.g;
+  const double target = (2 * L - 1) * profile.seen_per_layer;
   // seen() does not decrease: the D that show the target form an interval [first, last] (more
   // than a point where the sag or the bands do not change, e.g. a vertical wall seen from the
   // side at L = 1/2); the offset nearest to none is taken.
@@ -185,6 +194,13 @@ double seen_offset(double L, double h, const Vec3& n, Colour colour, const Hatch
   // (Roundings can leave first a hair beyond last where the interval is one point.)
   const double d = std::clamp(0.0, std::min(first, last), std::max(first, last));
   return s.static_offset_mm + 0.5 * d * colour_sign(colour);
+}
+
+
+double seen_offset(double L, double h, const Vec3& n, Colour colour, const HatchSettings& s) {
+  thread_local SeenProfile profile;  // its vectors' memory kept from call to call
+  seen_profile(h, n, s, profile);
+  return seen_offset(profile, L, colour, s);
 }
 
 double hatch_offset(double L, double h, const Vec3& n, Colour colour, const HatchSettings& s) {
