@@ -32,6 +32,9 @@ find_package(PkgConfig REQUIRED)
 # OpenImageIO (only in a plugin, see src/texture): its own CMake config lists an absent OpenCV
 # include dir on Debian; pkg-config works.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# stb_image (TGA and BMP textures): Debian's libstb-dev, a compiled libstb with its headers in
+# include/stb, found through its stb.pc.
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 # Warnings for our code only (third-party headers come in as system includes).
 add_library(hatch3d_warnings INTERFACE)

@@ -28,7 +28,11 @@ hatch3d_test(test_polygon SOURCES test_polygon.cpp LIBS hatch3d_polygon PkgConfi
 # The geometry kernel against CGAL's exact kernel, GMP rationals and Boost.Geometry.
 hatch3d_test(test_geometry SOURCES test_geometry.cpp LIBS hatch3d_polygon CGAL::CGAL Boost::boost)
 hatch3d_test(test_hatch SOURCES test_hatch.cpp LIBS hatch3d_hatch hatch3d_pipeline hatch3d_preview hatch3d_tone CGAL::CGAL)
-hatch3d_test(test_texture SOURCES test_texture.cpp LIBS hatch3d_texture PkgConfig::OIIO PNG::PNG)
+hatch3d_test(test_texture SOURCES test_texture.cpp synthetic_images.h LIBS hatch3d_texture PkgConfig::OIIO PNG::PNG)
+target_include_directories(test_texture PRIVATE ${PROJECT_SOURCE_DIR}/src)  # white-box: texture/internal
+# TGA and BMP without OpenImageIO: not linked here, so the test sees whether the plugin was loaded.
+hatch3d_test(test_texture_native SOURCES test_texture_native.cpp synthetic_images.h LIBS hatch3d_texture)
+target_include_directories(test_texture_native PRIVATE ${PROJECT_SOURCE_DIR}/src)
 hatch3d_test(test_tone SOURCES test_tone.cpp LIBS hatch3d_tone)
 hatch3d_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli hatch3d)

@@ -21,7 +21,9 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "synthetic_images.h"
 #include "test_paths.h"
+#include "texture/internal/image_decoders.h"
 #include "texture/texture.h"
 
 namespace fs = std::filesystem;
@@ -650,7 +652,8 @@ TEST(LoadToneImageDecoders, JpegAndPnmReadAsOpenImageIOReadsThem) {
 TEST(LoadToneImageDecoders, OtherFormatsReadThroughTheOpenImageIOPlugin) {
   TempDir dir;
   const std::vector<float> px{0.0f, 51 / 255.0f, 1.0f, 119 / 255.0f, 200 / 255.0f, 10 / 255.0f};
-  for (const std::string ext : {"tga", "bmp", "tif", "exr"}) {
+  // (TGA and BMP, which OpenImageIO read before, are stb_image's now: see below.)
+  for (const std::string ext : {"tif", "exr"}) {
     const std::string path = dir.file("grey." + ext);
     write_image(path, 3, 2, 1, px, ext == "exr" ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT8);
     expect_same_as_oracle(path);
@@ -658,6 +661,170 @@ TEST(LoadToneImageDecoders, OtherFormatsReadThroughTheOpenImageIOPlugin) {
     ASSERT_EQ(im.tone.size(), 6u) << ext;
     EXPECT_NEAR(im.tone[2], 1.0, 1e-3) << ext;
     EXPECT_NEAR(im.tone[0], 0.0, 1e-3) << ext;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// TGA and BMP through stb_image (test_texture_native: the values written, bad files, and that the
+// OpenImageIO plugin is not loaded): every layout reads as OpenImageIO reads it, value by value.
+
+namespace {
+
+struct StoredImage {
+  int width = 0, height = 0, channels = 0;
+  std::vector<float> values;  // as stored (alpha not premultiplied), in [0, 1]
+};
+
+// The file's values as OpenImageIO reads them for the plugin (floats): the oracle.
+StoredImage oiio_values(const std::string& path) {
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path, &config);
+  EXPECT_TRUE(in) << OIIO::geterror();
+  if (!in) return {};
+  const OIIO::ImageSpec spec = in->spec();
+  StoredImage image{spec.width, spec.height, spec.nchannels, {}};
+  image.values.resize(std::size_t(spec.width) * spec.height * spec.nchannels);
+  EXPECT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeFloat, image.values.data())) << in->geterror();
+  return image;
+}
+
+// The texture stage's decoders (decode_image picks one).
+StoredImage our_values(const TextureRef& texture) {
+  hatch3d::test::RecordingSink sink;
+  hatch3d::texture::detail::decode_image(texture, sink);
+  return {sink.head.width, sink.head.height, sink.head.channels, sink.values};
+}
+
+// Every value the same float as OpenImageIO's, bit for bit (so that tones and G-code stay as they
+// were). `alpha_dropped`: OpenImageIO leaves out the stored alpha channel that we keep (the last).
+void expect_same_values_as_oiio(const std::string& path, bool alpha_dropped = false) {
+  const StoredImage want = oiio_values(path);
+  const StoredImage got = our_values(file_texture(path));
+  ASSERT_EQ(got.width, want.width) << path;
+  ASSERT_EQ(got.height, want.height) << path;
+  ASSERT_EQ(got.channels, want.channels + (alpha_dropped ? 1 : 0)) << path;
+  std::size_t differ = 0;
+  for (std::size_t p = 0; p < std::size_t(want.width) * want.height; ++p)
+    for (int c = 0; c < want.channels; ++c) differ += got.values[p * got.channels + c] != want.values[p * want.channels + c];
+  EXPECT_EQ(differ, 0u) << path << ": values that differ from OpenImageIO's reading, of " << want.values.size();
+}
+
+}  // namespace
+
+TEST(LoadToneImageDecoders, TgaLayoutsReadAsOpenImageIOReadsThem) {
+  TempDir dir;
+  using hatch3d::test::TgaOptions;
+  for (const bool rle : {false, true})
+    for (const bool top_left : {false, true})
+      for (const bool right_to_left : {false, true}) {
+        TgaOptions o;
+        o.rle = rle;
+        o.top_left = top_left;
+        o.right_to_left = right_to_left;
+        const std::string tag = std::string(rle ? "rle" : "raw") + (top_left ? "_tl" : "_bl") + (right_to_left ? "_rl" : "");
+        for (const int channels : {1, 2, 3, 4}) {
+          const std::string path = dir.file("c" + std::to_string(channels) + "_" + tag + ".tga");
+          write_bytes(path, hatch3d::test::write_tga(hatch3d::test::pattern(9, 6, channels), o));
+          expect_same_values_as_oiio(path);
+        }
+        // A 32-bit colour map's alpha: OpenImageIO leaves it out, stb keeps it (as stored).
+        for (const int map_bits : {24, 32})
+          for (const int index_bits : {8, 16}) {
+            o.map_bits = map_bits;
+            o.index_bits = index_bits;
+            const std::string path = dir.file("map" + std::to_string(map_bits) + "_" + std::to_string(index_bits) + "_" + tag + ".tga");
+            write_bytes(path, hatch3d::test::write_tga(hatch3d::test::pattern(9, 6, map_bits / 8, 3), o));
+            expect_same_values_as_oiio(path, map_bits == 32);
+          }
+      }
+  // No attribute bits: 32-bit keeps its fourth byte in both readers; 16-bit grey its second only
+  // here (OpenImageIO then reads the grey alone).
+  TgaOptions plain;
+  plain.alpha_bits = 0;
+  plain.footer = true;
+  plain.id_length = 3;
+  for (const int channels : {2, 4}) {
+    const std::string path = dir.file("plain" + std::to_string(channels) + ".tga");
+    write_bytes(path, hatch3d::test::write_tga(hatch3d::test::pattern(9, 6, channels), plain));
+    expect_same_values_as_oiio(path, channels == 2);
+  }
+  // Written by OpenImageIO itself.
+  std::vector<float> px(8 * 5 * 4);
+  for (std::size_t k = 0; k < px.size(); ++k) px[k] = static_cast<float>((k * 37 % 256) / 255.0);
+  for (const int channels : {1, 3, 4}) {
+    const std::string path = dir.file("oiio" + std::to_string(channels) + ".tga");
+    write_image(path, 8, 5, channels, std::vector<float>(px.begin(), px.begin() + 8 * 5 * channels));
+    expect_same_values_as_oiio(path);
+  }
+  // 15/16-bit colour stays OpenImageIO's (stb would scale 5 bits to 8 otherwise): same reading.
+  std::vector<unsigned char> tga16{0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 3, 0, 1, 0, 16, 0};
+  tga16.insert(tga16.end(), {0x1F, 0x00, 0xE0, 0x03, 0xDE, 0x7B});  // blue, green, 30/30/30
+  write_bytes(dir.file("c16.tga"), tga16);
+  expect_same_values_as_oiio(dir.file("c16.tga"));
+  EXPECT_EQ(std::lround(oiio_values(dir.file("c16.tga")).values[6] * 255), 247);  // 30 of 31, not stb's 246
+}
+
+TEST(LoadToneImageDecoders, BmpLayoutsReadAsOpenImageIOReadsThem) {
+  TempDir dir;
+  using hatch3d::test::BmpOptions;
+  for (const int header_size : {40, 124})
+    for (const bool top_down : {false, true})
+      for (const int bits : {1, 4, 8, 16, 24, 32}) {
+        BmpOptions o{bits, top_down, header_size};
+        hatch3d::test::Raster r = hatch3d::test::pattern(9, 6, bits == 32 ? 4 : 3, unsigned(bits));
+        if (bits <= 8) {  // few colours: 2, 16 or 54 (not grey, which OpenImageIO makes 1 channel)
+          for (int j = 0; j < r.height; ++j)
+            for (int i = 0; i < r.width; ++i) {
+              const int k = bits == 1 ? (i + j) % 2 : bits == 4 ? (i + 2 * j) % 16 : i + 9 * j;
+              r.at(i, j, 0) = static_cast<unsigned char>(k * 41 + 3);
+              r.at(i, j, 1) = static_cast<unsigned char>(250 - k * 3);
+              r.at(i, j, 2) = static_cast<unsigned char>(k * 97 + 60);
+            }
+        }
+        const std::string path = dir.file("b" + std::to_string(bits) + "_" + std::to_string(header_size) + (top_down ? "_td" : "_bu") + ".bmp");
+        write_bytes(path, hatch3d::test::write_bmp(r, o));
+        expect_same_values_as_oiio(path);
+      }
+  // Written by OpenImageIO itself: 24-bit, and 8-bit grey (OpenImageIO reads it back as 1 channel,
+  // stb as RGB: the same values thrice).
+  std::vector<float> px(8 * 5 * 3);
+  for (std::size_t k = 0; k < px.size(); ++k) px[k] = static_cast<float>((k * 37 % 256) / 255.0);
+  write_image(dir.file("oiio3.bmp"), 8, 5, 3, px);
+  expect_same_values_as_oiio(dir.file("oiio3.bmp"));
+  write_image(dir.file("oiio1.bmp"), 8, 5, 1, std::vector<float>(px.begin(), px.begin() + 40));
+  const StoredImage grey_want = oiio_values(dir.file("oiio1.bmp"));
+  const StoredImage grey_got = our_values(file_texture(dir.file("oiio1.bmp")));
+  ASSERT_EQ(grey_want.channels, 1);
+  ASSERT_EQ(grey_got.channels, 3);
+  for (std::size_t k = 0; k < 40; ++k) {
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(grey_got.values[3 * k + c], grey_want.values[k]) << k;
+  }
+  // Where the readers differ: a 32-bit BI_RGB whose fourth byte is 0 everywhere is opaque here
+  // (Windows 3 calls that byte reserved), fully transparent to OpenImageIO; colours the same.
+  hatch3d::test::Raster zero = hatch3d::test::pattern(9, 6, 4);
+  for (int j = 0; j < 6; ++j)
+    for (int i = 0; i < 9; ++i) zero.at(i, j, 3) = 0;
+  write_bytes(dir.file("zero_alpha.bmp"), hatch3d::test::write_bmp(zero, {32, false, 40}));
+  const StoredImage want = oiio_values(dir.file("zero_alpha.bmp"));
+  const StoredImage got = our_values(file_texture(dir.file("zero_alpha.bmp")));
+  ASSERT_EQ(want.values.size(), got.values.size());
+  for (std::size_t k = 0; k < want.values.size(); ++k) {
+    if (k % 4 == 3) {
+      EXPECT_EQ(want.values[k], 0.0f);
+      EXPECT_EQ(got.values[k], 1.0f);
+    } else {
+      EXPECT_EQ(got.values[k], want.values[k]) << k;
+    }
+  }
+}
+
+TEST(LoadToneImageShared, BenchmarkTgasReadAsOpenImageIOReadsThem) {
+  for (const std::string rel : {"textured/duck/duckCM.tga", "textured/holy_grail/holygrail.tga"}) {
+    const std::string path = hatch3d::test::shared_data(rel);
+    HATCH3D_REQUIRE_SHARED(path);
+    expect_same_values_as_oiio(path);
+    expect_same_as_oracle(path);
   }
 }
 

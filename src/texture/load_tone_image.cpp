@@ -118,9 +118,13 @@ void detail::decode_image(const mesh::TextureRef& texture, ImageSink& sink) {
   const ImageBytes bytes{data.data(), data.size()};
   if (bytes.size == 0) throw ImageError("the file is empty");
   // The common formats are decoded here; the rest loads OpenImageIO (see image_decoders.h).
-  if (!detail::decode_png(bytes, sink) && !detail::decode_jpeg(bytes, sink) && !detail::decode_pnm(bytes, sink)) {
+  // TGA comes last: it has no magic bytes, only its name (the synthetic one for embedded bytes,
+  // the name OpenImageIO would pick its reader by) and a strict header check.
+  const std::string name = embedded ? embedded_filename(texture) : texture.path;
+  if (!detail::decode_png(bytes, sink) && !detail::decode_jpeg(bytes, sink) && !detail::decode_pnm(bytes, sink) &&
+      !detail::decode_bmp(bytes, sink) && !detail::decode_tga(bytes, name, sink)) {
     if (embedded) {
-      detail::decode_with_openimageio(embedded_filename(texture), bytes, sink);
+      detail::decode_with_openimageio(name, bytes, sink);
     } else {
       file.clear();
       file.shrink_to_fit();

@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Internal to the texture stage: image decoders that hand over rows of stored values.
 //
-// PNG, JPEG and binary PNM are decoded here with libpng and libjpeg(-turbo); every other format
-// goes to OpenImageIO, which lives in a plugin (hatch3d_oiio.so) loaded only when such an image
-// is met: linking OpenImageIO alone costs a process about 120 MB (its format libraries' static
-// initialisation), more than a whole slice of a 200k-triangle sphere.
+// PNG, JPEG and binary PNM are decoded here with libpng and libjpeg(-turbo), TGA and BMP with
+// stb_image (Debian's libstb); every other format goes to OpenImageIO, which lives in a plugin
+// (hatch3d_oiio.so) loaded only when such an image is met: loading OpenImageIO costs a process
+// about 130 MB and 0.4 s (its format libraries' static initialisation), more than a whole slice
+// of a 200k-triangle sphere (or of the TGA-textured duck without it).
 #pragma once
 #include <cstddef>
 #include <stdexcept>
@@ -47,6 +48,25 @@ struct ImageBytes {
 bool decode_png(ImageBytes bytes, ImageSink& sink);
 bool decode_jpeg(ImageBytes bytes, ImageSink& sink);
 bool decode_pnm(ImageBytes bytes, ImageSink& sink);  // binary P5 (grey) and P6 (RGB)
+// BMP ("BM"); false also for the variants left to OpenImageIO (RLE, see decode_bmp.cpp).
+bool decode_bmp(ImageBytes bytes, ImageSink& sink);
+// TGA, which has no magic number: only when `filename` (a path, or embedded bytes' synthetic
+// "embedded.EXT") ends in .tga or .tpic and the header passes a strict check; false also for the
+// variants left to OpenImageIO (15/16-bit colour, see decode_tga.cpp).
+bool decode_tga(ImageBytes bytes, const std::string& filename, ImageSink& sink);
+
+// What decode_tga and decode_bmp found in a header they checked, for decode_with_stb.
+struct StbLayout {
+  int width = 0;
+  int height = 0;
+  bool mirror = false;  // rows stored right to left (TGA), which stb_image does not undo
+};
+
+// Bytes whose header and length a decoder above has checked, through stb_image: the header
+// (which the sink checks before stb allocates the pixels), then every row from the top, values
+// as stored times (1.0f / 255), OpenImageIO's float for each 8-bit value. Throws ImageError with
+// stb's reason when it cannot decode them.
+void decode_with_stb(ImageBytes bytes, const StbLayout& layout, ImageSink& sink);
 
 // Any format OpenImageIO reads, through the plugin: the file `filename` when `bytes` is empty,
 // else `bytes` (embedded data), with `filename` a synthetic name whose extension picks OIIO's
