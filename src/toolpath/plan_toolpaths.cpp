@@ -128,7 +128,13 @@ Vec2 centre_of(const polygon::Region& r) {
 
 // Which island of `islands` holds p (inside it or on its boundary, decided exactly), for
 // grouping paths per island; islands.size() if none.
-std::size_t island_of(const Regions& islands, const Vec2& p) {
+// With the islands' boundary index, a point strictly inside one (interiors are disjoint: the
+// only one) is answered by it; on a boundary or outside every island, by the scan.
+std::size_t island_of(const Regions& islands, const geometry::BoundaryIndex* index, const Vec2& p) {
+  if (index) {
+    const geometry::Location where = index->locate(p, 0.0);
+    if (!where.on_boundary && where.region >= 0) return static_cast<std::size_t>(where.region);
+  }
   for (std::size_t k = 0; k < islands.size(); ++k)
     if (polygon::locate(islands[k], p) != polygon::Location::outside) return k;
   return islands.size();
@@ -166,7 +172,7 @@ LayerPlan plan_layer(const hatch::HatchedLayer& layer, const LayerAreas& a, cons
     std::vector<Path> ring_paths;
     add_rings(a.walls[k], k == 0 ? Feature::wall_outer : Feature::wall_inner, w,
               speed(k == 0 ? s.outer_wall_speed : s.inner_wall_speed), ring_paths);
-    for (auto& p : ring_paths) walls[island_of(islands, p.points[0])].push_back(std::move(p));
+    for (auto& p : ring_paths) walls[island_of(islands, a.outline_index.get(), p.points[0])].push_back(std::move(p));
   }
   std::vector<Path> inside;
   add_hatched_skin(a.hatched_top, true, layer, skin_angle, lightness, s, plan.stats, inside);
@@ -187,7 +193,7 @@ LayerPlan plan_layer(const hatch::HatchedLayer& layer, const LayerAreas& a, cons
     // A segment's midpoint decides: line ends may sit on an island's boundary.
     const Vec2 m = p.points.size() >= 2 ? Vec2{0.5 * (p.points[0][0] + p.points[1][0]), 0.5 * (p.points[0][1] + p.points[1][1])}
                                         : p.points[0];
-    rest[island_of(islands, m)].push_back(std::move(p));
+    rest[island_of(islands, a.outline_index.get(), m)].push_back(std::move(p));
   }
 
   // Islands in nearest-neighbour order from where the fixed paths end.
