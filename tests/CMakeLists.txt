@@ -23,6 +23,9 @@ hatch3d_test(test_surface_mesh SOURCES test_surface_mesh.cpp LIBS hatch3d_mesh)
 target_include_directories(test_surface_mesh PRIVATE ${PROJECT_SOURCE_DIR}/src)
 hatch3d_test(test_obj_parallel SOURCES test_obj_parallel.cpp LIBS hatch3d_mesh)
 target_include_directories(test_obj_parallel PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# White-box: the parallel loading steps (mesh/internal) against sequential references.
+hatch3d_test(test_mesh_parallel SOURCES test_mesh_parallel.cpp LIBS hatch3d_mesh TBB::tbb)
+target_include_directories(test_mesh_parallel PRIVATE ${PROJECT_SOURCE_DIR}/src)
 pkg_check_modules(CLIPPER REQUIRED IMPORTED_TARGET polyclipping)  # an independent oracle, tests only
 hatch3d_test(test_polygon SOURCES test_polygon.cpp LIBS hatch3d_polygon PkgConfig::CLIPPER)
 # The geometry kernel against CGAL's exact kernel, GMP rationals and Boost.Geometry.

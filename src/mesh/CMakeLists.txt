@@ -12,8 +12,13 @@ add_library(hatch3d_mesh STATIC
   remove_collinear_triangles.cpp
   is_oriented_manifold.cpp
   check_and_repair.cpp
+  topology.cpp
   build_surface_mesh.cpp
   opposite_corners.cpp
+  sorted_edge_uses.cpp
+  vertex_corners.cpp
+  pair_opposite_corners.cpp
+  advise_huge_pages.cpp
   use_texture.cpp
   move_on_plate.cpp
   merge_meshes.cpp

@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "internal/import.h"
 #include "internal/surface_mesh.h"
+#include "internal/topology.h"
 
 namespace hatch3d::mesh::detail {
 namespace {
@@ -36,7 +37,7 @@ struct OrientationVisitor : PMP::Default_orientation_visitor {
 };
 
 // Sum of signed tetrahedra volumes per component (coordinates are centred near the origin).
-std::vector<double> signed_volumes(const TexturedMesh& mesh, const std::vector<std::size_t>& component,
+std::vector<double> signed_volumes(const TexturedMesh& mesh, const std::vector<std::uint32_t>& component,
                                    std::size_t components) {
   std::vector<double> volume(components, 0.0);
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
@@ -58,7 +59,8 @@ void flip_triangle(TexturedMesh& mesh, std::size_t t) {
 
 void orient_soup(TexturedMesh& mesh) {
   MeshReport& r = mesh.report;
-  if (is_oriented_manifold(mesh)) {
+  mesh.opposite_corner.clear();
+  if (is_oriented_manifold(mesh, &mesh.opposite_corner)) {  // its pairing spares check_and_repair a second sort
     r.non_manifold_edges = r.non_manifold_vertices = 0;
     return;
   }
@@ -123,7 +125,7 @@ namespace {
 
 // Which triangles CGAL's nesting-aware orientation reverses, on the closed objects alone (the
 // only ones that bound a volume): an inner shell of a hollow part faces inward, others outward.
-std::vector<std::uint8_t> nesting_flips(const TexturedMesh& mesh, const std::vector<std::size_t>& component,
+std::vector<std::uint8_t> nesting_flips(const TexturedMesh& mesh, const std::vector<std::uint32_t>& component,
                                         const std::vector<std::uint8_t>& component_open) {
   TexturedMesh closed;
   std::vector<std::size_t> original;
@@ -161,76 +163,12 @@ std::vector<std::uint8_t> nesting_flips(const TexturedMesh& mesh, const std::vec
   return flip;
 }
 
-// Border cycles and connected components from the corner adjacency (no Surface_mesh copy:
-// at a million triangles it was the load's largest allocation). After orient_soup every
-// vertex has at most one border fan, and remove_collinear_triangles keeps it so (it splits the
-// vertices its removals pinch), so each border halfedge has exactly one successor.
-struct Topology {
-  std::size_t border_halfedges = 0, border_cycles = 0, components = 0;
-  std::vector<std::size_t> component;         // per triangle
-  std::vector<std::uint8_t> component_open;   // per component: it has a border
-};
-
-Topology topology(const TexturedMesh& mesh) {
-  const std::vector<std::uint32_t>& opposite = mesh.opposite_corner;
-  const std::size_t n = mesh.triangles.size();
-  auto from = [&mesh](std::size_t k) { return mesh.triangles[k / 3][k % 3]; };
-  auto to = [&mesh](std::size_t k) { return mesh.triangles[k / 3][(k % 3 + 1) % 3]; };
-  Topology t;
-  // The border beside corner k runs to(k) -> from(k); the next one leaves from(k).
-  std::vector<std::uint32_t> border_leaving(mesh.positions.size(), kBorder);
-  for (std::size_t k = 0; k < opposite.size(); ++k) {
-    if (opposite[k] != kBorder) continue;
-    ++t.border_halfedges;
-    std::uint32_t& slot = border_leaving[to(k)];
-    if (slot != kBorder) throw std::logic_error("validate: a vertex has two border fans");
-    slot = static_cast<std::uint32_t>(k);
-  }
-  std::vector<std::uint8_t> visited(t.border_halfedges > 0 ? opposite.size() : 0, 0);
-  for (std::size_t k = 0; k < opposite.size() && t.border_halfedges > 0; ++k) {
-    if (opposite[k] != kBorder || visited[k]) continue;
-    ++t.border_cycles;
-    for (std::size_t b = k; !visited[b];) {
-      visited[b] = 1;
-      b = border_leaving[from(b)];
-      if (b == kBorder) throw std::logic_error("validate: a border does not close");
-    }
-  }
-  // Components: flood fill across paired edges, numbered by their lowest triangle.
-  constexpr std::size_t unset = static_cast<std::size_t>(-1);
-  t.component.assign(n, unset);
-  std::vector<std::uint32_t> stack;
-  for (std::size_t seed = 0; seed < n; ++seed) {
-    if (t.component[seed] != unset) continue;
-    const std::size_t id = t.components++;
-    t.component_open.push_back(0);
-    t.component[seed] = id;
-    stack.push_back(static_cast<std::uint32_t>(seed));
-    while (!stack.empty()) {
-      const std::uint32_t f = stack.back();
-      stack.pop_back();
-      for (int c = 0; c < 3; ++c) {
-        const std::uint32_t o = opposite[3 * f + c];
-        if (o == kBorder) {
-          t.component_open[id] = 1;
-          continue;
-        }
-        if (t.component[o / 3] == unset) {
-          t.component[o / 3] = id;
-          stack.push_back(o / 3);
-        }
-      }
-    }
-  }
-  return t;
-}
-
 }  // namespace
 
 void check_and_repair(TexturedMesh& mesh, const LoadOptions& options) {
   MeshReport& r = mesh.report;
   StepTimer timer(r, options.progress);
-  mesh.opposite_corner = opposite_corners(mesh);
+  if (mesh.opposite_corner.empty()) mesh.opposite_corner = opposite_corners(mesh);
   Topology topo = topology(mesh);
   timer.mark("components", options.check_self_intersections ? "self-intersections" : "orienting", 0.70);
   r.border_edges = topo.border_halfedges;
@@ -238,7 +176,7 @@ void check_and_repair(TexturedMesh& mesh, const LoadOptions& options) {
   r.closed = topo.border_halfedges == 0;
   r.manifold = r.non_manifold_edges == 0 && r.non_manifold_vertices == 0;
   const std::size_t components = topo.components;
-  const std::vector<std::size_t>& component = topo.component;
+  const std::vector<std::uint32_t>& component = topo.component;
   const std::vector<std::uint8_t>& component_open = topo.component_open;
   r.objects = components;
   r.closed_objects = static_cast<std::size_t>(std::count(component_open.begin(), component_open.end(), 0));

@@ -19,6 +19,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "internal/huge_pages.h"
 #include "internal/import.h"
 
 namespace hatch3d::mesh::detail {
@@ -114,13 +115,16 @@ bool about_animation_only(const std::string& line) {
   return false;
 }
 
+// Room for `triangles` (at least doubling, so that many small meshes do not copy the arrays
+// once each), on huge pages: the first touch of fresh 4 KiB pages was most of an STL's import.
 void reserve(TexturedMesh& m, std::size_t triangles) {
   if (triangles <= m.triangles.capacity()) return;
-  m.triangles.reserve(triangles);
-  m.corner_uv.reserve(triangles);
-  m.has_uv.reserve(triangles);
-  m.triangle_material.reserve(triangles);
-  m.triangle_part.reserve(triangles);
+  triangles = std::max(triangles, 2 * m.triangles.capacity());
+  reserve_on_huge_pages(m.triangles, triangles);
+  reserve_on_huge_pages(m.corner_uv, triangles);
+  reserve_on_huge_pages(m.has_uv, triangles);
+  reserve_on_huge_pages(m.triangle_material, triangles);
+  reserve_on_huge_pages(m.triangle_part, triangles);
 }
 
 // glTF gives colours linear; images and the rest of the mesh stage are sRGB-encoded.
@@ -225,6 +229,9 @@ struct SceneReader {
     const bool identity = is_identity(transform);
     const bool mirrored = determinant3(transform) < 0;
     out.report.file_vertices += mesh.mNumVertices;
+    if (first + mesh.mNumVertices > out.positions.capacity()) {
+      reserve_on_huge_pages(out.positions, std::max<std::size_t>(first + mesh.mNumVertices, 2 * out.positions.capacity()));
+    }
     for (unsigned i = 0; i < mesh.mNumVertices; ++i) {
       const aiVector3D& p = mesh.mVertices[i];
       Vec3 q{p.x, p.y, p.z};

@@ -34,6 +34,7 @@
 #include <string_view>
 
 #include "core/error.h"
+#include "internal/huge_pages.h"
 #include "internal/import.h"
 
 namespace hatch3d::mesh::detail {
@@ -72,6 +73,7 @@ struct ChunkError {
 struct Chunk {
   std::uint64_t from = 0, to = 0;
   std::size_t lines = 0, v = 0, vt = 0;                   // counted by the first pass
+  std::size_t f = 0;  // `f` lines, also counted first: room for the faces, none grown by copying
   std::size_t first_line = 1, first_v = 0, first_vt = 0;  // of the chunks before, plus one line
   std::vector<Face> faces;
   std::vector<std::uint32_t> corner_v, corner_vt;  // resolved, 0-based; kNone: no texcoord
@@ -227,7 +229,12 @@ const char* parse_double(const char* c, const char* end, double& value) {
 // Parses one chunk: positions and texcoords into the file's arrays at the chunk's place.
 class ChunkParser {
  public:
-  ChunkParser(Chunk& chunk, ObjFile& file) : c_(chunk), positions_(file.positions.data()), texcoords_(file.texcoords.data()) {}
+  ChunkParser(Chunk& chunk, ObjFile& file) : c_(chunk), positions_(file.positions.data()), texcoords_(file.texcoords.data()) {
+    // Triangles in most files; larger polygons grow the corner arrays.
+    c_.faces.reserve(c_.f);
+    c_.corner_v.reserve(3 * c_.f);
+    c_.corner_vt.reserve(3 * c_.f);
+  }
 
   void line(const char* begin, const char* end, std::size_t line_number) {
     line_ = line_number;
@@ -502,6 +509,7 @@ ObjFile read_obj(const std::string& path) {
       b = skip_blanks(b, e);
       if (starts_with_word(b, e, "v")) ++chunk.v;
       else if (starts_with_word(b, e, "vt")) ++chunk.vt;
+      else if (starts_with_word(b, e, "f")) ++chunk.f;
       chunk.lines += terminated ? 1 : 0;
     });
   });
@@ -514,6 +522,8 @@ ObjFile read_obj(const std::string& path) {
     v += chunk.v;
     vt += chunk.vt;
   }
+  reserve_on_huge_pages(file.positions, v);
+  reserve_on_huge_pages(file.texcoords, vt);
   file.positions.resize(v);
   file.texcoords.resize(vt);
 
@@ -654,6 +664,11 @@ FileConventions import_obj(const std::string& path, TexturedMesh& out) {
   }
 
   // Every face's triangles have their place (n - 2 per n-gon), so chunks fill them in parallel.
+  reserve_on_huge_pages(out.triangles, file.triangles);
+  reserve_on_huge_pages(out.corner_uv, file.triangles);
+  reserve_on_huge_pages(out.has_uv, file.triangles);
+  reserve_on_huge_pages(out.triangle_material, file.triangles);
+  reserve_on_huge_pages(out.triangle_part, file.triangles);
   out.triangles.resize(file.triangles);
   out.corner_uv.resize(file.triangles);
   out.has_uv.resize(file.triangles);

@@ -3,8 +3,9 @@
 // has no area; of two identical triangles one is redundant; a back-to-back pair (same corners,
 // opposite orientation) adds zero to the winding number everywhere, so both go.
 #include <algorithm>
-#include <numeric>
+#include <functional>
 
+#include "internal/bucket_sort.h"
 #include "internal/import.h"
 
 namespace hatch3d::mesh::detail {
@@ -17,6 +18,14 @@ std::array<std::uint32_t, 3> canonical(const std::array<std::uint32_t, 3>& t) {
 }
 
 std::string count_of(std::size_t n, const char* what) { return std::to_string(n) + " " + what; }
+
+// A triangle's corners in increasing order, and the triangle: sorted by both, the copies of a
+// triangle are adjacent and in file order.
+struct CornerSet {
+  std::array<std::uint32_t, 3> key;
+  std::uint32_t triangle;
+  bool operator<(const CornerSet& o) const { return key != o.key ? key < o.key : triangle < o.triangle; }
+};
 
 }  // namespace
 
@@ -36,40 +45,42 @@ void keep_triangles(TexturedMesh& mesh, const std::vector<std::uint8_t>& keep) {
   mesh.has_uv.resize(out);
   mesh.triangle_material.resize(out);
   mesh.triangle_part.resize(out);
+  mesh.opposite_corner.clear();
 }
 
 void remove_degenerate_and_duplicate_triangles(TexturedMesh& mesh, bool repair) {
   const std::size_t n = mesh.triangles.size();
   std::vector<std::uint8_t> keep(n, 1);
   std::size_t repeated = 0;
+  std::uint32_t top = 0;  // the highest vertex: the buckets below
   for (std::size_t t = 0; t < n; ++t) {
     const auto& v = mesh.triangles[t];
+    top = std::max({top, v[0], v[1], v[2]});
     if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) {
       keep[t] = 0;
       ++repeated;
     }
   }
-  // Sort by the corner set; inside a group compare orientations.
-  std::vector<std::array<std::uint32_t, 3>> key(n);
-  for (std::size_t t = 0; t < n; ++t) {
-    key[t] = mesh.triangles[t];
-    std::sort(key[t].begin(), key[t].end());
-  }
-  std::vector<std::uint32_t> order(n);
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&key](std::uint32_t a, std::uint32_t b) {
-    return key[a] != key[b] ? key[a] < key[b] : a < b;
-  });
+  // Sort by the corner set, then the triangle (a bucket sort by the smallest corner, on every
+  // core); inside a group compare orientations.
+  const std::vector<CornerSet> sorted = bucket_sort<CornerSet>(
+      n, n == 0 ? 0 : std::size_t{top} + 1,
+      [&mesh](std::size_t t) {
+        CornerSet s{mesh.triangles[t], static_cast<std::uint32_t>(t)};
+        std::sort(s.key.begin(), s.key.end());
+        return s;
+      },
+      [](const CornerSet& s) { return s.key[0]; }, std::less<CornerSet>());
   std::size_t identical = 0, back_to_back = 0;
   for (std::size_t i = 0; i < n;) {
     std::size_t j = i + 1;
-    while (j < n && key[order[j]] == key[order[i]]) ++j;
-    if (j - i > 1 && keep[order[i]]) {
+    while (j < n && sorted[j].key == sorted[i].key) ++j;
+    if (j - i > 1 && keep[sorted[i].triangle]) {
       // Net count per orientation: k copies one way, m the other leave |k - m| copies.
       std::vector<std::uint32_t> forward, backward;
-      const auto reference = canonical(mesh.triangles[order[i]]);
+      const auto reference = canonical(mesh.triangles[sorted[i].triangle]);
       for (std::size_t k = i; k < j; ++k) {
-        (canonical(mesh.triangles[order[k]]) == reference ? forward : backward).push_back(order[k]);
+        (canonical(mesh.triangles[sorted[k].triangle]) == reference ? forward : backward).push_back(sorted[k].triangle);
       }
       const std::size_t pairs = std::min(forward.size(), backward.size());
       back_to_back += pairs;

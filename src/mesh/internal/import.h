@@ -86,7 +86,8 @@ void place(TexturedMesh& mesh, const FileConventions& file, const LoadOptions& o
 // Returns how many vertices were merged away.
 std::size_t weld_exact(TexturedMesh& mesh);
 
-// Keeps the triangles whose `keep` flag is set, with all their per-triangle data, in order.
+// Keeps the triangles whose `keep` flag is set, with all their per-triangle data, in order;
+// mesh.opposite_corner, which no longer fits them, is emptied.
 void keep_triangles(TexturedMesh& mesh, const std::vector<std::uint8_t>& keep);
 
 // Removes triangles with a repeated vertex, keeps one of identical triangles and removes
@@ -99,18 +100,20 @@ void remove_degenerate_and_duplicate_triangles(TexturedMesh& mesh, bool repair);
 std::size_t remove_collinear_triangles(TexturedMesh& mesh, bool repair);
 
 // True when every directed edge is used once, its reverse at most once, and the faces around
-// each vertex form one fan: then the soup already is an oriented polygon mesh.
-bool is_oriented_manifold(const TexturedMesh& mesh);
+// each vertex form one fan: then the soup already is an oriented polygon mesh, and `pairing`
+// (if given) receives its opposite corners, as opposite_corners gives them.
+bool is_oriented_manifold(const TexturedMesh& mesh, std::vector<std::uint32_t>* pairing = nullptr);
 
 // Makes the soup one consistently oriented polygon mesh (CGAL's orient_polygon_soup, unless
 // is_oriented_manifold says it already is one); non-manifold vertices are split into copies.
-// Counts non-manifold edges and vertices. Throws InputError if no mesh can be made.
+// Counts non-manifold edges and vertices. Throws InputError if no mesh can be made. When the
+// soup already was a mesh, mesh.opposite_corner is its pairing (else it is left empty).
 void orient_soup(TexturedMesh& mesh);
 
 // Checks the polygon mesh orient_soup made (borders, objects, self-intersections: a
 // Surface_mesh is built only for that check; orientation, volume) and, if options.repair,
 // repairs it: inside-out closed objects are turned outward. Fills mesh.report and
-// mesh.opposite_corner.
+// mesh.opposite_corner (reusing the one orient_soup left, when there is one).
 void check_and_repair(TexturedMesh& mesh, const LoadOptions& options);
 
 }  // namespace hatch3d::mesh::detail

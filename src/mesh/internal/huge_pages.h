@@ -1,0 +1,26 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Internal to src/mesh: large arrays on transparent huge pages. The first touch of every fresh
+// 4 KiB page is a page fault, and on the 2-CPU VM the benchmarks run on one costs about 9 us:
+// a 48 MB array took 0.11 s to fill the first time, 0.003 s on 2 MiB pages. Fresh memory was
+// the largest cost of the loading steps at a million triangles.
+#pragma once
+#include <cstddef>
+#include <vector>
+
+namespace hatch3d::mesh::detail {
+
+// Input: memory of this process not yet touched (or touched: then nothing changes for it).
+// Output: the whole 2 MiB pages inside [data, data + bytes) advised MADV_HUGEPAGE; nothing
+// when the kernel has no transparent huge pages or the range holds no whole huge page.
+void advise_huge_pages(void* data, std::size_t bytes);
+
+// Input: a vector (best empty, so that its memory is fresh) and how many elements it is to
+// hold. Output: capacity for at least n elements, advised as above. Call it before resize,
+// assign or push_back; the contents do not change.
+template <class T>
+void reserve_on_huge_pages(std::vector<T>& v, std::size_t n) {
+  v.reserve(n);
+  advise_huge_pages(static_cast<void*>(v.data()), v.capacity() * sizeof(T));
+}
+
+}  // namespace hatch3d::mesh::detail
