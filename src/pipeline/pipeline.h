@@ -155,7 +155,8 @@ struct PlanTotals {
 
 using PlanSink = std::function<void(toolpath::LayerPlan&&)>;
 
-// The layers per window of plan_layers. 16 keeps both cores as busy as 32 did (the stages are
+// The layers per window of plan_layers (at least: a window holds at least twice the skin
+// context, 24 layers at 0.05 mm). 16 keeps both cores as busy as 32 did (the stages are
 // parallel over a window's layers) and the peak memory lower: 200k sphere 60 -> 53.5 MB, for
 // about 3 % more CPU (each window rebuilds its context layers' boundary indices).
 constexpr std::size_t kLayerWindow = 16;
