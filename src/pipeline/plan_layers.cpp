@@ -2,8 +2,8 @@
 #include <tbb/task_group.h>
 
 #include <algorithm>
-#include <exception>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <optional>
 #include <utility>

@@ -35,8 +35,12 @@ bool covers_apart(const BoundaryIndex& outer_index, const std::vector<polygon::R
   // 3: one vertex of every ring of outer lies outside inner. With condition 1 a ring lies wholly
   // on one side, so any vertex will do: one outside inner's bounding box needs no location.
   Vec2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
-  for (const polygon::Region& r : inner)
-    for (const Vec2& p : r.outer) lo = {std::min(lo[0], p[0]), std::min(lo[1], p[1])}, hi = {std::max(hi[0], p[0]), std::max(hi[1], p[1])};
+  for (const polygon::Region& r : inner) {
+    for (const Vec2& p : r.outer) {
+      lo = {std::min(lo[0], p[0]), std::min(lo[1], p[1])};
+      hi = {std::max(hi[0], p[0]), std::max(hi[1], p[1])};
+    }
+  }
   const bool apart = rings_of(outer, [&](const std::vector<Vec2>& ring) {
     for (const Vec2& p : ring)
       if (p[0] < lo[0] || p[0] > hi[0] || p[1] < lo[1] || p[1] > hi[1]) return true;
