@@ -292,7 +292,7 @@ std::vector<Window> pipeline_windows(const std::vector<hatch::HatchedLayer>& all
   double thinnest = 1e300;
   for (const auto& l : all) thinnest = std::min(thinnest, l.z_top - l.z_bottom);
   const std::size_t context = n == 0 ? 0 : toolpath::skin_context_layers(planning, thinnest);
-  const std::size_t window = std::max(hatch3d::pipeline::kLayerWindow, 2 * context);  // as plan_layers
+  const std::size_t window = hatch3d::pipeline::layer_window(context);
   std::vector<Window> out;
   for (std::size_t a = 0; a < n; a += window) {
     const std::size_t b = std::min(n, a + window);

@@ -1,12 +1,18 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // TGA and BMP files written byte by byte from the formats' specifications (not by a library the
-// decoders use), and a sink that records what a decoder hands over: the texture tests' inputs.
+// decoders use), a sink that records what a decoder hands over, and a per-test folder to write
+// them in: the texture tests' inputs.
 #pragma once
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "texture/internal/image_decoders.h"
@@ -235,5 +241,47 @@ struct RecordingSink : texture::detail::ImageSink {
   }
   float at(int i, int j, int c) const { return values[(std::size_t(j) * head.width + i) * head.channels + c]; }
 };
+
+inline void write_bytes(const std::string& path, const std::vector<unsigned char>& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+}
+
+// A per-test temporary folder (named after the test), removed at the end.
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = std::filesystem::temp_directory_path() /
+            ("hatch3d_test_" + std::string(info->test_suite_name()) + "_" + info->name());
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  // Writes `bytes` as file `name`; returns its path.
+  std::string write(const std::string& name, const std::vector<unsigned char>& bytes) const {
+    const std::string path = file(name);
+    write_bytes(path, bytes);
+    return path;
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// A texture read from `path` (marked missing when there is no such file).
+inline mesh::TextureRef file_texture(const std::string& path) {
+  mesh::TextureRef t;
+  t.name = std::filesystem::path(path).filename().string();
+  t.path = path;
+  t.exists = std::filesystem::exists(path);
+  return t;
+}
 
 }  // namespace hatch3d::test

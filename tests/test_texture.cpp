@@ -49,25 +49,9 @@ double reference_lightness(double r, double g, double b) {
   return (116.0 * f - 16.0) / 100.0;
 }
 
-// A per-test temporary directory, removed at the end.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("hatch3d_test_texture_" + std::string(info->test_suite_name()) + "_" + info->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
+using hatch3d::test::file_texture;
+using hatch3d::test::TempDir;
+using hatch3d::test::write_bytes;
 
 // Writes `pixels` (width * height * channels floats in [0, 1], row 0 at the top) with OIIO.
 void write_image(const std::string& path, int width, int height, int channels,
@@ -88,19 +72,6 @@ void write_image(const std::string& path, int width, int height, int channels,
 std::vector<unsigned char> read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-void write_bytes(const std::string& path, const std::vector<unsigned char>& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-}
-
-TextureRef file_texture(const std::string& path) {
-  TextureRef t;
-  t.name = fs::path(path).filename().string();
-  t.path = path;
-  t.exists = fs::exists(path);
-  return t;
 }
 
 double grey_level_tone(int level) {
@@ -510,22 +481,34 @@ TEST(LoadToneImageShared, DuckTga) {
 
 namespace {
 
-// Tones of every pixel as OpenImageIO reads the file: the oracle for the decoders.
-std::vector<float> oracle_tones(const std::string& path, int* width, int* height) {
+struct StoredImage {
+  int width = 0, height = 0, channels = 0;
+  std::vector<float> values;  // as stored (alpha not premultiplied), in [0, 1]
+};
+
+// The file's values as OpenImageIO reads them for the plugin (floats): the oracle.
+StoredImage oiio_values(const std::string& path) {
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
   auto in = OIIO::ImageInput::open(path, &config);
   EXPECT_TRUE(in) << OIIO::geterror();
   if (!in) return {};
   const OIIO::ImageSpec spec = in->spec();
-  *width = spec.width;
-  *height = spec.height;
-  const int n = spec.nchannels;
-  std::vector<float> px(static_cast<std::size_t>(spec.width) * spec.height * n);
-  EXPECT_TRUE(in->read_image(0, 0, 0, n, OIIO::TypeFloat, px.data()));
-  std::vector<float> tones(static_cast<std::size_t>(spec.width) * spec.height);
-  for (std::size_t k = 0; k < tones.size(); ++k) {
-    const float* p = px.data() + k * n;
+  StoredImage image{spec.width, spec.height, spec.nchannels, {}};
+  image.values.resize(std::size_t(spec.width) * spec.height * spec.nchannels);
+  EXPECT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeFloat, image.values.data())) << in->geterror();
+  return image;
+}
+
+// Tones of every pixel as OpenImageIO reads the file: the oracle for the decoders.
+std::vector<float> oracle_tones(const std::string& path, int* width, int* height) {
+  const StoredImage image = oiio_values(path);
+  *width = image.width;
+  *height = image.height;
+  const int n = image.channels;
+  std::vector<float> tones(static_cast<std::size_t>(image.width) * image.height);
+  for (std::size_t k = 0; k < tones.size() && !image.values.empty(); ++k) {
+    const float* p = image.values.data() + k * n;
     const double r = p[0], g = n >= 3 ? p[1] : p[0], b = n >= 3 ? p[2] : p[0];
     tones[k] = static_cast<float>(reference_lightness(r, g, b));
   }
@@ -670,24 +653,6 @@ TEST(LoadToneImageDecoders, OtherFormatsReadThroughTheOpenImageIOPlugin) {
 
 namespace {
 
-struct StoredImage {
-  int width = 0, height = 0, channels = 0;
-  std::vector<float> values;  // as stored (alpha not premultiplied), in [0, 1]
-};
-
-// The file's values as OpenImageIO reads them for the plugin (floats): the oracle.
-StoredImage oiio_values(const std::string& path) {
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);
-  auto in = OIIO::ImageInput::open(path, &config);
-  EXPECT_TRUE(in) << OIIO::geterror();
-  if (!in) return {};
-  const OIIO::ImageSpec spec = in->spec();
-  StoredImage image{spec.width, spec.height, spec.nchannels, {}};
-  image.values.resize(std::size_t(spec.width) * spec.height * spec.nchannels);
-  EXPECT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeFloat, image.values.data())) << in->geterror();
-  return image;
-}
 
 // The texture stage's decoders (decode_image picks one).
 StoredImage our_values(const TextureRef& texture) {

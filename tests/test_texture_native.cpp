@@ -22,47 +22,17 @@ namespace fs = std::filesystem;
 using hatch3d::InputError;
 using hatch3d::mesh::TextureRef;
 using hatch3d::test::BmpOptions;
+using hatch3d::test::file_texture;
 using hatch3d::test::pattern;
 using hatch3d::test::Raster;
 using hatch3d::test::RecordingSink;
+using hatch3d::test::TempDir;
 using hatch3d::test::TgaOptions;
 using hatch3d::test::write_bmp;
 using hatch3d::test::write_tga;
 namespace detail = hatch3d::texture::detail;
 
 namespace {
-
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("hatch3d_test_texture_native_" + std::string(info->test_suite_name()) + "_" + info->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string write(const std::string& name, const std::vector<unsigned char>& bytes) const {
-    const std::string path = (path_ / name).string();
-    std::ofstream out(path, std::ios::binary);
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    return path;
-  }
-
- private:
-  fs::path path_;
-};
-
-TextureRef file_texture(const std::string& path) {
-  TextureRef t;
-  t.name = fs::path(path).filename().string();
-  t.path = path;
-  t.exists = true;
-  return t;
-}
 
 TextureRef embedded_texture(const std::string& name, const std::vector<unsigned char>& bytes, const std::string& hint) {
   TextureRef t;

@@ -160,6 +160,11 @@ using PlanSink = std::function<void(toolpath::LayerPlan&&)>;
 // parallel over a window's layers) and the peak memory lower: 200k sphere 60 -> 53.5 MB, for
 // about 3 % more CPU (each window rebuilds its context layers' boundary indices).
 constexpr std::size_t kLayerWindow = 16;
+// The layers per window for a stack whose skins look `context_layers` up and down: at least
+// twice as many, so that the context layers rebuilt per window stay half the window's own.
+constexpr std::size_t layer_window(std::size_t context_layers) {
+  return context_layers * 2 > kLayerWindow ? context_layers * 2 : kLayerWindow;
+}
 
 // Slices, hatches and plans every layer of `slicer` and gives each plan to `sink`, in order; with
 // `plain_sink`, also the same print without hatching (for the report's estimate). Layers are

@@ -35,9 +35,7 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
   for (const auto& layer : slicer.planes()) thinnest = std::min(thinnest, layer.z_top - layer.z_bottom);
   const std::size_t context =
       std::max(toolpath::skin_context_layers(planning, thinnest), toolpath::skin_context_layers(plain_planning, thinnest));
-  // Thin layers have many context layers: a window of at least twice as many keeps their rebuilt
-  // indices to half the window's own (the plans do not depend on it).
-  const std::size_t window = std::max(kLayerWindow, 2 * context);
+  const std::size_t window = layer_window(context);  // the plans do not depend on it
   struct Rolling {  // hatched layers [first, first + layers.size()) of the stack
     std::size_t first = 0;
     std::vector<hatch::HatchedLayer> layers;
