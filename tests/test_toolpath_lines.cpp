@@ -167,6 +167,32 @@ TEST(CoversApart, SaysYesExactlyWhenTheDifferenceIsEmptyAndTheBoundariesApart) {
   EXPECT_FALSE(geometry::covers_apart(geometry::BoundaryIndex({}), {}, apart));
 }
 
+// The skins test one inner area against every layer of the context with its runs made once:
+// the runs (several per ring, rings of any length against kRun, holes included) give each
+// outer the answer of the region arithmetic, whichever outers came before.
+TEST(CoversApart, OneInnerAreasRunsServeEveryOuterSet) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> scale(0.8, 1.15), shift(-0.5, 0.5);
+  const std::vector<Vec2> shape = noisy_star(rng, 203, 10, 0.2, 0.3);  // 203 edges: a short last run
+  const polygon::Regions inner = resolved({shape, reversed(rectangle(-2, -2, 2, 3))});
+  const geometry::InnerRuns runs = geometry::inner_runs(inner);
+  std::size_t edges = 0;
+  for (const auto& r : runs.runs) edges += r.last - r.first;
+  EXPECT_EQ(edges, inner.front().outer.size() + inner.front().holes.front().size());
+  int yes = 0, no = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    std::vector<Vec2> ring;
+    const double f = scale(rng), dx = shift(rng), dy = shift(rng);
+    for (const Vec2& p : shape) ring.push_back({f * p[0] + dx, f * p[1] + dy});
+    const polygon::Regions outer = resolved({ring});
+    const bool want = polygon::subtract(inner, outer).empty() && !boundaries_meet(inner, outer);
+    ASSERT_EQ(geometry::covers_apart(geometry::BoundaryIndex(outer), outer, inner, runs), want) << "trial " << trial;
+    (want ? yes : no) += 1;
+  }
+  EXPECT_GT(yes, 20);
+  EXPECT_GT(no, 20);
+}
+
 // The U used by several tests: [0, 28] x [0, 20] without the notch [10, 19] x [5, 20].
 Region u_shape() { return {{{0, 0}, {28, 0}, {28, 20}, {19, 20}, {19, 5}, {10, 5}, {10, 20}, {0, 20}}, {}}; }
 bool in_notch_interior(const Vec2& p) { return p[0] > 10 + 1e-9 && p[0] < 19 - 1e-9 && p[1] > 5 + 1e-9; }

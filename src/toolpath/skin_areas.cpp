@@ -66,8 +66,9 @@ std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& laye
     // Mostly the neighbour holds the inner area with room to spare, and the difference is empty:
     // an exact test against the neighbour's index says so without the resolution (which would
     // also answer empty: its rings meet nothing and all wind 0 inside), the same answer.
+    const geometry::InnerRuns inner_runs = geometry::inner_runs(a.inner);
     auto uncovered_by = [&](std::size_t j) -> Regions {
-      if (geometry::covers_apart(*outline_index(j), layers[j].regions, a.inner)) return {};
+      if (geometry::covers_apart(*outline_index(j), layers[j].regions, a.inner, inner_runs)) return {};
       return polygon::subtract(a.inner, layers[j].regions);
     };
     Regions next_up, next_down;  // inner - the layer just above / below (all of it at the stack's ends)

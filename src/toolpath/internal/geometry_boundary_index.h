@@ -88,4 +88,22 @@ class BoundaryIndex {
 bool covers_apart(const BoundaryIndex& outer_index, const std::vector<polygon::Region>& outer,
                   const std::vector<polygon::Region>& inner);
 
+// What covers_apart measures of `inner` alone, made once where one inner set is tested against
+// many outer ones (a layer's inner area against every layer of its skin context).
+struct InnerRuns {
+  static constexpr std::size_t kRun = 8;  // edges per run
+  struct Run {
+    Vec2 lo, hi;                        // the box of the run's edges
+    const std::vector<Vec2>* ring;      // in inner
+    std::uint32_t first = 0, last = 0;  // edges first .. last - 1 of the ring
+  };
+  Vec2 lo{}, hi{};  // the box of inner's outer rings
+  std::vector<Run> runs;
+};
+// `inner`'s runs; it must outlive them (they point into its rings).
+InnerRuns inner_runs(const std::vector<polygon::Region>& inner);
+// The same answer as covers_apart(outer_index, outer, inner), with `runs` = inner_runs(inner).
+bool covers_apart(const BoundaryIndex& outer_index, const std::vector<polygon::Region>& outer,
+                  const std::vector<polygon::Region>& inner, const InnerRuns& runs);
+
 }  // namespace hatch3d::toolpath::geometry
