@@ -137,12 +137,6 @@ long BoundaryIndex::cell_y(double y) const {
   return f < 0 ? 0 : f > static_cast<double>(ny_ - 1) ? ny_ - 1 : static_cast<long>(f);
 }
 
-// A distance far above the rounding of cell indices and of y along a segment (~1e-16 of the
-// coordinates) and far below any feature: widening every visit by it makes visits conservative.
-double BoundaryIndex::rounding_slack(const Vec2& a, const Vec2& b) const {
-  return 1e-10 * std::max({box_scale_, std::fabs(a[0]), std::fabs(a[1]), std::fabs(b[0]), std::fabs(b[1])});
-}
-
 // Visits every cell the segment (widened by margin) passes through: column by column, the rows
 // its y-range over that column spans, all widened by the rounding slack. An edge and a segment
 // that share a point q both visit q's cell (in exact arithmetic), whatever the rounding.

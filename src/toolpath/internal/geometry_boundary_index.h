@@ -8,7 +8,9 @@
 // the geometry kernel's exact predicates (polygon.h). Only contact positions (parameters, points)
 // are rounded. Const queries may run concurrently.
 #pragma once
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <mutex>
 #include <vector>
@@ -64,7 +66,14 @@ class BoundaryIndex {
   };
   template <class F>
   void for_each_cell(const Vec2& a, const Vec2& b, double margin, F&& visit) const;
-  double rounding_slack(const Vec2& a, const Vec2& b) const;
+  // A distance far above the rounding of cell indices and of y along a segment (~1e-16 of the
+  // coordinates) and far below any feature: widening every visit by it makes visits conservative.
+  // Inline: every visit and query asks.
+  double rounding_slack(const Vec2& a, const Vec2& b) const {
+    const double scale = std::max(std::max(box_scale_, std::fabs(a[0])),
+                                  std::max(std::max(std::fabs(a[1]), std::fabs(b[0])), std::fabs(b[1])));
+    return 1e-10 * scale;
+  }
   long cell_x(double x) const;
   long cell_y(double y) const;
 
