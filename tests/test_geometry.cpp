@@ -139,6 +139,55 @@ TEST(Kernel, CrossSignAndOrientationMatchTheOracle) {
   }
 }
 
+// Where the filter fails and the differences are exact (nearby points of a part on the plate):
+// the fallback's sum of the products' exact expansions, also where the rounded products are
+// equal but the exact ones are not (only the expansions' low parts decide), beside products so
+// small that their errors would underflow (then Mpzf decides), and differences that round.
+TEST(Kernel, CrossSignOfNearbyPointsMatchesTheOracle) {
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> centre(60, 140), step(-0.3, 0.3), t(-1, 2);
+  std::uniform_int_distribution<int> ulps(-4, 4);
+  auto ulp = [](double v) { return std::nextafter(std::fabs(v), INFINITY) - std::fabs(v); };
+  int equal_products_unequal_exactly = 0, zeros = 0;
+  for (int trial = 0; trial < 40000; ++trial) {
+    Vec2 a{centre(rng), centre(rng)}, b{a[0] + step(rng), a[1] + step(rng)};
+    double s = t(rng);
+    if (trial % 2) {  // multiples of 2^-30 and a dyadic parameter: exactly parallel before the ulps
+      for (Vec2* p : {&a, &b}) *p = {std::ldexp(std::round(std::ldexp((*p)[0], 30)), -30), std::ldexp(std::round(std::ldexp((*p)[1], 30)), -30)};
+      s = std::ldexp(std::round(std::ldexp(s, 4)), -4);
+    }
+    Vec2 c{a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])};
+    c = {c[0] + ulps(rng) * ulp(c[0]), c[1] + ulps(rng) * ulp(c[1])};  // on or a few ulps off
+    Vec2 d{c[0] + s * (b[0] - a[0]), c[1] + s * (b[1] - a[1])};  // c -> d parallel to a -> b, rounded
+    if (trial % 3 == 0) d = {d[0] + ulps(rng) * ulp(d[0]), d[1]};
+    const int want_orientation = oracle_cross(a, b, a, c), want_cross = oracle_cross(a, b, c, d);
+    ASSERT_EQ(orientation(a, b, c), want_orientation) << trial;
+    ASSERT_EQ(cross_sign(a, b, c, d), want_cross) << trial;
+    zeros += want_cross == 0;
+    const double p = (b[0] - a[0]) * (d[1] - c[1]), q = (b[1] - a[1]) * (d[0] - c[0]);
+    equal_products_unequal_exactly += p == q && want_cross != 0;
+  }
+  EXPECT_GT(zeros, 1000);
+  EXPECT_GT(equal_products_unequal_exactly, 10);
+  // Tiny: products near and below 2^-960, where the product's error would be a subnormal or less.
+  for (const double scale : {0x1p-470, 0x1p-480, 0x1p-490, 0x1p-530}) {
+    for (int trial = 0; trial < 2000; ++trial) {
+      const Vec2 a{centre(rng) * scale, centre(rng) * scale}, b{a[0] + step(rng) * scale, a[1] + step(rng) * scale};
+      const double s = t(rng);
+      const Vec2 c{a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])};
+      ASSERT_EQ(orientation(a, b, c), oracle_cross(a, b, a, c)) << scale << " " << trial;
+    }
+  }
+  // Differences that round (points on both sides of the origin, of unlike magnitudes).
+  std::uniform_real_distribution<double> wide(-1, 1);
+  for (int trial = 0; trial < 20000; ++trial) {
+    const Vec2 a{wide(rng) * 1e-3, wide(rng) * 1e3}, b{wide(rng) * 1e3, wide(rng) * 1e-3};
+    const double s = t(rng);
+    const Vec2 c{a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])};
+    ASSERT_EQ(orientation(a, b, c), oracle_cross(a, b, a, c)) << trial;
+  }
+}
+
 // Points constructed on a line: rounded onto it (within an ulp, rarely exactly on it), and
 // dyadic ones exactly on it.
 TEST(Kernel, OrientationOfRoundedPointsOnLines) {

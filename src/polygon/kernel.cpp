@@ -25,8 +25,10 @@
 // sign: polygon.h's kCrossBound and kCrossUnderflow. Where a step overflows, S or det is
 // infinite or NaN and neither comparison holds (a determinant that overflows alone still has
 // the right sign: |P - Q| is then far beyond 3 eps S). orientation(a, b, c) is cross_sign(a, b,
-// a, c): one bound for every predicate. The fallback below decides exactly (a sign read off the
-// differences where a factor is exactly zero, else CGAL's Mpzf, exact for doubles).
+// a, c): one bound for every predicate. The fallback below decides exactly: a sign read off the
+// differences where a factor is exactly zero; else, where the four differences are exact (the
+// usual case: nearby points of a part on the plate, Sterbenz's lemma), the determinant as an
+// exact sum of four doubles by error-free transformations; else CGAL's Mpzf, exact for doubles.
 #include <CGAL/Gmpq.h>
 #include <CGAL/Mpzf.h>
 
@@ -39,6 +41,46 @@ namespace hatch3d::polygon {
 
 namespace detail {
 
+namespace {
+
+// Knuth's TwoSum and TwoDiff: s + e is exactly a + b (a - b), for finite a, b whose result does
+// not overflow (round to nearest; the error of a sum is always a double, subnormal or not).
+inline void two_sum(double a, double b, double& s, double& e) {
+  s = a + b;
+  const double b_virtual = s - a, a_virtual = s - b_virtual;
+  e = (a - a_virtual) + (b - b_virtual);
+}
+inline void two_diff(double a, double b, double& s, double& e) {
+  s = a - b;
+  const double b_virtual = a - s, a_virtual = s + b_virtual;
+  e = (a - a_virtual) + (b_virtual - b);
+}
+
+// The sign of (x1 y2) - (y1 x2), exactly, for nonzero finite doubles; 2 where it cannot tell
+// (a product overflows, or is so small that its rounding error would underflow).
+int sign_of_exact_differences(double x1, double y2, double y1, double x2) {
+  const double p = x1 * y2, q = y1 * x2;
+  constexpr double kSmallest = 0x1p-960;  // above it, a product's error (>= 2^-1074 apart) is a double
+  if (!(std::fabs(p) >= kSmallest && std::fabs(q) >= kSmallest && std::isfinite(p) && std::isfinite(q))) return 2;
+  const double ep = std::fma(x1, y2, -p), eq = std::fma(y1, x2, -q);  // x1 y2 = p + ep exactly
+  // D = (p - q) + (ep - eq) = (s + es) + (t + et), two nonoverlapping expansions; Shewchuk's
+  // Two-Two-Sum makes them one nonoverlapping expansion x3 > x2 > x1 > x0 (in magnitude, zeros
+  // aside), whose sign is that of its largest nonzero component.
+  double s, es, t, et;
+  two_diff(p, q, s, es);
+  two_diff(ep, eq, t, et);
+  double i, j, r0, x0, i2, x1_, x2_, x3;
+  two_sum(es, et, i, x0);
+  two_sum(s, i, j, r0);
+  two_sum(r0, t, i2, x1_);
+  two_sum(j, i2, x3, x2_);
+  for (const double c : {x3, x2_, x1_, x0})
+    if (c != 0) return c > 0 ? 1 : -1;
+  return 0;
+}
+
+}  // namespace
+
 int cross_sign_exact(const Vec2& a1, const Vec2& b1, const Vec2& a2, const Vec2& b2) {
   // A difference of doubles rounds to zero only if it is zero, and never changes sign: where
   // one factor of a product is zero, the other product's sign is exact.
@@ -47,6 +89,18 @@ int cross_sign_exact(const Vec2& a1, const Vec2& b1, const Vec2& a2, const Vec2&
   const bool l_zero = x1 == 0 || y2 == 0, r_zero = y1 == 0 || x2 == 0;
   if (l_zero) return r_zero ? 0 : -sgn(y1) * sgn(x2);
   if (r_zero) return sgn(x1) * sgn(y2);
+  // The differences exact (their rounding errors zero, and none overflowed): the products' exact
+  // expansions decide.
+  double d, e_x1, e_y1, e_x2, e_y2;
+  two_diff(b1[0], a1[0], d, e_x1);
+  two_diff(b1[1], a1[1], d, e_y1);
+  two_diff(b2[0], a2[0], d, e_x2);
+  two_diff(b2[1], a2[1], d, e_y2);
+  if (e_x1 == 0 && e_y1 == 0 && e_x2 == 0 && e_y2 == 0 && std::isfinite(x1) && std::isfinite(y1) &&
+      std::isfinite(x2) && std::isfinite(y2)) {
+    const int sign = sign_of_exact_differences(x1, y2, y1, x2);
+    if (sign != 2) return sign;
+  }
   using CGAL::Mpzf;
   const Mpzf l = (Mpzf(b1[0]) - Mpzf(a1[0])) * (Mpzf(b2[1]) - Mpzf(a2[1]));
   const Mpzf r = (Mpzf(b1[1]) - Mpzf(a1[1])) * (Mpzf(b2[0]) - Mpzf(a2[0]));
