@@ -188,6 +188,27 @@ TEST(Kernel, CrossSignOfNearbyPointsMatchesTheOracle) {
   }
 }
 
+// closer_than skips hypot only where hypot's answer is known: the same answer as hypot's for
+// pairs of every distance around the threshold, along the axes (where hypot is the larger
+// difference itself) and at points of every magnitude.
+TEST(Kernel, CloserThanAnswersAsHypotDoes) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> unit(-1, 1), factor(0, 3);
+  std::uniform_int_distribution<int> exponent(-30, 30);
+  int closer = 0, farther = 0;
+  for (int trial = 0; trial < 100000; ++trial) {
+    const double distance = std::ldexp(1.0, exponent(rng) / 3) * 1e-6;
+    const Vec2 p{std::ldexp(unit(rng), exponent(rng)), std::ldexp(unit(rng), exponent(rng))};
+    const double r = factor(rng) * distance, angle = trial % 4 == 0 ? 0.0 : 6.283185307179586 * unit(rng);
+    const Vec2 q{p[0] + r * std::cos(angle), p[1] + r * std::sin(angle)};
+    const bool want = std::hypot(q[0] - p[0], q[1] - p[1]) < distance;
+    ASSERT_EQ(closer_than(p, q, distance), want) << trial;
+    (want ? closer : farther) += 1;
+  }
+  EXPECT_GT(closer, 20000);
+  EXPECT_GT(farther, 20000);
+}
+
 // Points constructed on a line: rounded onto it (within an ulp, rarely exactly on it), and
 // dyadic ones exactly on it.
 TEST(Kernel, OrientationOfRoundedPointsOnLines) {

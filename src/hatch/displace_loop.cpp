@@ -42,16 +42,16 @@ DisplacedLoop displace_ring(const std::vector<Vec2>& input, const OffsetAt& offs
   // to offset along. `source[j]` is the input segment whose offset point j's segment takes.
   std::vector<Vec2> points;
   std::vector<std::size_t> source;
+  points.reserve(input.size()), source.reserve(input.size());
   for (std::size_t k = 0; k < input.size(); ++k) {
-    if (!points.empty() && std::hypot(input[k][0] - points.back()[0], input[k][1] - points.back()[1]) < kMergeDistance) {
+    if (!points.empty() && polygon::closer_than(points.back(), input[k], kMergeDistance)) {
       source.back() = k;
       continue;
     }
     points.push_back(input[k]);
     source.push_back(k);
   }
-  while (points.size() > 1 &&
-         std::hypot(points.back()[0] - points.front()[0], points.back()[1] - points.front()[1]) < kMergeDistance) {
+  while (points.size() > 1 && polygon::closer_than(points.front(), points.back(), kMergeDistance)) {
     points.pop_back();
     source.pop_back();
   }
@@ -70,9 +70,14 @@ DisplacedLoop displace_ring(const std::vector<Vec2>& input, const OffsetAt& offs
     s.normal = {s.direction[1], -s.direction[0]};
   }
   // Corners: eq. 3 with the offsets of both segments at the vertex.
-  std::vector<std::vector<Vec2>> corner(n);
+  // Each vertex's corner points (one or two), vertex by vertex in one array: corner i is
+  // corners[corner_begin[i] .. corner_begin[i + 1]).
+  std::vector<Vec2> corners;
+  corners.reserve(n + n / 4);
+  std::vector<std::uint32_t> corner_begin(n + 1);
   const double bevel_run = std::sqrt(settings.bevel_ratio * settings.bevel_ratio - 1);
   for (std::size_t i = 0; i < n; ++i) {
+    corner_begin[i] = static_cast<std::uint32_t>(corners.size());
     const std::size_t p = (i + n - 1) % n;
     const Vec2& a = points[p];
     const Vec2& b = points[i];
@@ -95,7 +100,7 @@ DisplacedLoop displace_ring(const std::vector<Vec2>& input, const OffsetAt& offs
     if (!collinear && !(miter <= kMaxMiter * largest && slide <= kMaxMiter * largest &&
                         slide <= std::min(seg[p].length, seg[i].length))) {
       if (miter <= kMaxMiter * largest) {
-        corner[i].push_back({b[0] + parts.miter[0], b[1] + parts.miter[1]});
+        corners.push_back({b[0] + parts.miter[0], b[1] + parts.miter[1]});
         ++stats.mean_offset_corners;
         continue;
       }
@@ -110,7 +115,7 @@ DisplacedLoop displace_ring(const std::vector<Vec2>& input, const OffsetAt& offs
       // of the longer segment (a short one folding back has no say in where the outline is).
       const Vec2& nrm = seg[i].length >= seg[p].length ? seg[i].normal : seg[p].normal;
       const double d = 0.5 * (d_in + d_out);
-      corner[i].push_back({b[0] + d * nrm[0], b[1] + d * nrm[1]});
+      corners.push_back({b[0] + d * nrm[0], b[1] + d * nrm[1]});
       continue;
     }
     // Along BA and BC (unit vectors -direction_in and direction_out).
@@ -121,25 +126,31 @@ DisplacedLoop displace_ring(const std::vector<Vec2>& input, const OffsetAt& offs
       seg[p].drop_end = std::max(seg[p].drop_end, back);
       seg[i].drop_start = std::max(seg[i].drop_start, ahead);
       ++stats.shortcut_corners;
-      corner[i].push_back({b[0] + shift[0], b[1] + shift[1]});
+      corners.push_back({b[0] + shift[0], b[1] + shift[1]});
     } else if (reach > settings.bevel_ratio * std::abs(d_in) && reach > settings.bevel_ratio * std::abs(d_out)) {
       // Sharp outward corner: cut where the miter would leave b times either offset.
       const Segment& in = seg[p];
       const Segment& outgoing = seg[i];
-      corner[i].push_back({b[0] + d_in * in.normal[0] + std::abs(d_in) * bevel_run * in.direction[0],
+      corners.push_back({b[0] + d_in * in.normal[0] + std::abs(d_in) * bevel_run * in.direction[0],
                            b[1] + d_in * in.normal[1] + std::abs(d_in) * bevel_run * in.direction[1]});
-      corner[i].push_back({b[0] + d_out * outgoing.normal[0] - std::abs(d_out) * bevel_run * outgoing.direction[0],
+      corners.push_back({b[0] + d_out * outgoing.normal[0] - std::abs(d_out) * bevel_run * outgoing.direction[0],
                            b[1] + d_out * outgoing.normal[1] - std::abs(d_out) * bevel_run * outgoing.direction[1]});
       ++stats.bevelled_corners;
     } else {
-      corner[i].push_back({b[0] + shift[0], b[1] + shift[1]});
+      corners.push_back({b[0] + shift[0], b[1] + shift[1]});
     }
   }
   // Samples every sampling_mm along the whole outline, the leftover carried across vertices.
+  corner_begin[n] = static_cast<std::uint32_t>(corners.size());
   const double step = settings.sampling_mm;
+  double perimeter = 0;
+  for (const Segment& s : seg) perimeter += s.length;
+  const std::size_t expected = corners.size() + static_cast<std::size_t>(std::min(perimeter / step, 1e7)) + 1;
+  out.points.reserve(expected), out.segment.reserve(expected), local.reserve(expected);
   double next = step;  // arc length of the next sample, measured from the current vertex
   for (std::size_t i = 0; i < n; ++i) {
-    for (const Vec2& q : corner[i]) {
+    for (std::uint32_t k = corner_begin[i]; k < corner_begin[i + 1]; ++k) {
+      const Vec2& q = corners[k];
       out.points.push_back(q);
       out.segment.push_back(static_cast<std::uint32_t>(source[i]));
       local.push_back(static_cast<std::uint32_t>(i));

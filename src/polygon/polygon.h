@@ -59,6 +59,15 @@ inline int cross_sign(const Vec2& a1, const Vec2& b1, const Vec2& a2, const Vec2
 // The turn a -> b -> c: +1 counter-clockwise (c left of the line a -> b), -1 clockwise, 0 collinear.
 inline int orientation(const Vec2& a, const Vec2& b, const Vec2& c) { return cross_sign(a, b, a, c); }
 
+// Whether p and q are closer than `distance` (> 0) by std::hypot. hypot errs by less than an
+// ulp, so it is at least the larger |difference| less an ulp: where that is twice the distance
+// or more, the answer is known without asking hypot (most points are far apart).
+inline bool closer_than(const Vec2& p, const Vec2& q, double distance) {
+  const double dx = q[0] - p[0], dy = q[1] - p[1];
+  if (std::fabs(dx) >= 2 * distance || std::fabs(dy) >= 2 * distance) return false;
+  return std::hypot(dx, dy) < distance;
+}
+
 // Lexicographic order (x, then y): -1, 0, 1.
 inline int compare_xy(const Vec2& p, const Vec2& q) {
   if (p[0] != q[0]) return p[0] < q[0] ? -1 : 1;

@@ -100,14 +100,12 @@ struct Edge {
 // One ring offset by d; empty if it collapses (an inset deeper than the ring is wide).
 std::vector<Vec2> offset_ring(const std::vector<Vec2>& input, double d, double bevel_ratio) {
   std::vector<Vec2> points;
+  points.reserve(input.size());
   for (const Vec2& q : input) {
-    if (!points.empty() && std::hypot(q[0] - points.back()[0], q[1] - points.back()[1]) < kMergeDistance) continue;
+    if (!points.empty() && closer_than(points.back(), q, kMergeDistance)) continue;
     points.push_back(q);
   }
-  while (points.size() > 1 &&
-         std::hypot(points.back()[0] - points.front()[0], points.back()[1] - points.front()[1]) < kMergeDistance) {
-    points.pop_back();
-  }
+  while (points.size() > 1 && closer_than(points.front(), points.back(), kMergeDistance)) points.pop_back();
   const std::size_t n = points.size();
   if (n < 3) return {};
   std::vector<Edge> edge(n);
@@ -121,9 +119,14 @@ std::vector<Vec2> offset_ring(const std::vector<Vec2>& input, double d, double b
     e.normal = {e.direction[1], -e.direction[0]};
   }
   const double magnitude = std::abs(d);
-  std::vector<std::vector<Vec2>> corner(n);
+  // Each vertex's corner points (one to three), vertex by vertex in one array: corner i is
+  // corners[corner_begin[i] .. corner_begin[i + 1]).
+  std::vector<Vec2> corners;
+  corners.reserve(n + n / 2);
+  std::vector<std::uint32_t> corner_begin(n + 1);
   const double bevel_run = std::sqrt(bevel_ratio * bevel_ratio - 1);
   for (std::size_t i = 0; i < n; ++i) {
+    corner_begin[i] = static_cast<std::uint32_t>(corners.size());
     const std::size_t p = (i + n - 1) % n;
     const Vec2& b = points[i];
     const Edge &in = edge[p], &out = edge[i];
@@ -138,7 +141,7 @@ std::vector<Vec2> offset_ring(const std::vector<Vec2>& input, double d, double b
     if (collinear || !(reach <= kMaxMiter * magnitude)) {
       // Straight on (or folding back): along the normal of the longer edge.
       const Vec2& nrm = out.length >= in.length ? out.normal : in.normal;
-      corner[i].push_back({b[0] + d * nrm[0], b[1] + d * nrm[1]});
+      corners.push_back({b[0] + d * nrm[0], b[1] + d * nrm[1]});
       continue;
     }
     const double back = -(shift[0] * in.direction[0] + shift[1] * in.direction[1]);
@@ -147,30 +150,32 @@ std::vector<Vec2> offset_ring(const std::vector<Vec2>& input, double d, double b
       // An inward corner whose miter passes a whole edge: end of one offset edge, the corner,
       // start of the next. The loop this makes winds the other way, and the resolution cuts it
       // exactly, however many short edges the offset swallows.
-      corner[i].push_back({b[0] + d * in.normal[0], b[1] + d * in.normal[1]});
-      corner[i].push_back(b);
-      corner[i].push_back({b[0] + d * out.normal[0], b[1] + d * out.normal[1]});
+      corners.push_back({b[0] + d * in.normal[0], b[1] + d * in.normal[1]});
+      corners.push_back(b);
+      corners.push_back({b[0] + d * out.normal[0], b[1] + d * out.normal[1]});
     } else if (back > 0 || ahead > 0) {
       // Inward corner: the points along the edges that the moved corner passes are dropped.
       edge[p].drop_end = std::max(edge[p].drop_end, back);
       edge[i].drop_start = std::max(edge[i].drop_start, ahead);
-      corner[i].push_back({b[0] + shift[0], b[1] + shift[1]});
+      corners.push_back({b[0] + shift[0], b[1] + shift[1]});
     } else if (reach > bevel_ratio * magnitude) {
       // Sharp outward corner: cut where the miter would leave bevel_ratio times the offset.
-      corner[i].push_back({b[0] + d * in.normal[0] + magnitude * bevel_run * in.direction[0],
+      corners.push_back({b[0] + d * in.normal[0] + magnitude * bevel_run * in.direction[0],
                            b[1] + d * in.normal[1] + magnitude * bevel_run * in.direction[1]});
-      corner[i].push_back({b[0] + d * out.normal[0] - magnitude * bevel_run * out.direction[0],
+      corners.push_back({b[0] + d * out.normal[0] - magnitude * bevel_run * out.direction[0],
                            b[1] + d * out.normal[1] - magnitude * bevel_run * out.direction[1]});
     } else {
-      corner[i].push_back({b[0] + shift[0], b[1] + shift[1]});
+      corners.push_back({b[0] + shift[0], b[1] + shift[1]});
     }
   }
+  corner_begin[n] = static_cast<std::uint32_t>(corners.size());
   std::vector<Vec2> out;
   std::vector<std::uint32_t> along;  // per output point: the edge whose offset its outgoing edge follows
+  out.reserve(corners.size() + 8), along.reserve(corners.size() + 8);
   double next = kStep;  // arc length of the next point, measured from the current vertex
   for (std::size_t i = 0; i < n; ++i) {
-    for (const Vec2& q : corner[i]) {
-      out.push_back(q);
+    for (std::uint32_t k = corner_begin[i]; k < corner_begin[i + 1]; ++k) {
+      out.push_back(corners[k]);
       along.push_back(static_cast<std::uint32_t>(i));
     }
     const Edge& e = edge[i];
