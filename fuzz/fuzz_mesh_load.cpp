@@ -19,6 +19,14 @@ const char* const kExtensions[] = {".obj", ".off", ".stl", ".ply", ".gltf", ".3m
 
 }  // namespace
 
+// The assimp plugin (hatch3d_assimp.so) loaded before fuzzing starts, so that libFuzzer finds
+// its coverage counters at start-up beside the binary's (else the first STL, PLY, glTF or 3MF
+// input loads it).
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  hatch3d::mesh::reads_extension("stl");
+  return 0;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
   const char* ext = kExtensions[data[0] % (sizeof kExtensions / sizeof kExtensions[0])];

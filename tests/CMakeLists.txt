@@ -17,6 +17,16 @@ endfunction()
 
 hatch3d_test(test_mesh SOURCES test_mesh_load.cpp test_mesh_validate.cpp test_mesh_off.cpp obj_text.h
   LIBS hatch3d_mesh nlohmann_json::nlohmann_json assimp::assimp)
+# assimp in its plugin: this executable links no assimp of its own, so its maps show when the
+# mesh stage loads it.
+hatch3d_test(test_mesh_plugin SOURCES test_mesh_plugin.cpp LIBS hatch3d_mesh)
+target_compile_definitions(test_mesh_plugin PRIVATE HATCH3D_ASSIMP_PLUGIN_FILE="$<TARGET_FILE:hatch3d_assimp>")
+# White-box: the mesh stage's side of the plugin alone (no hatch3d_mesh, so no compiled-in path to
+# the plugin), in a folder with no lib/hatch3d near it: what a user sees when it cannot be loaded.
+hatch3d_test(test_mesh_no_plugin SOURCES test_mesh_no_plugin.cpp ${PROJECT_SOURCE_DIR}/src/mesh/import_assimp_plugin.cpp
+  LIBS hatch3d_core)
+target_include_directories(test_mesh_no_plugin PRIVATE ${PROJECT_SOURCE_DIR}/src)
+set_target_properties(test_mesh_no_plugin PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/no_plugin/bin)
 hatch3d_test(test_node_transforms SOURCES test_node_transforms.cpp LIBS hatch3d_mesh nlohmann_json::nlohmann_json)
 hatch3d_test(test_surface_mesh SOURCES test_surface_mesh.cpp LIBS hatch3d_mesh)
 # White-box tests of a stage's internal/ headers: only these reach past the public headers.

@@ -147,15 +147,21 @@ TEST(Cli, UnreadableImageIsAWarning) {
   EXPECT_EQ(t.err.rfind("warning: ", 0), 0u) << t.err;
 }
 
-// PNG and JPEG are decoded without OpenImageIO, which would cost every run about 120 MB; the
-// other formats still load, through the OpenImageIO plugin.
-TEST(Cli, OpenImageIOIsLoadedOnlyForTheFormatsThatNeedIt) {
+// The shared libraries the binary links, as ldd lists them.
+std::string linked_libraries() {
   FILE* ldd = ::popen(("ldd " + quoted(HATCH3D_CLI) + " 2>&1").c_str(), "r");
-  ASSERT_TRUE(ldd);
+  if (!ldd) return {};
   std::string libraries;
   char buffer[4096];
   while (std::fgets(buffer, sizeof buffer, ldd)) libraries += buffer;
   ::pclose(ldd);
+  return libraries;
+}
+
+// PNG and JPEG are decoded without OpenImageIO, which would cost every run about 120 MB; the
+// other formats still load, through the OpenImageIO plugin.
+TEST(Cli, OpenImageIOIsLoadedOnlyForTheFormatsThatNeedIt) {
+  const std::string libraries = linked_libraries();
   ASSERT_NE(libraries.find("libc.so"), std::string::npos) << libraries;
   EXPECT_EQ(libraries.find("OpenImageIO"), std::string::npos) << libraries;
 
@@ -171,6 +177,22 @@ TEST(Cli, OpenImageIOIsLoadedOnlyForTheFormatsThatNeedIt) {
   EXPECT_TRUE(j["textures"][0]["loaded"].get<bool>()) << r.out;
   EXPECT_EQ(j["textures"][0]["width"].get<int>(), 2) << r.out;
   EXPECT_EQ(j["tone_from"]["texture"].get<int>(), 1) << r.out;
+}
+
+// assimp, with the draco and minizip it links, is a plugin too (3.6 MB of every run's resident
+// set at start-up): OBJ and OFF never load it, and an STL still loads, through the plugin.
+TEST(Cli, AssimpIsLoadedOnlyForTheFormatsThatNeedIt) {
+  const std::string libraries = linked_libraries();
+  ASSERT_NE(libraries.find("libc.so"), std::string::npos) << libraries;
+  EXPECT_EQ(libraries.find("libassimp"), std::string::npos) << libraries;
+  EXPECT_EQ(libraries.find("libdraco"), std::string::npos) << libraries;
+  const std::string stl = test::write_temp("plugin_triangle.stl", "solid t\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n"
+                                           "   vertex 10 0 0\n   vertex 0 10 0\n  endloop\n endfacet\nendsolid t\n");
+  const CliRun r = run("info " + quoted(stl));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["format"], "stl") << r.out;
+  EXPECT_EQ(j["faces"].get<std::size_t>(), 1u) << r.out;
 }
 
 TEST(Cli, BadInputsGiveOneLineAndExitCode2) {

@@ -3,8 +3,9 @@
 // TexturedMesh in millimetres, standing on the build plate.
 //
 // Input: a file path (OBJ+MTL, glTF 2.0 .gltf/.glb, PLY, STL, 3MF, OFF and whatever else
-// assimp reads) and LoadOptions. Output: TexturedMesh (plain arrays, no CGAL types) plus a
-// MeshReport. Throws hatch3d::InputError for files that cannot be used.
+// assimp reads; assimp is in a plugin, hatch3d_assimp.so, loaded on first use) and LoadOptions.
+// Output: TexturedMesh (plain arrays, no CGAL types) plus a MeshReport. Throws
+// hatch3d::InputError for files that cannot be used.
 //
 // The CGAL Surface_mesh view of the same data (halfedge UVs, face materials) is built by
 // mesh/surface_mesh.h for the stages that walk the surface.
@@ -135,6 +136,13 @@ std::vector<std::uint32_t> opposite_corners(const TexturedMesh& mesh);
 
 // Loads, welds, triangulates, places and validates `path`. Throws InputError.
 TexturedMesh load_mesh(const std::string& path, const LoadOptions& options = {});
+
+// Whether load_mesh reads files with this extension (with or without its dot, in any case):
+// "obj" and "off" by our own readers, every other as assimp's importers claim it ("stl", "ply",
+// "glb", "dae", ...; asked through the plugin hatch3d_assimp.so, loaded by the first question).
+// False for an empty extension, and for all but obj and off when the plugin cannot be loaded
+// (load_mesh then refuses those files too).
+bool reads_extension(const std::string& extension);
 
 // Gives every face that has UVs but no textured material the image at `image_path` (a new
 // material, white, with that texture); returns how many faces. Throws InputError(origin, reason)

@@ -21,4 +21,4 @@ add_library(hatch3d_study STATIC
 hatch3d_public_headers(hatch3d_study study study.h)
 target_link_libraries(hatch3d_study
   PUBLIC hatch3d_toolpath hatch3d_hatch hatch3d_slice hatch3d_mesh hatch3d_core
-  PRIVATE hatch3d_render CGAL::CGAL assimp::assimp hatch3d_warnings)
+  PRIVATE hatch3d_render CGAL::CGAL hatch3d_warnings)

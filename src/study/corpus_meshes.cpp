@@ -1,14 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The mesh files of a corpus: every extension the loader reads (load_mesh: OBJ and OFF by our
-// own readers, everything else through assimp, so whatever assimp's importers claim).
+// The mesh files of a corpus: every extension the loader reads (mesh::reads_extension: OBJ and
+// OFF by our own readers, everything else through assimp, so whatever assimp's importers claim).
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <system_error>
 
-#include <assimp/Importer.hpp>
-
 #include "core/error.h"
+#include "mesh/mesh.h"
 #include "study/study.h"
 
 namespace hatch3d::study {
@@ -17,13 +16,10 @@ bool is_mesh_extension(const std::string& extension) {
   std::string ext = extension;
   if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (ext.empty()) return false;
-  if (ext == "obj" || ext == "off") return true;
   // Files that only accompany meshes, though some importer claims them.
   if (ext == "mtl" || ext == "bin" || ext == "txt" || ext == "png" || ext == "jpg" || ext == "jpeg" || ext == "tga")
     return false;
-  static const Assimp::Importer importer;
-  return importer.IsExtensionSupported("." + ext);
+  return mesh::reads_extension("." + ext);  // false for an empty one
 }
 
 std::vector<std::string> corpus_meshes(const std::string& dir) {

@@ -44,7 +44,9 @@ struct FileConventions {
 FileConventions import_obj(const std::string& path, TexturedMesh& out);
 // OFF through our own reader (ASCII [ST][C][N]OFF: double coordinates, comments, vertex and face colours).
 FileConventions import_off(const std::string& path, TexturedMesh& out);
-// Everything else through assimp (glTF 2.0, PLY, STL, 3MF, OFF, COLLADA, ...).
+// Everything else through assimp (glTF 2.0, PLY, STL, 3MF, COLLADA, ...). In hatch3d_mesh, a
+// call into the plugin hatch3d_assimp.so (import_assimp_plugin.cpp), which holds the importer
+// itself (import_assimp.cpp) and assimp; throws what the importer throws there.
 FileConventions import_assimp(const std::string& path, TexturedMesh& out);
 
 // A 4 x 4 matrix by rows, applied to column vectors (p' = M p), as assimp's aiMatrix4x4.
