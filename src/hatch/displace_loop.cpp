@@ -132,9 +132,9 @@ DisplacedLoop displace_ring(const std::vector<Vec2>& input, const OffsetAt& offs
       const Segment& in = seg[p];
       const Segment& outgoing = seg[i];
       corners.push_back({b[0] + d_in * in.normal[0] + std::abs(d_in) * bevel_run * in.direction[0],
-                           b[1] + d_in * in.normal[1] + std::abs(d_in) * bevel_run * in.direction[1]});
+                         b[1] + d_in * in.normal[1] + std::abs(d_in) * bevel_run * in.direction[1]});
       corners.push_back({b[0] + d_out * outgoing.normal[0] - std::abs(d_out) * bevel_run * outgoing.direction[0],
-                           b[1] + d_out * outgoing.normal[1] - std::abs(d_out) * bevel_run * outgoing.direction[1]});
+                         b[1] + d_out * outgoing.normal[1] - std::abs(d_out) * bevel_run * outgoing.direction[1]});
       ++stats.bevelled_corners;
     } else {
       corners.push_back({b[0] + shift[0], b[1] + shift[1]});

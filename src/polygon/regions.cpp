@@ -161,9 +161,9 @@ std::vector<Vec2> offset_ring(const std::vector<Vec2>& input, double d, double b
     } else if (reach > bevel_ratio * magnitude) {
       // Sharp outward corner: cut where the miter would leave bevel_ratio times the offset.
       corners.push_back({b[0] + d * in.normal[0] + magnitude * bevel_run * in.direction[0],
-                           b[1] + d * in.normal[1] + magnitude * bevel_run * in.direction[1]});
+                         b[1] + d * in.normal[1] + magnitude * bevel_run * in.direction[1]});
       corners.push_back({b[0] + d * out.normal[0] - magnitude * bevel_run * out.direction[0],
-                           b[1] + d * out.normal[1] - magnitude * bevel_run * out.direction[1]});
+                         b[1] + d * out.normal[1] - magnitude * bevel_run * out.direction[1]});
     } else {
       corners.push_back({b[0] + shift[0], b[1] + shift[1]});
     }
