@@ -41,7 +41,8 @@ InnerRuns inner_runs(const std::vector<polygon::Region>& inner) {
     const std::size_t n = ring.size();
     for (std::size_t first = 0; first < n; first += InnerRuns::kRun) {
       const std::size_t last = std::min(n, first + InnerRuns::kRun);  // edges first .. last - 1
-      InnerRuns::Run run{ring[first], ring[first], &ring, static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last)};
+      InnerRuns::Run run{ring[first], ring[first], &ring, static_cast<std::uint32_t>(first),
+                         static_cast<std::uint32_t>(last)};
       for (std::size_t i = first + 1; i <= last; ++i) {
         const Vec2& p = ring[i % n];
         run.lo = {std::min(run.lo[0], p[0]), std::min(run.lo[1], p[1])};
