@@ -89,15 +89,14 @@ int cross_sign_exact(const Vec2& a1, const Vec2& b1, const Vec2& a2, const Vec2&
   const bool l_zero = x1 == 0 || y2 == 0, r_zero = y1 == 0 || x2 == 0;
   if (l_zero) return r_zero ? 0 : -sgn(y1) * sgn(x2);
   if (r_zero) return sgn(x1) * sgn(y2);
-  // The differences exact (their rounding errors zero, and none overflowed): the products' exact
-  // expansions decide.
-  double d, e_x1, e_y1, e_x2, e_y2;
-  two_diff(b1[0], a1[0], d, e_x1);
-  two_diff(b1[1], a1[1], d, e_y1);
-  two_diff(b2[0], a2[0], d, e_x2);
-  two_diff(b2[1], a2[1], d, e_y2);
-  if (e_x1 == 0 && e_y1 == 0 && e_x2 == 0 && e_y2 == 0 && std::isfinite(x1) && std::isfinite(y1) &&
-      std::isfinite(x2) && std::isfinite(y2)) {
+  // The differences exact: the products' exact expansions decide. (A difference that overflowed
+  // has a NaN error, so it does not count as exact.)
+  auto exact = [](double a, double b) {
+    double s, e;
+    two_diff(a, b, s, e);
+    return e == 0;
+  };
+  if (exact(b1[0], a1[0]) && exact(b1[1], a1[1]) && exact(b2[0], a2[0]) && exact(b2[1], a2[1])) {
     const int sign = sign_of_exact_differences(x1, y2, y1, x2);
     if (sign != 2) return sign;
   }
