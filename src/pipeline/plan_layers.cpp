@@ -51,11 +51,16 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
       chunk.layers = slicer.slice(have, hi);
       for (const auto& layer : chunk.layers) slice::add_to_report(layer, slice_report);
       const std::size_t count = chunk.layers.size();
-      for (auto& layer : hatch::hatch_layers(chunk, lightness, hatch_with, 0, count)) rolling.layers.push_back(std::move(layer));
-      if (plain_sink) {
-        for (auto& layer : hatch::hatch_layers(chunk, lightness, hatch::without_hatching(setup.hatching), 0, count))
-          plain_rolling.layers.push_back(std::move(layer));
-      }
+      // Planning reads only the resolved regions: the displaced loops they came from (as many
+      // points again) are freed at once, not kept through the window and its context.
+      auto keep = [](Rolling& r, std::vector<hatch::HatchedLayer> hatched) {
+        for (auto& layer : hatched) {
+          std::vector<hatch::DisplacedLoop>().swap(layer.displaced);
+          r.layers.push_back(std::move(layer));
+        }
+      };
+      keep(rolling, hatch::hatch_layers(chunk, lightness, hatch_with, 0, count));
+      if (plain_sink) keep(plain_rolling, hatch::hatch_layers(chunk, lightness, hatch::without_hatching(setup.hatching), 0, count));
     }
     for (Rolling* r : {&rolling, &plain_rolling}) {
       if (lo <= r->first) continue;
