@@ -80,13 +80,14 @@ double grey_level_tone(int level) {
 }
 
 double tone_px(const ToneImage& image, int i, int j) {
-  return image.tone[static_cast<std::size_t>(j) * image.width + i];
+  return pixel_tone(image, static_cast<std::size_t>(j) * image.width + i);
 }
 
 double mean_tone(const ToneImage& image) {
   double sum = 0.0;
-  for (float t : image.tone) sum += t;
-  return sum / static_cast<double>(image.tone.size());
+  const std::vector<float> tones = pixel_tones(image);
+  for (float t : tones) sum += t;
+  return sum / static_cast<double>(tones.size());
 }
 
 // Expects load_tone_image to throw InputError naming `what`, with a one-line reason.
@@ -254,6 +255,32 @@ TEST(SampleBilinear, NonFiniteReturnsFirstPixel) {
   EXPECT_DOUBLE_EQ(sample_bilinear(im, 0.5, -inf), tone_px(im, 0, 0));
 }
 
+// A coded image samples as the float image of the same tones, bit for bit (the output of a
+// slice must not depend on how the texture is held).
+TEST(SampleBilinear, CodedImageSamplesAsItsFloats) {
+  ToneImage floats{5, 3, {}}, coded8{5, 3, {}}, coded16{5, 3, {}};
+  const std::vector<float> levels{0.0f, 0.125f, 1.0f / 3.0f, 0.7f, 1.0f};
+  coded8.levels = coded16.levels = levels;
+  for (int k = 0; k < 15; ++k) {
+    const auto code = static_cast<std::uint8_t>((k * 3) % 5);
+    floats.tone.push_back(levels[code]);
+    coded8.code8.push_back(code);
+    coded16.code16.push_back(code);
+  }
+  ASSERT_TRUE(has_pixels(coded8) && has_pixels(coded16) && has_pixels(floats));
+  for (int i = -20; i <= 40; ++i) {
+    const double u = i * 0.0731, v = 0.37 - i * 0.0519;
+    const double want = sample_bilinear(floats, u, v);
+    EXPECT_EQ(sample_bilinear(coded8, u, v), want) << u << " " << v;
+    EXPECT_EQ(sample_bilinear(coded16, u, v), want) << u << " " << v;
+  }
+  EXPECT_EQ(pixel_tones(coded8), floats.tone);
+  EXPECT_EQ(pixel_tones(coded16), floats.tone);
+  coded8.code8.pop_back();  // a pixel short: no image
+  EXPECT_FALSE(has_pixels(coded8));
+  EXPECT_EQ(sample_bilinear(coded8, 0.5, 0.5), 0.5);
+}
+
 TEST(SampleBilinear, OnePixelImageIsConstant) {
   ToneImage im{1, 1, {0.25f}};
   for (double u : {-3.7, 0.0, 0.2, 0.5, 1.0, 12.3})
@@ -272,16 +299,17 @@ TEST(LoadToneImage, Grey8Bit) {
   const ToneImage im = load_tone_image(file_texture(path), ToneSource::lightness);
   ASSERT_EQ(im.width, 3);
   ASSERT_EQ(im.height, 2);
-  ASSERT_EQ(im.tone.size(), 6u);
+  const std::vector<float> tones = pixel_tones(im);
+  ASSERT_EQ(tones.size(), 6u);
   for (std::size_t k = 0; k < px.size(); ++k)
-    EXPECT_NEAR(im.tone[k], reference_lightness(px[k], px[k], px[k]), 1e-6) << k;
+    EXPECT_NEAR(tones[k], reference_lightness(px[k], px[k], px[k]), 1e-6) << k;
   // The top row of the file is sampled at v near 1.
   EXPECT_NEAR(sample_bilinear(im, 0.5 / 3, 0.75), 0.0, 1e-6);
   EXPECT_NEAR(sample_bilinear(im, 0.5 / 3, 0.25), reference_lightness(0.2, 0.2, 0.2), 1e-6);
   EXPECT_NEAR(sample_bilinear(im, 1.5 / 3, 0.25), grey_level_tone(200), 1e-6);
   // Grey images have alpha 1.
   const ToneImage alpha = load_tone_image(file_texture(path), ToneSource::alpha);
-  for (float t : alpha.tone) EXPECT_FLOAT_EQ(t, 1.0f);
+  for (float t : pixel_tones(alpha)) EXPECT_FLOAT_EQ(t, 1.0f);
 }
 
 TEST(LoadToneImage, Rgb8BitPrimaries) {
@@ -368,7 +396,7 @@ TEST(LoadToneImage, EmbeddedBytes) {
     const ToneImage im = load_tone_image(ref, ToneSource::lightness);
     ASSERT_EQ(im.width, 2) << "hint '" << hint << "'";
     ASSERT_EQ(im.height, 2);
-    EXPECT_EQ(im.tone, from_file.tone) << "hint '" << hint << "'";
+    EXPECT_EQ(pixel_tones(im), pixel_tones(from_file)) << "hint '" << hint << "'";
   }
 }
 
@@ -380,9 +408,9 @@ TEST(LoadToneImage, EmbeddedRgbaKeepsStoredColour) {
   ref.name = "embedded rgba";
   ref.bytes = read_bytes(path);
   ref.exists = true;
-  EXPECT_NEAR(load_tone_image(ref, ToneSource::red).tone[0], 1.0, 1e-6);
-  EXPECT_NEAR(load_tone_image(ref, ToneSource::green).tone[0], 102 / 255.0, 1e-6);
-  EXPECT_NEAR(load_tone_image(ref, ToneSource::alpha).tone[0], 0.2, 1e-6);
+  EXPECT_NEAR(pixel_tone(load_tone_image(ref, ToneSource::red), 0), 1.0, 1e-6);
+  EXPECT_NEAR(pixel_tone(load_tone_image(ref, ToneSource::green), 0), 102 / 255.0, 1e-6);
+  EXPECT_NEAR(pixel_tone(load_tone_image(ref, ToneSource::alpha), 0), 0.2, 1e-6);
 }
 
 TEST(LoadToneImage, LargeImageKeepsEveryPixel) {
@@ -396,9 +424,9 @@ TEST(LoadToneImage, LargeImageKeepsEveryPixel) {
   ASSERT_EQ(im.width, w);
   ASSERT_EQ(im.height, h);
   const std::size_t k = 12345;
-  EXPECT_NEAR(im.tone[k], reference_lightness(px[3 * k], px[3 * k + 1], px[3 * k + 2]), 1e-6);
+  EXPECT_NEAR(pixel_tone(im, k), reference_lightness(px[3 * k], px[3 * k + 1], px[3 * k + 2]), 1e-6);
   const std::size_t last = std::size_t(w) * h - 1;
-  EXPECT_NEAR(im.tone[last], reference_lightness(px[3 * last], px[3 * last + 1], px[3 * last + 2]), 1e-6);
+  EXPECT_NEAR(pixel_tone(im, last), reference_lightness(px[3 * last], px[3 * last + 1], px[3 * last + 2]), 1e-6);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -426,6 +454,55 @@ Rgba stored_pixel(const std::string& path, int i, int j, int* width, int* height
   }
 }
 
+// Tones are held as a byte per pixel where an image has at most 256 of them, two bytes up to
+// 65536, else a float: each the same floats as the colour conversion gives, pixel for pixel.
+TEST(LoadToneImage, FewTonesAreHeldAsCodesAndManyAsFloats) {
+  TempDir dir;
+  auto expect_pixels = [](const ToneImage& im, const std::vector<float>& px, int channels) {
+    const std::vector<float> tones = pixel_tones(im);
+    ASSERT_EQ(tones.size(), px.size() / channels);
+    std::size_t differ = 0;
+    for (std::size_t k = 0; k < tones.size(); ++k) {
+      const float* c = &px[k * channels];
+      const double want = channels == 1 ? reference_lightness(c[0], c[0], c[0]) : reference_lightness(c[0], c[1], c[2]);
+      differ += std::abs(tones[k] - want) > 1e-6;
+    }
+    EXPECT_EQ(differ, 0u);
+  };
+  // 8-bit grey: 256 levels at most, one byte per pixel.
+  const int w = 300, h = 7;
+  std::vector<float> grey(static_cast<std::size_t>(w) * h);
+  for (std::size_t k = 0; k < grey.size(); ++k) grey[k] = static_cast<float>((k * 7 % 256) / 255.0);
+  write_image(dir.file("grey.png"), w, h, 1, grey);
+  const ToneImage g = load_tone_image(file_texture(dir.file("grey.png")), ToneSource::lightness);
+  EXPECT_EQ(g.code8.size(), grey.size());
+  EXPECT_TRUE(g.code16.empty() && g.tone.empty());
+  EXPECT_EQ(g.levels.size(), 256u);
+  expect_pixels(g, grey, 1);
+  // 16-bit grey with 2100 levels: two bytes per pixel.
+  std::vector<float> deep(static_cast<std::size_t>(w) * h);
+  for (std::size_t k = 0; k < deep.size(); ++k) deep[k] = static_cast<float>(k * 31 % 65536 / 65535.0);
+  write_image(dir.file("deep.png"), w, h, 1, deep, OIIO::TypeDesc::UINT16);
+  const ToneImage d = load_tone_image(file_texture(dir.file("deep.png")), ToneSource::lightness);
+  EXPECT_EQ(d.code16.size(), deep.size());
+  EXPECT_TRUE(d.code8.empty() && d.tone.empty());
+  EXPECT_EQ(d.levels.size(), deep.size());
+  expect_pixels(d, deep, 1);
+  // Random 8-bit colours, far more than 65536 tones: floats, the rows before the switch too.
+  const int cw = 400, ch = 400;
+  std::vector<float> colour(static_cast<std::size_t>(cw) * ch * 3);
+  std::uint32_t state = 12345;
+  for (float& c : colour) {
+    state = state * 1664525u + 1013904223u;
+    c = static_cast<float>((state >> 24) / 255.0);
+  }
+  write_image(dir.file("noise.png"), cw, ch, 3, colour);
+  const ToneImage n = load_tone_image(file_texture(dir.file("noise.png")), ToneSource::lightness);
+  EXPECT_EQ(n.tone.size(), colour.size() / 3);
+  EXPECT_TRUE(n.code8.empty() && n.code16.empty() && n.levels.empty());
+  expect_pixels(n, colour, 3);
+}
+
 void check_real_image(const std::string& path) {
   const ToneImage im = load_tone_image(file_texture(path), ToneSource::lightness);
   int w = 0, h = 0;
@@ -433,9 +510,10 @@ void check_real_image(const std::string& path) {
   const Rgba c = stored_pixel(path, i, j, &w, &h);
   ASSERT_EQ(im.width, w);
   ASSERT_EQ(im.height, h);
-  ASSERT_EQ(im.tone.size(), static_cast<std::size_t>(w) * h);
+  const std::vector<float> tones = pixel_tones(im);
+  ASSERT_EQ(tones.size(), static_cast<std::size_t>(w) * h);
   EXPECT_NEAR(tone_px(im, i, j), reference_lightness(c[0], c[1], c[2]), 1e-6);
-  const auto [lo, hi] = std::minmax_element(im.tone.begin(), im.tone.end());
+  const auto [lo, hi] = std::minmax_element(tones.begin(), tones.end());
   EXPECT_GE(*lo, 0.0f);
   EXPECT_LE(*hi, 1.0f);
   EXPECT_LT(*lo, *hi);  // a real picture is not flat
@@ -466,7 +544,7 @@ TEST(LoadToneImageShared, SpiderJpeg) {
   const ToneImage embedded = load_tone_image(ref, ToneSource::lightness);
   const ToneImage from_file = load_tone_image(file_texture(path), ToneSource::lightness);
   EXPECT_EQ(embedded.width, from_file.width);
-  EXPECT_EQ(embedded.tone, from_file.tone);
+  EXPECT_EQ(pixel_tones(embedded), pixel_tones(from_file));
 }
 
 TEST(LoadToneImageShared, DuckTga) {
@@ -521,9 +599,10 @@ void expect_same_as_oracle(const std::string& path) {
   const ToneImage im = load_tone_image(file_texture(path), ToneSource::lightness);
   ASSERT_EQ(im.width, w) << path;
   ASSERT_EQ(im.height, h) << path;
-  ASSERT_EQ(im.tone.size(), expected.size()) << path;
+  const std::vector<float> tones = pixel_tones(im);
+  ASSERT_EQ(tones.size(), expected.size()) << path;
   std::size_t differ = 0;
-  for (std::size_t k = 0; k < expected.size(); ++k) differ += std::abs(im.tone[k] - expected[k]) > 1e-5f;
+  for (std::size_t k = 0; k < expected.size(); ++k) differ += std::abs(tones[k] - expected[k]) > 1e-5f;
   EXPECT_EQ(differ, 0u) << path << ": pixels whose tone differs from OpenImageIO's reading";
 }
 
@@ -641,9 +720,9 @@ TEST(LoadToneImageDecoders, OtherFormatsReadThroughTheOpenImageIOPlugin) {
     write_image(path, 3, 2, 1, px, ext == "exr" ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT8);
     expect_same_as_oracle(path);
     const ToneImage im = load_tone_image(file_texture(path), ToneSource::lightness);
-    ASSERT_EQ(im.tone.size(), 6u) << ext;
-    EXPECT_NEAR(im.tone[2], 1.0, 1e-3) << ext;
-    EXPECT_NEAR(im.tone[0], 0.0, 1e-3) << ext;
+    ASSERT_EQ(pixel_tones(im).size(), 6u) << ext;
+    EXPECT_NEAR(pixel_tone(im, 2), 1.0, 1e-3) << ext;
+    EXPECT_NEAR(pixel_tone(im, 0), 0.0, 1e-3) << ext;
   }
 }
 
@@ -1021,8 +1100,8 @@ TEST(PrepareTones, MissingTextureFallsBackToBaseColour) {
   EXPECT_EQ(tones.origin[0], ToneOrigin::base_color);
   EXPECT_EQ(tones.origin[1], ToneOrigin::base_color);
   EXPECT_EQ(tones.stats.from_base_color, 2u);
-  EXPECT_TRUE(tones.material_images[0].tone.empty());
-  EXPECT_TRUE(tones.material_images[1].tone.empty());
+  EXPECT_FALSE(has_pixels(tones.material_images[0]));
+  EXPECT_FALSE(has_pixels(tones.material_images[1]));
   EXPECT_NEAR(tone_at(tones, m, 0, {1, 0, 0}), reference_lightness(0.8, 0.6, 0.4), 1e-12);
   ASSERT_EQ(tones.warnings.size(), 2u);
   for (const auto& [w, texture, material] :

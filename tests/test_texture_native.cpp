@@ -421,8 +421,8 @@ TEST(NativeDecoders, TgaAndBmpDoNotLoadTheOpenImageIOPlugin) {
   std::vector<unsigned char> tga16{0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 2, 0, 1, 0, 16, 0};
   tga16.insert(tga16.end(), {0x1F, 0x00, 0x00, 0x7C});  // blue, red
   const auto image = hatch3d::texture::load_tone_image(file_texture(dir.write("c16.tga", tga16)), hatch3d::texture::ToneSource::red);
-  ASSERT_EQ(image.tone.size(), 2u);
-  EXPECT_NEAR(image.tone[0], 0.0, 1e-6);
-  EXPECT_NEAR(image.tone[1], 1.0, 1e-6);
+  ASSERT_EQ(hatch3d::texture::pixel_tones(image).size(), 2u);
+  EXPECT_NEAR(hatch3d::texture::pixel_tone(image, 0), 0.0, 1e-6);
+  EXPECT_NEAR(hatch3d::texture::pixel_tone(image, 1), 1.0, 1e-6);
   EXPECT_TRUE(oiio_plugin_loaded());
 }

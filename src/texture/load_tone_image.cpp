@@ -75,7 +75,8 @@ std::vector<unsigned char> read_file(const std::string& path) {
   return bytes;
 }
 
-// Turns rows of stored values into tones, each colour multiplied by the tint first.
+// Turns rows of stored values into tones, each colour multiplied by the tint first, held as
+// codes into the image's distinct tones while there are at most 65536 of them (see ToneImage).
 class ToneSink : public detail::ImageSink {
  public:
   ToneSink(ToneImage& image, ToneSource source, const mesh::Rgba& tint)
@@ -86,26 +87,63 @@ class ToneSink : public detail::ImageSink {
     channels_ = h.channels;
     image_.width = h.width;
     image_.height = h.height;
-    image_.tone.assign(std::size_t(h.width) * h.height, 0.0f);
+    image_.tone.clear();
+    image_.levels.clear();
+    image_.code8.clear();
+    image_.code16.assign(std::size_t(h.width) * h.height, 0);
+    level_slots_.assign(kLevelSlots, Slot{});
+    memo_.assign(kMemo, Memo{});  // its codes index the levels just cleared
+    coded_ = true;
   }
 
   void row(int y, const float* p) override {
-    float* out = image_.tone.data() + std::size_t(y) * image_.width;
-    for (int x = 0; x < image_.width; ++x, p += channels_) out[x] = tone_of(p);
+    const std::size_t first = std::size_t(y) * image_.width;
+    for (int x = 0; x < image_.width; ++x, p += channels_) {
+      const Memo& m = memo_of(p);
+      if (coded_ && m.code < 0) give_up_codes();
+      if (coded_) {
+        image_.code16[first + x] = static_cast<std::uint16_t>(m.code);
+      } else {
+        image_.tone[first + x] = m.tone;
+      }
+    }
+  }
+
+  // After the last row: a byte per pixel where 256 levels do.
+  void finish() {
+    level_slots_.clear();
+    level_slots_.shrink_to_fit();
+    if (!coded_ || image_.levels.size() > 256) return;
+    image_.code8.assign(image_.code16.begin(), image_.code16.end());
+    std::vector<std::uint16_t>().swap(image_.code16);
   }
 
  private:
+  struct Memo {
+    std::array<std::uint32_t, 4> key{};
+    float tone = 0;
+    std::int32_t code = -1;  // index into the levels; -1 once there are too many
+    bool used = false;
+  };
+  struct Slot {  // the level map: a tone's bits -> its code
+    std::uint32_t bits = 0;
+    std::int32_t code = -1;
+  };
+  static constexpr std::size_t kMemo = 4096;
+  static constexpr std::size_t kMaxLevels = 65536;
+  static constexpr std::size_t kLevelSlots = 2 * kMaxLevels;  // open addressing, at most half full
+
   // A pixel's tone, remembered by its stored values (bit for bit) in a small direct-mapped
   // table: textures repeat values (8-bit grey has 256), and the colour conversion (powers and
   // a cube root per pixel) was most of a texture's load. The same function of the same values:
   // the same tones.
-  float tone_of(const float* p) {
+  const Memo& memo_of(const float* p) {
     std::array<std::uint32_t, 4> key{};
     for (int i = 0; i < channels_; ++i) std::memcpy(&key[static_cast<std::size_t>(i)], p + i, sizeof(float));
     std::uint32_t h = 2166136261u;
     for (const std::uint32_t k : key) h = (h ^ k) * 16777619u;
     Memo& m = memo_[(h ^ (h >> 15)) & (kMemo - 1)];
-    if (m.used && m.key == key) return m.tone;
+    if (m.used && m.key == key) return m;
     // Layouts: 1 = grey, 2 = grey + alpha, 3 = RGB, 4 = RGBA.
     mesh::Rgba c;
     if (channels_ <= 2) {
@@ -114,16 +152,39 @@ class ToneSink : public detail::ImageSink {
       c = {p[0], p[1], p[2], channels_ == 4 ? p[3] : 1.0};
     }
     for (int i = 0; i < 4; ++i) c[i] *= tint_[i];
-    m = {key, static_cast<float>(tone_of_color(c, source_)), true};
-    return m.tone;
+    const float tone = static_cast<float>(tone_of_color(c, source_));
+    m = {key, tone, coded_ ? code_of(tone) : -1, true};
+    return m;
   }
-  struct Memo {
-    std::array<std::uint32_t, 4> key{};
-    float tone = 0;
-    bool used = false;
-  };
-  static constexpr std::size_t kMemo = 4096;
+
+  // The level of a tone (bit for bit), a new one if unseen; -1 past kMaxLevels.
+  std::int32_t code_of(float tone) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &tone, sizeof bits);
+    std::size_t i = ((bits * 2654435761u) >> 15) & (kLevelSlots - 1);
+    for (; level_slots_[i].code >= 0; i = (i + 1) & (kLevelSlots - 1))
+      if (level_slots_[i].bits == bits) return level_slots_[i].code;
+    if (image_.levels.size() == kMaxLevels) return -1;
+    const auto code = static_cast<std::int32_t>(image_.levels.size());
+    image_.levels.push_back(tone);
+    level_slots_[i] = {bits, code};
+    return code;
+  }
+
+  // Too many distinct tones: a float per pixel from here on (rows already done keep theirs).
+  void give_up_codes() {
+    image_.tone.resize(image_.code16.size());
+    for (std::size_t k = 0; k < image_.code16.size(); ++k) image_.tone[k] = image_.levels[image_.code16[k]];
+    std::vector<std::uint16_t>().swap(image_.code16);
+    image_.levels.clear();
+    level_slots_.clear();
+    for (Memo& m : memo_) m.code = -1;
+    coded_ = false;
+  }
+
   std::vector<Memo> memo_ = std::vector<Memo>(kMemo);
+  std::vector<Slot> level_slots_;
+  bool coded_ = true;
 
   ToneImage& image_;
   ToneSource source_;
@@ -174,6 +235,7 @@ ToneImage load_tone_image(const mesh::TextureRef& texture, ToneSource source,
   try {
     ToneSink sink(image, source, tint);
     detail::decode_image(texture, sink);
+    sink.finish();
   } catch (const ImageError& e) {
     fail(e.what());
   } catch (const std::bad_alloc&) {

@@ -125,7 +125,7 @@ MeshTones prepare_tones(const mesh::TexturedMesh& mesh, const ToneOptions& optio
     const bool has_material = m >= 0 && static_cast<std::size_t>(m) < n_materials;
     const bool has_uv = t < mesh.has_uv.size() && mesh.has_uv[t] && t < mesh.corner_uv.size();
     ToneOrigin origin;
-    if (has_uv && has_material && !tones.material_images[m].tone.empty()) {
+    if (has_uv && has_material && has_pixels(tones.material_images[m])) {
       origin = ToneOrigin::texture;
       ++tones.stats.from_texture;
     } else if (has_vertex_colors && !std::isnan(tones.vertex_tone[mesh.triangles[t][0]]) &&

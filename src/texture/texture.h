@@ -2,7 +2,7 @@
 // Stage 2, texture sampling: the lightness L in [0, 1] of any point of a TexturedMesh.
 //
 // Input: a TexturedMesh (its materials, textures, UVs, vertex colours) and ToneOptions.
-// Output: MeshTones, which holds every image once as a float tone buffer, and answers
+// Output: MeshTones, which holds every image once as a tone buffer (ToneImage), and answers
 // tone_at(triangle, barycentric) without touching the file system again.
 // Conventions (OBJ and glTF agree once v is flipped): u right, v up, image row 0 at v = 1,
 // pixel centres at ((i + 0.5) / W, 1 - (j + 0.5) / H); bilinear, repeat wrapping outside [0, 1].
@@ -28,12 +28,30 @@ const char* to_string(ToneSource source);
 // Tone of one sRGB-encoded colour with components in [0, 1].
 double tone_of_color(const mesh::Rgba& srgb, ToneSource source);
 
-// A tone image: width * height floats in [0, 1], row-major, row 0 at the top (v = 1).
+// A tone image: width * height tones in [0, 1], row-major, row 0 at the top (v = 1). Held as
+// one float per pixel (`tone`), or, where the image has at most 65536 distinct tones (8-bit grey
+// has 256, a colour texture mostly a few thousand), as an index per pixel into `levels`: a byte
+// (`code8`, up to 256 levels) or two (`code16`). A quarter or half of the memory, and the very
+// same floats: pixel_tone reads a pixel whichever way it is held.
 struct ToneImage {
   int width = 0;
   int height = 0;
-  std::vector<float> tone;
+  std::vector<float> tone;            // per pixel, when the image is not coded
+  std::vector<float> levels;          // coded: the distinct tones
+  std::vector<std::uint8_t> code8;    // coded, up to 256 levels: per pixel, an index into levels
+  std::vector<std::uint16_t> code16;  // coded, more levels: per pixel, an index into levels
 };
+
+// Whether the image holds all its width * height pixels (one way or the other).
+bool has_pixels(const ToneImage& image);
+// The tone of pixel k (row-major); k < width * height of an image that has_pixels.
+inline float pixel_tone(const ToneImage& image, std::size_t k) {
+  if (!image.code8.empty()) return image.levels[image.code8[k]];
+  if (!image.code16.empty()) return image.levels[image.code16[k]];
+  return image.tone[k];
+}
+// Every pixel's tone, row-major (for tests and tools).
+std::vector<float> pixel_tones(const ToneImage& image);
 
 // Reads an image (file or embedded bytes) with OpenImageIO and converts it to tones, each pixel's
 // colour multiplied by `tint` (a material's base colour factor) first. Throws InputError(path or
