@@ -91,7 +91,7 @@ class ToneSink : public detail::ImageSink {
     image_.levels.clear();
     image_.code8.clear();
     image_.code16.assign(std::size_t(h.width) * h.height, 0);
-    level_slots_.assign(kLevelSlots, Slot{});
+    level_slots_.assign(1024, Slot{});
     memo_.assign(kMemo, Memo{});  // its codes index the levels just cleared
     coded_ = true;
   }
@@ -131,7 +131,6 @@ class ToneSink : public detail::ImageSink {
   };
   static constexpr std::size_t kMemo = 4096;
   static constexpr std::size_t kMaxLevels = 65536;
-  static constexpr std::size_t kLevelSlots = 2 * kMaxLevels;  // open addressing, at most half full
 
   // A pixel's tone, remembered by its stored values (bit for bit) in a small direct-mapped
   // table: textures repeat values (8-bit grey has 256), and the colour conversion (powers and
@@ -143,7 +142,8 @@ class ToneSink : public detail::ImageSink {
     std::uint32_t h = 2166136261u;
     for (const std::uint32_t k : key) h = (h ^ k) * 16777619u;
     Memo& m = memo_[(h ^ (h >> 15)) & (kMemo - 1)];
-    if (m.used && m.key == key) return m;
+    // (Compared word by word: std::array's == calls memcmp, a quarter of a grey texture's load.)
+    if (m.used && m.key[0] == key[0] && m.key[1] == key[1] && m.key[2] == key[2] && m.key[3] == key[3]) return m;
     // Layouts: 1 = grey, 2 = grey + alpha, 3 = RGB, 4 = RGBA.
     mesh::Rgba c;
     if (channels_ <= 2) {
@@ -157,18 +157,33 @@ class ToneSink : public detail::ImageSink {
     return m;
   }
 
-  // The level of a tone (bit for bit), a new one if unseen; -1 past kMaxLevels.
+  // The level of a tone (bit for bit), a new one if unseen; -1 past kMaxLevels. The map is open
+  // addressing, kept at most half full (doubled as levels come: 8-bit grey needs 1024 slots).
   std::int32_t code_of(float tone) {
     std::uint32_t bits;
     std::memcpy(&bits, &tone, sizeof bits);
-    std::size_t i = ((bits * 2654435761u) >> 15) & (kLevelSlots - 1);
-    for (; level_slots_[i].code >= 0; i = (i + 1) & (kLevelSlots - 1))
+    std::size_t i = slot_of(bits);
+    for (; level_slots_[i].code >= 0; i = (i + 1) & (level_slots_.size() - 1))
       if (level_slots_[i].bits == bits) return level_slots_[i].code;
     if (image_.levels.size() == kMaxLevels) return -1;
     const auto code = static_cast<std::int32_t>(image_.levels.size());
     image_.levels.push_back(tone);
     level_slots_[i] = {bits, code};
+    if (2 * image_.levels.size() > level_slots_.size()) grow_level_slots();
     return code;
+  }
+  std::size_t slot_of(std::uint32_t bits) const {
+    return static_cast<std::size_t>((bits * 2654435761u) >> 7) & (level_slots_.size() - 1);
+  }
+  void grow_level_slots() {
+    std::vector<Slot> old(2 * level_slots_.size());
+    old.swap(level_slots_);
+    for (const Slot& slot : old) {
+      if (slot.code < 0) continue;
+      std::size_t i = slot_of(slot.bits);
+      while (level_slots_[i].code >= 0) i = (i + 1) & (level_slots_.size() - 1);
+      level_slots_[i] = slot;
+    }
   }
 
   // Too many distinct tones: a float per pixel from here on (rows already done keep theirs).
