@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <tbb/task_group.h>
 
 #include "apps/hatch3d/commands.h"
 #include "apps/hatch3d/stage_clock.h"
@@ -80,15 +81,32 @@ int run_slice(const std::vector<MeshOptions>& parts, const SliceCommandOptions& 
   {
     ProgressBar bar(mesh_options.quiet);
     for (const MeshOptions& part : parts) part.load_options();  // every model's option errors before the first load
-    plate = load_plate(parts, setup, tone, bar.callback());
+    plate = load_plate_models(parts, setup, bar.callback());
     clock.lap("load");
-    tower = pipeline::place_prime_tower(setup, m, m.source_path);
     slice::SliceOptions s = setup.slicing;
     s.progress = bar.callback();
-    // The shared part of slicing (planes, normals, faces per layer); the layers come a window at
+    // The shared part of slicing (planes, normals, faces per layer), set up while the textures
+    // are decoded: both are serial, side by side neither core waits. The layers come a window at
     // a time in plan_layers.
-    const slice::Slicer slicer(m, s);
-    clock.lap("slice setup");
+    std::optional<slice::Slicer> slicing;
+    {
+      if (const ProgressCallback progress = bar.callback()) progress("reading textures", 1.0);
+      tbb::task_group decoding;
+      decoding.run([&] { plate.tones = texture::prepare_tones(m, tone); });
+      try {
+        tower = pipeline::place_prime_tower(setup, m, m.source_path);
+        slicing.emplace(m, s);
+      } catch (...) {
+        try {
+          decoding.wait();
+        } catch (...) {  // the first error is the one reported
+        }
+        throw;
+      }
+      decoding.wait();
+    }
+    const slice::Slicer& slicer = *slicing;
+    clock.lap("slice setup and textures");
     if (slicer.layer_count() == 0) throw InputError(m.source_path, "the mesh has no layers to print (is it flat?)");
 
     gcode::JobInfo job;

@@ -33,6 +33,14 @@ void record_and_merge(Plate& plate, std::vector<mesh::TexturedMesh>& parts, cons
 
 Plate load_plate(const std::vector<MeshOptions>& options, const pipeline::PrintSetup& setup, const texture::ToneOptions& tone,
                  const ProgressCallback& progress) {
+  Plate plate = load_plate_models(options, setup, progress);
+  if (progress) progress("reading textures", 1.0);
+  plate.tones = texture::prepare_tones(plate.mesh, tone);
+  return plate;
+}
+
+Plate load_plate_models(const std::vector<MeshOptions>& options, const pipeline::PrintSetup& setup,
+                        const ProgressCallback& progress) {
   Plate plate;
   std::vector<mesh::TexturedMesh> parts;
   std::vector<mesh::LoadOptions> placed;
@@ -51,8 +59,6 @@ Plate load_plate(const std::vector<MeshOptions>& options, const pipeline::PrintS
   if (parts.size() > 1 && !options.front().no_center) arrange(parts, placed, setup, options.front().path);
   record_and_merge(plate, parts, placed);
   if (options.size() > 1) pipeline::check_model_fits(plate.mesh, setup.printer, plate.mesh.source_path);
-  if (progress) progress("reading textures", 1.0);
-  plate.tones = texture::prepare_tones(plate.mesh, tone);
   return plate;
 }
 

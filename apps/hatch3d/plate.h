@@ -27,6 +27,9 @@ struct Plate {
 // places, and prepares the merged mesh's tones. Throws InputError.
 Plate load_plate(const std::vector<MeshOptions>& parts, const pipeline::PrintSetup& setup, const texture::ToneOptions& tone,
                  const ProgressCallback& progress);
+// The same without the tones (plate.tones empty), for a caller that decodes them beside other work.
+Plate load_plate_models(const std::vector<MeshOptions>& parts, const pipeline::PrintSetup& setup,
+                        const ProgressCallback& progress);
 
 // The plate a G-code records: each ;Source: model (its path resolved, resolve_source) loaded with
 // its ;Placement:, on top of `load` (the self-intersection test and the like). Throws

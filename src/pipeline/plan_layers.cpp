@@ -17,9 +17,22 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
                        const slice::Slicer& slicer, const PrintSetup& setup, const PlanSink& sink,
                        const PlanSink& plain_sink, slice::SliceReport& slice_report, const ProgressCallback& progress) {
   const hatch::LightnessAt lightness = white_share_on_outlines(m, tones, tone_map);
-  const texture::VerticalProbe probe(m);
+  // The skins' ray index is built (serially) beside the first window's slicing and hatching,
+  // which do not need it; the first planning waits for it.
+  std::optional<texture::VerticalProbe> probe;
+  tbb::task_group probing;
+  probing.run([&] { probe.emplace(m); });
+  struct WaitForProbe {
+    tbb::task_group& group;
+    ~WaitForProbe() {
+      try {
+        group.wait();
+      } catch (...) {  // only an exception on its way out can get here; it is the one reported
+      }
+    }
+  } probe_guard{probing};
   const toolpath::SkinLightness skin = [&](double x, double y, double z, bool upward) -> std::optional<double> {
-    const texture::SurfaceHit hit = probe.first_hit(x, y, z, upward);
+    const texture::SurfaceHit hit = probe->first_hit(x, y, z, upward);
     if (hit.triangle == texture::kNoTriangle) return std::nullopt;
     const double tone = texture::tone_at(tones, m, hit.triangle, hit.barycentric);
     // A skin is horizontal hatching: with a calibration, the curves of the face it sees.
@@ -112,6 +125,7 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
     const std::size_t b = std::min(n, a + window);
     const std::size_t lo = a > context ? a - context : 0, hi = std::min(n, b + context);
     advance(lo, hi);
+    if (a == 0) probing.wait();
     std::vector<toolpath::LayerPlan> plans =
         toolpath::plan_toolpaths(rolling.layers, skin, quiet, a - rolling.first, b - rolling.first, shield_rings);
     for (const auto& plan : plans) {
