@@ -402,6 +402,66 @@ TEST(CrossesBoundary, IndexAgreesWithTheEdgeScan) {
   EXPECT_LT(meeting, 2900);
 }
 
+TEST(BoundaryIndex, RingsContactsAndLocationsNameTheInputEdges) {
+  // The index keeps every ring of two points or more, in order, with its region; its arc lengths
+  // run from 0 to the perimeter. Every contact and boundary location names edge i of a ring as
+  // ring[i] -> ring[i + 1] (wrapping): a real edge (never a repeated point) that holds the point.
+  std::mt19937 rng(3);
+  std::vector<Vec2> star = noisy_star(rng, 400, 10, 0.3, 0.3);
+  for (std::size_t i = 0; i < star.size(); i += 37) star.insert(star.begin() + static_cast<long>(i), star[i]);
+  star.push_back(star.front());  // a closing repeat: a degenerate last edge
+  const std::vector<Region> part = {{star, {reversed(noisy_star(rng, 90, 3, 0.2, 0.2)), {{1, 1}}}},
+                                    {{{30, 0}}, {}},  // a lone point: no ring
+                                    {rectangle(20, -5, 26, 5), {{{22, 0}, {22, 0}, {22, 0}}}}};  // a hole of one repeated point
+  std::vector<std::pair<const std::vector<Vec2>*, int>> kept;
+  for (std::size_t g = 0; g < part.size(); ++g) {
+    if (part[g].outer.size() >= 2) kept.push_back({&part[g].outer, static_cast<int>(g)});
+    for (const auto& h : part[g].holes)
+      if (h.size() >= 2) kept.push_back({&h, static_cast<int>(g)});
+  }
+  const geometry::BoundaryIndex index(part);
+  ASSERT_EQ(index.ring_count(), kept.size());
+  for (std::size_t r = 0; r < kept.size(); ++r) {
+    const auto ring = index.ring(r);
+    ASSERT_EQ(std::vector<Vec2>(ring.begin(), ring.end()), *kept[r].first) << r;
+    EXPECT_EQ(index.ring_region(r), kept[r].second) << r;
+    const auto arc = index.ring_arc(r);
+    ASSERT_EQ(arc.size(), ring.size() + 1);
+    double perimeter = 0;
+    for (std::size_t i = 0; i < ring.size(); ++i) perimeter += length(ring[i], ring[(i + 1) % ring.size()]);
+    EXPECT_EQ(arc.front(), 0.0);
+    EXPECT_TRUE(std::is_sorted(arc.begin(), arc.end()));
+    EXPECT_NEAR(arc.back(), perimeter, 1e-9 * (1 + perimeter));
+  }
+  auto names_an_edge_holding = [&](std::uint32_t r, std::uint32_t edge, const Vec2& p, double tol) {
+    if (r >= index.ring_count()) return false;
+    const auto ring = index.ring(r);
+    if (edge >= ring.size()) return false;
+    const Vec2 &a = ring[edge], &b = ring[(edge + 1) % ring.size()];
+    return a != b && distance_to_segment(p, a, b) <= tol;
+  };
+  std::uniform_real_distribution<double> coordinate(-14, 28);
+  int contacts = 0, on_boundary = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Vec2 a{coordinate(rng), coordinate(rng)};
+    Vec2 b{coordinate(rng), coordinate(rng)};
+    if (k % 4 == 0) b = star[static_cast<std::size_t>(k) % star.size()];  // through a vertex (some repeated)
+    for (const auto& c : index.contacts(a, b)) {
+      ASSERT_TRUE(names_an_edge_holding(c.ring, c.edge, c.point, 1e-9)) << k;
+      ++contacts;
+    }
+    for (const Vec2& p : {a, b}) {
+      const auto where = index.locate(p, 0.05);
+      if (!where.on_boundary) continue;
+      ASSERT_TRUE(names_an_edge_holding(where.ring, where.edge, p, 0.05)) << k;
+      EXPECT_EQ(where.region, index.ring_region(where.ring));
+      ++on_boundary;
+    }
+  }
+  EXPECT_GT(contacts, 2000);
+  EXPECT_GT(on_boundary, 300);
+}
+
 // ---------------------------------------------------------------------------------------------
 // connect_lines
 

@@ -23,14 +23,14 @@ struct Walk {
 };
 
 // Arc length from vertex i forward to vertex j (i, i + 1, ..., j).
-double arc_between(const std::vector<double>& arc, std::size_t i, std::size_t j) {
+double arc_between(Span<double> arc, std::size_t i, std::size_t j) {
   return j >= i ? arc[j] - arc[i] : arc.back() - arc[i] + arc[j];
 }
 
 // The shorter way round, its length from the ring's cumulative arc lengths (no vertex scan).
 Walk plan_walk(const BoundaryIndex& boundary, const Contact& from, const Contact& to) {
-  const auto& ring = boundary.ring(from.ring);
-  const auto& arc = boundary.ring_arc(from.ring);
+  const Span<Vec2> ring = boundary.ring(from.ring);
+  const Span<double> arc = boundary.ring_arc(from.ring);
   const std::size_t n = ring.size(), e1 = from.edge, e2 = to.edge;
   const double f1 = distance(ring[e1], from.point), f2 = distance(ring[e2], to.point);
   std::size_t ahead = (e2 + n - e1) % n, behind = (e1 + n - e2) % n;
@@ -47,7 +47,7 @@ Walk plan_walk(const BoundaryIndex& boundary, const Contact& from, const Contact
 }
 
 void append_walk(const BoundaryIndex& boundary, const Walk& walk, std::vector<Vec2>& route) {
-  const auto& ring = boundary.ring(walk.from.ring);
+  const Span<Vec2> ring = boundary.ring(walk.from.ring);
   const std::size_t n = ring.size(), e1 = walk.from.edge;
   route.push_back(walk.from.point);
   for (std::size_t m = 0; m < walk.vertices; ++m) route.push_back(walk.forward ? ring[(e1 + 1 + m) % n] : ring[(e1 + n - m) % n]);

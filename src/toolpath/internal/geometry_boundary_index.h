@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <mutex>
 #include <vector>
@@ -33,6 +34,25 @@ struct Location {
   std::uint32_t ring = 0, edge = 0;  // on the boundary: the nearest edge
 };
 
+// A read-only view of consecutive elements (C++17 has no std::span): the index's rings live in
+// one array.
+template <class T>
+class Span {
+ public:
+  Span(const T* data, std::size_t size) : data_(data), size_(size) {}
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  const T& operator[](std::size_t i) const { return data_[i]; }
+  const T& front() const { return data_[0]; }
+  const T& back() const { return data_[size_ - 1]; }
+  const T* begin() const { return data_; }
+  const T* end() const { return data_ + size_; }
+
+ private:
+  const T* data_;
+  std::size_t size_;
+};
+
 class BoundaryIndex {
  public:
   explicit BoundaryIndex(const std::vector<polygon::Region>& regions);
@@ -53,17 +73,18 @@ class BoundaryIndex {
   // on the boundary up to rounding do not count as leaving it.
   bool segment_within(const Vec2& a, const Vec2& b, double tol) const;
 
-  std::size_t ring_count() const { return rings_.size(); }
-  const std::vector<Vec2>& ring(std::size_t r) const { return rings_[r]; }
+  // The rings of the regions with two points or more, in order (each outer ring, then its holes).
+  std::size_t ring_count() const { return ring_start_.size() - 1; }
+  Span<Vec2> ring(std::size_t r) const {
+    return {points_.data() + ring_start_[r], ring_start_[r + 1] - ring_start_[r] - 1};
+  }
   int ring_region(std::size_t r) const { return ring_region_[r]; }
   // Arc length along ring r from its first point to point i (i = size: the whole ring).
-  const std::vector<double>& ring_arc(std::size_t r) const;
+  Span<double> ring_arc(std::size_t r) const;
 
  private:
-  struct Edge {
-    Vec2 a, b;
-    std::uint32_t ring, index;
-  };
+  template <class F>
+  void for_each_edge(F&& visit) const;
   template <class F>
   void for_each_cell(const Vec2& a, const Vec2& b, double margin, F&& visit) const;
   // A distance far above the rounding of cell indices and of y along a segment (~1e-16 of the
@@ -76,16 +97,29 @@ class BoundaryIndex {
   }
   long cell_x(double x) const;
   long cell_y(double y) const;
+  // On the boundary at edge k (a flat index, see points_).
+  Location edge_location(std::uint32_t k) const {
+    const std::uint32_t r = ring_of_[k];
+    return {ring_region_[r], true, r, k - ring_start_[r]};
+  }
 
-  std::vector<std::vector<Vec2>> rings_;
-  mutable std::vector<std::vector<double>> ring_arc_;  // made by the first ring_arc call
+  // Every ring's points, each ring closed by a copy of its first point, so that edge k (a flat
+  // index) runs points_[k] -> points_[k + 1] with no wrap-around: one array instead of a copy
+  // per ring plus edges repeating their end points. Ring r is points_[ring_start_[r]] up to its
+  // closing copy at ring_start_[r + 1] - 1; ring_of_ gives the ring of a flat index without a
+  // search in the queries. Degenerate edges (a == b) are in no cell or row list.
+  std::vector<Vec2> points_;
+  std::vector<std::uint32_t> ring_of_;
+  std::vector<std::uint32_t> ring_start_{0};
+  mutable std::vector<double> ring_arc_;  // parallel to points_; made by the first ring_arc call
   mutable std::once_flag arcs_once_;
   std::vector<int> ring_region_;
   std::vector<bool> ring_is_outer_;
-  std::vector<Edge> edges_;
+  bool has_edges_ = false;
   double x0_ = 0, y0_ = 0, x1_ = 0, y1_ = 0, cell_ = 1;
   double box_scale_ = 0;  // the largest coordinate or extent of the box: rounding_slack's scale
   long nx_ = 0, ny_ = 0;
+  // Edges by flat index, each list in edge order (ring order, then point order).
   std::vector<std::uint32_t> cell_start_, cell_edges_;  // per cell (row-major): edges whose path visits it
   std::vector<std::uint32_t> row_start_, row_edges_;    // per row: edges whose y-range reaches it
 };
