@@ -55,9 +55,15 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
   };
   Rolling rolling, plain_rolling;
   const hatch::HatchSettings hatch_with = setup.hatched ? setup.hatching : hatch::without_hatching(setup.hatching);
-  // Slices and hatches layers up to `hi` (both ways when the print without hatching is wanted),
-  // and forgets those below `lo`.
+  // Forgets the layers below `lo`, then slices and hatches layers up to `hi` (both ways when the
+  // print without hatching is wanted). Forgetting first: no window from here on reads those
+  // below, so they are not held while the new ones are hatched.
   auto advance = [&](std::size_t lo, std::size_t hi) {
+    for (Rolling* r : {&rolling, &plain_rolling}) {
+      const std::size_t gone = std::min(lo > r->first ? lo - r->first : 0, r->layers.size());
+      r->layers.erase(r->layers.begin(), r->layers.begin() + static_cast<std::ptrdiff_t>(gone));
+      r->first += gone;
+    }
     const std::size_t have = rolling.first + rolling.layers.size();
     if (hi > have) {
       slice::LayerStack chunk;
@@ -74,11 +80,6 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
       };
       keep(rolling, hatch::hatch_layers(chunk, lightness, hatch_with, 0, count));
       if (plain_sink) keep(plain_rolling, hatch::hatch_layers(chunk, lightness, hatch::without_hatching(setup.hatching), 0, count));
-    }
-    for (Rolling* r : {&rolling, &plain_rolling}) {
-      if (lo <= r->first) continue;
-      r->layers.erase(r->layers.begin(), r->layers.begin() + static_cast<std::ptrdiff_t>(std::min(lo - r->first, r->layers.size())));
-      r->first = lo;
     }
   };
   toolpath::ToolpathSettings quiet = planning;

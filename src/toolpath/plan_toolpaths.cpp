@@ -278,7 +278,7 @@ std::vector<LayerPlan> plan_toolpaths(const std::vector<hatch::HatchedLayer>& la
     return settings.ooze_shield && shields && index < shields->size() ? &(*shields)[index] : nullptr;
   };
   if (settings.progress) settings.progress("planning toolpaths", 0.0);
-  const std::vector<LayerAreas> areas = layer_areas(layers, settings, begin, end);
+  std::vector<LayerAreas> areas = layer_areas(layers, settings, begin, end);
   if (settings.progress) settings.progress("planning toolpaths", 0.5);
   std::vector<LayerPlan> plans(end - begin);
   // The skirt goes around the first layer and the tower.
@@ -293,6 +293,7 @@ std::vector<LayerPlan> plan_toolpaths(const std::vector<hatch::HatchedLayer>& la
   tbb::parallel_for(begin, end, [&](std::size_t i) {
     plans[i - begin] = plan_layer(layers[i], areas[i], skirt && i == begin ? &skirt_around : nullptr,
                                   shield_of(layers[i].index), lightness, settings);
+    areas[i] = LayerAreas{};  // planned: freed now, not when the whole range is
     // After the order and the travels: simplifying keeps each path's ends, so they still hold.
     for (Path& p : plans[i - begin].paths)
       simplify_path(p, p.feature == Feature::wall_outer ? settings.max_deviation * kOuterWallDeviationShare : settings.max_deviation);
