@@ -522,8 +522,8 @@ ObjFile read_obj(const std::string& path) {
     v += chunk.v;
     vt += chunk.vt;
   }
-  reserve_on_huge_pages(file.positions, v);
-  reserve_on_huge_pages(file.texcoords, vt);
+  reserve_faulted_in(file.positions, v);
+  reserve_faulted_in(file.texcoords, vt);
   file.positions.resize(v);
   file.texcoords.resize(vt);
 
@@ -664,11 +664,11 @@ FileConventions import_obj(const std::string& path, TexturedMesh& out) {
   }
 
   // Every face's triangles have their place (n - 2 per n-gon), so chunks fill them in parallel.
-  reserve_on_huge_pages(out.triangles, file.triangles);
-  reserve_on_huge_pages(out.corner_uv, file.triangles);
-  reserve_on_huge_pages(out.has_uv, file.triangles);
-  reserve_on_huge_pages(out.triangle_material, file.triangles);
-  reserve_on_huge_pages(out.triangle_part, file.triangles);
+  reserve_faulted_in(out.triangles, file.triangles);
+  reserve_faulted_in(out.corner_uv, file.triangles);
+  reserve_faulted_in(out.has_uv, file.triangles);
+  reserve_faulted_in(out.triangle_material, file.triangles);
+  reserve_faulted_in(out.triangle_part, file.triangles);
   out.triangles.resize(file.triangles);
   out.corner_uv.resize(file.triangles);
   out.has_uv.resize(file.triangles);

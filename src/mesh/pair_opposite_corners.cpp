@@ -17,7 +17,7 @@ namespace hatch3d::mesh::detail {
 bool pair_opposite_corners(const VertexCorners& corners, std::vector<std::uint32_t>& opposite) {
   const std::size_t vertices = corners.vertex_count();
   opposite.clear();
-  reserve_on_huge_pages(opposite, corners.entry.size());
+  reserve_faulted_in(opposite, corners.entry.size());
   opposite.resize(corners.entry.size(), kBorder);
   std::atomic<bool> valid{true};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertices, 1 << 12), [&](const tbb::blocked_range<std::size_t>& r) {

@@ -58,7 +58,7 @@ Topology topology(const TexturedMesh& mesh) {
   Topology t;
   // Triangles united across paired edges (each pair once), borders counted on the way.
   std::vector<std::uint32_t> parent;
-  reserve_on_huge_pages(parent, n);
+  reserve_faulted_in(parent, n);
   parent.resize(n);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t f = r.begin(); f < r.end(); ++f) parent[f] = static_cast<std::uint32_t>(f);

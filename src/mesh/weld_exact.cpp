@@ -54,11 +54,11 @@ std::size_t weld_exact(TexturedMesh& mesh) {
   std::size_t capacity = 16;
   while (capacity < 2 * n) capacity *= 2;
   std::vector<std::uint32_t> table;
-  reserve_on_huge_pages(table, capacity);
+  reserve_faulted_in(table, capacity);
   table.resize(capacity, kEmpty);
   // slot[i]: where vertex i's position sits in the table; later its new index.
   std::vector<std::uint32_t> slot;
-  reserve_on_huge_pages(slot, n);
+  reserve_faulted_in(slot, n);
   slot.resize(n, kEmpty);
   each_index(n, [&](std::size_t k) {
     if (!used[k]) return;

@@ -34,7 +34,7 @@ std::vector<Item> bucket_sort(std::size_t count, std::size_t buckets, MakeItem i
   auto slice_begin = [count, slices](std::size_t s) { return count * s / slices; };
   // at[s * buckets + b]: first slice s's number of items in bucket b, then where they go.
   std::vector<std::uint32_t> at;
-  reserve_on_huge_pages(at, slices * buckets);
+  reserve_faulted_in(at, slices * buckets);
   at.resize(slices * buckets, 0);
   tbb::parallel_for(std::size_t{0}, slices, [&](std::size_t s) {
     std::uint32_t* counts = at.data() + s * buckets;
@@ -54,7 +54,7 @@ std::vector<Item> bucket_sort(std::size_t count, std::size_t buckets, MakeItem i
   }
   starts[buckets] = place;
   std::vector<Item> out;
-  reserve_on_huge_pages(out, count);
+  reserve_faulted_in(out, count);
   out.resize(count);
   tbb::parallel_for(std::size_t{0}, slices, [&](std::size_t s) {
     std::uint32_t* next = at.data() + s * buckets;

@@ -23,4 +23,17 @@ void reserve_on_huge_pages(std::vector<T>& v, std::size_t n) {
   advise_huge_pages(static_cast<void*>(v.data()), v.capacity() * sizeof(T));
 }
 
+// Input: memory of this process. Output: its pages faulted in (zeroed by the kernel where fresh)
+// by every core, a chunk each; the contents do not change. Nothing for ranges under 8 MiB.
+void populate_pages(void* data, std::size_t bytes);
+
+// reserve_on_huge_pages, then the capacity's pages faulted in by every core: for a vector about
+// to be resized to n on one thread (whose first touches would otherwise all be that thread's).
+// Only where n is what it will hold: the whole capacity becomes resident at once.
+template <class T>
+void reserve_faulted_in(std::vector<T>& v, std::size_t n) {
+  reserve_on_huge_pages(v, n);
+  populate_pages(static_cast<void*>(v.data()), v.capacity() * sizeof(T));
+}
+
 }  // namespace hatch3d::mesh::detail
