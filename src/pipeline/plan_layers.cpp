@@ -17,20 +17,25 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
                        const slice::Slicer& slicer, const PrintSetup& setup, const PlanSink& sink,
                        const PlanSink& plain_sink, slice::SliceReport& slice_report, const ProgressCallback& progress) {
   const hatch::LightnessAt lightness = white_share_on_outlines(m, tones, tone_map);
+  // Before an exception leaves, a task group's work must stop using this frame.
+  struct WaitOnUnwind {
+    tbb::task_group& group;
+    ~WaitOnUnwind() {
+      if (std::uncaught_exceptions() > 0) {
+        group.cancel();
+        try {
+          group.wait();
+        } catch (...) {  // the first exception is already on its way
+        }
+      }
+    }
+  };
   // The skins' ray index is built (serially) beside the first window's slicing and hatching,
   // which do not need it; the first planning waits for it.
   std::optional<texture::VerticalProbe> probe;
   tbb::task_group probing;
   probing.run([&] { probe.emplace(m); });
-  struct WaitForProbe {
-    tbb::task_group& group;
-    ~WaitForProbe() {
-      try {
-        group.wait();
-      } catch (...) {  // only an exception on its way out can get here; it is the one reported
-      }
-    }
-  } probe_guard{probing};
+  WaitOnUnwind probe_guard{probing};
   const toolpath::SkinLightness skin = [&](double x, double y, double z, bool upward) -> std::optional<double> {
     const texture::SurfaceHit hit = probe->first_hit(x, y, z, upward);
     if (hit.triangle == texture::kNoTriangle) return std::nullopt;
@@ -108,19 +113,7 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
   // one window at a time and in order, so neither core waits for the writing.
   tbb::task_group writing;
   std::vector<toolpath::LayerPlan> to_write, plain_to_write;
-  // Before an exception leaves, the writing must stop using this frame.
-  struct WaitOnUnwind {
-    tbb::task_group& group;
-    ~WaitOnUnwind() {
-      if (std::uncaught_exceptions() > 0) {
-        group.cancel();
-        try {
-          group.wait();
-        } catch (...) {  // the first exception is already on its way
-        }
-      }
-    }
-  } guard{writing};
+  WaitOnUnwind guard{writing};
   for (std::size_t a = 0; a < n; a += window) {
     if (progress) progress("slicing, hatching, planning", static_cast<double>(a) / static_cast<double>(n));
     const std::size_t b = std::min(n, a + window);
@@ -147,6 +140,7 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
     });
   }
   writing.wait();
+  probing.wait();  // done already, unless the stack had no window
   if (progress) progress("slicing, hatching, planning", 1.0);
   return totals;
 }

@@ -197,7 +197,7 @@ class ToneSink : public detail::ImageSink {
     coded_ = false;
   }
 
-  std::vector<Memo> memo_ = std::vector<Memo>(kMemo);
+  std::vector<Memo> memo_;  // kMemo entries, made by header
   std::vector<Slot> level_slots_;
   bool coded_ = true;
 
