@@ -258,7 +258,8 @@ TEST(SampleBilinear, NonFiniteReturnsFirstPixel) {
 // A coded image samples as the float image of the same tones, bit for bit (the output of a
 // slice must not depend on how the texture is held).
 TEST(SampleBilinear, CodedImageSamplesAsItsFloats) {
-  ToneImage floats{5, 3, {}}, coded8{5, 3, {}}, coded16{5, 3, {}};
+  ToneImage floats, coded8, coded16;
+  for (ToneImage* im : {&floats, &coded8, &coded16}) im->width = 5, im->height = 3;
   const std::vector<float> levels{0.0f, 0.125f, 1.0f / 3.0f, 0.7f, 1.0f};
   coded8.levels = coded16.levels = levels;
   for (int k = 0; k < 15; ++k) {
@@ -282,7 +283,9 @@ TEST(SampleBilinear, CodedImageSamplesAsItsFloats) {
 }
 
 TEST(SampleBilinear, OnePixelImageIsConstant) {
-  ToneImage im{1, 1, {0.25f}};
+  ToneImage im;
+  im.width = im.height = 1;
+  im.tone = {0.25f};
   for (double u : {-3.7, 0.0, 0.2, 0.5, 1.0, 12.3})
     EXPECT_NEAR(sample_bilinear(im, u, u * 0.7), 0.25, 1e-7);
 }
@@ -1235,4 +1238,39 @@ TEST(VerticalProbe, FacesAtTheRayStartAndSharedEdgesAreAlwaysMet) {
   EXPECT_EQ(probe.first_hit(1, 1, top + 1e-9, true).triangle, kNoTriangle);
   EXPECT_EQ(probe.first_hit(1, 1, top - 1e-9, false).triangle, kNoTriangle);
   EXPECT_EQ(probe.first_hit(1, 1, top - 1e-9, true).triangle != kNoTriangle, true);
+}
+
+TEST(VerticalProbe, CoincidentFacesGoToTheFirstAtAnySize) {
+  // A grid of squares at z = 1, every face twice (the copy N faces later), as a doubled scan
+  // or a mesh welded from two shells gives: a ray meets both at the same distance, and the
+  // answer must be the first face whatever the mesh's size (large meshes build the index in
+  // parallel blocks of faces; each cell must still list its faces in index order).
+  for (const int side : {8, 130}) {  // 128 and 33,800 faces: 256 and 67,600 with the copies
+    hatch3d::mesh::TexturedMesh m;
+    for (int j = 0; j <= side; ++j)
+      for (int i = 0; i <= side; ++i) m.positions.push_back({0.5 * i, 0.5 * j, 1.0});
+    auto at = [&](int i, int j) { return static_cast<std::uint32_t>(j * (side + 1) + i); };
+    for (int j = 0; j < side; ++j)
+      for (int i = 0; i < side; ++i) {
+        m.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+        m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+      }
+    const std::size_t faces = m.triangles.size();
+    for (std::size_t t = 0; t < faces; ++t) m.triangles.push_back(m.triangles[t]);
+    m.corner_uv.assign(m.triangles.size(), {});
+    m.has_uv.assign(m.triangles.size(), 0);
+    m.triangle_material.assign(m.triangles.size(), -1);
+    const VerticalProbe probe(m);
+    std::size_t copies = 0, misses = 0, rays = 0;
+    for (int j = 0; j < side; ++j)
+      for (int i = 0; i < side; ++i) {
+        const double x = 0.5 * i + 0.3, y = 0.5 * j + 0.1;  // inside the first face of the square
+        const SurfaceHit hit = probe.first_hit(x, y, 0.0, true);
+        ++rays;
+        if (hit.triangle == kNoTriangle) ++misses;
+        else if (hit.triangle >= faces) ++copies;
+      }
+    EXPECT_EQ(misses, 0u) << side;
+    EXPECT_EQ(copies, 0u) << "of " << rays << " rays, side " << side;
+  }
 }

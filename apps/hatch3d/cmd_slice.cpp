@@ -86,12 +86,14 @@ int run_slice(const std::vector<MeshOptions>& parts, const SliceCommandOptions& 
     slice::SliceOptions s = setup.slicing;
     s.progress = bar.callback();
     // The shared part of slicing (planes, normals, faces per layer), set up while the textures
-    // are decoded: both are serial, side by side neither core waits. The layers come a window at
-    // a time in plan_layers.
+    // are decoded and the skins' ray index is built: all three are serial, side by side neither
+    // core waits. The layers come a window at a time in plan_layers.
     std::optional<slice::Slicer> slicing;
+    std::optional<texture::VerticalProbe> probe;
     {
       if (const ProgressCallback progress = bar.callback()) progress("reading textures", 1.0);
       tbb::task_group decoding;
+      decoding.run([&] { probe.emplace(m); });
       decoding.run([&] { plate.tones = texture::prepare_tones(m, tone); });
       try {
         tower = pipeline::place_prime_tower(setup, m, m.source_path);
@@ -129,7 +131,7 @@ int run_slice(const std::vector<MeshOptions>& parts, const SliceCommandOptions& 
                                      if (!thumbnail_sizes.empty()) render::append_plan_beads(plan, thumbnail_beads, render::seen_in_thumbnail);
                                      writer.add(std::move(plan));
                                    },
-                         plain_sink, slice_report, s.progress);
+                         plain_sink, slice_report, s.progress, &*probe);
     clock.lap(plain_writer ? "slice, hatch, toolpaths and estimate without hatching" : "slice, hatch and toolpaths");
     std::vector<gcode::Thumbnail> thumbnails;
     if (!thumbnail_sizes.empty()) {

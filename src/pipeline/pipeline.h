@@ -171,9 +171,12 @@ constexpr std::size_t layer_window(std::size_t context_layers) {
 // independent once sliced, except that a layer's skins look at its neighbours: a window of
 // kLayerWindow layers at a time (each stage parallel over the window), with its neighbours as
 // context, keeps the memory of a few windows however tall the print. Slice diagnostics go to
-// `report`.
+// `report`. `probe`, the skins' ray index of `mesh`, may be built beforehand beside other serial
+// set-up work (as `slice` does beside the slicer's); without one it is built here, beside the first
+// window's slicing and hatching.
 PlanTotals plan_layers(const mesh::TexturedMesh& mesh, const texture::MeshTones& tones, const tone::ToneMap& tone_map,
                        const slice::Slicer& slicer, const PrintSetup& setup, const PlanSink& sink, const PlanSink& plain_sink,
-                       slice::SliceReport& report, const ProgressCallback& progress);
+                       slice::SliceReport& report, const ProgressCallback& progress,
+                       const texture::VerticalProbe* probe = nullptr);
 
 }  // namespace hatch3d::pipeline

@@ -15,7 +15,8 @@ namespace hatch3d::pipeline {
 
 PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& tones, const tone::ToneMap& tone_map,
                        const slice::Slicer& slicer, const PrintSetup& setup, const PlanSink& sink,
-                       const PlanSink& plain_sink, slice::SliceReport& slice_report, const ProgressCallback& progress) {
+                       const PlanSink& plain_sink, slice::SliceReport& slice_report, const ProgressCallback& progress,
+                       const texture::VerticalProbe* given_probe) {
   const hatch::LightnessAt lightness = white_share_on_outlines(m, tones, tone_map);
   // Before an exception leaves, a task group's work must stop using this frame.
   struct WaitOnUnwind {
@@ -30,11 +31,12 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
       }
     }
   };
-  // The skins' ray index is built (serially) beside the first window's slicing and hatching,
-  // which do not need it; the first planning waits for it.
-  std::optional<texture::VerticalProbe> probe;
+  // Unless given, the skins' ray index is built (serially) beside the first window's slicing and
+  // hatching, which do not need it; the first planning waits for it.
+  std::optional<texture::VerticalProbe> own_probe;
+  const texture::VerticalProbe* probe = given_probe;
   tbb::task_group probing;
-  probing.run([&] { probe.emplace(m); });
+  if (!probe) probing.run([&] { probe = &own_probe.emplace(m); });
   WaitOnUnwind probe_guard{probing};
   const toolpath::SkinLightness skin = [&](double x, double y, double z, bool upward) -> std::optional<double> {
     const texture::SurfaceHit hit = probe->first_hit(x, y, z, upward);

@@ -6,8 +6,11 @@
 // below 0), and a flat top exactly at the ray's start could come out a rounding below it (a
 // slab's hatched top read grey 0.5 on 6 % of its pieces, a box's on 93 %). The barycentric
 // weights then only select where the texture is read.
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "polygon/polygon.h"
 #include "texture/texture.h"
@@ -54,12 +57,31 @@ VerticalProbe::VerticalProbe(const mesh::TexturedMesh& mesh) : mesh_(&mesh) {
     for (std::size_t j = j0; j <= j1; ++j)
       for (std::size_t i = i0; i <= i1; ++i) visit(j * nx_ + i);
   };
-  cell_begin_.assign(nx_ * ny_ + 1, 0);
-  for (std::size_t t = 0; t < n; ++t) cells_of(t, [&](std::size_t c) { ++cell_begin_[c + 1]; });
-  for (std::size_t c = 0; c < nx_ * ny_; ++c) cell_begin_[c + 1] += cell_begin_[c];
-  cell_triangles_.resize(cell_begin_.back());
-  std::vector<std::uint32_t> fill(cell_begin_.begin(), cell_begin_.end() - 1);
-  for (std::size_t t = 0; t < n; ++t) cells_of(t, [&](std::size_t c) { cell_triangles_[fill[c]++] = static_cast<std::uint32_t>(t); });
+  // Counted and filled by blocks of triangles in parallel, each block into its own slots of every
+  // cell (the blocks before it first), so each cell lists its triangles in index order as one
+  // serial pass would: first_hit breaks ties by that order.
+  const std::size_t cells = nx_ * ny_;
+  const std::size_t blocks = n < 65536 ? 1 : 4;
+  std::vector<std::uint32_t> slot(blocks * cells, 0);  // block k's next slot in cell c: slot[k * cells + c]
+  auto block_range = [&](std::size_t k) { return std::pair{n * k / blocks, n * (k + 1) / blocks}; };
+  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t k) {
+    std::uint32_t* count = slot.data() + k * cells;
+    const auto [t0, t1] = block_range(k);
+    for (std::size_t t = t0; t < t1; ++t) cells_of(t, [&](std::size_t c) { ++count[c]; });
+  });
+  cell_begin_.assign(cells + 1, 0);
+  std::uint32_t total = 0;
+  for (std::size_t c = 0; c < cells; ++c) {
+    cell_begin_[c] = total;
+    for (std::size_t k = 0; k < blocks; ++k) total += std::exchange(slot[k * cells + c], total);
+  }
+  cell_begin_[cells] = total;
+  cell_triangles_.resize(total);
+  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t k) {
+    std::uint32_t* next = slot.data() + k * cells;
+    const auto [t0, t1] = block_range(k);
+    for (std::size_t t = t0; t < t1; ++t) cells_of(t, [&](std::size_t c) { cell_triangles_[next[c]++] = static_cast<std::uint32_t>(t); });
+  });
 }
 
 SurfaceHit VerticalProbe::first_hit(double x, double y, double z, bool upward) const {
