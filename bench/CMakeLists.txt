@@ -17,7 +17,7 @@ target_link_libraries(bench_polygon PRIVATE hatch3d_polygon PkgConfig::CLIPPER b
 # Every stage of the print pipeline on one mesh (scripts/bench runs it on spheres and real models).
 add_executable(bench_stages bench_stages.cpp)
 target_include_directories(bench_stages PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(bench_stages PRIVATE hatch3d_mesh hatch3d_texture hatch3d_tone hatch3d_slice hatch3d_hatch hatch3d_polygon
+target_link_libraries(bench_stages PRIVATE hatch3d_large_blocks hatch3d_mesh hatch3d_texture hatch3d_tone hatch3d_slice hatch3d_hatch hatch3d_polygon
   hatch3d_preview hatch3d_toolpath hatch3d_gcode hatch3d_settings hatch3d_pipeline benchmark::benchmark TBB::tbb CLI11::CLI11
   nlohmann_json::nlohmann_json hatch3d_warnings)
 target_compile_definitions(bench_stages PRIVATE HATCH3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -6,9 +6,9 @@
 
 #include <cstdint>
 
-#include "internal/huge_pages.h"
+#include "core/huge_pages.h"
 
-namespace hatch3d::mesh::detail {
+namespace hatch3d::core {
 
 void advise_huge_pages(void* data, std::size_t bytes) {
 #ifdef MADV_HUGEPAGE
@@ -23,4 +23,4 @@ void advise_huge_pages(void* data, std::size_t bytes) {
 #endif
 }
 
-}  // namespace hatch3d::mesh::detail
+}  // namespace hatch3d::core

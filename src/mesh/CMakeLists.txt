@@ -4,7 +4,7 @@
 # importer calls are compiled into it, so that it links no stage library; of the mesh and core
 # stages it takes only their headers.
 add_library(hatch3d_assimp MODULE assimp_plugin.cpp import_assimp.cpp read_gltf1_nodes.cpp triangulate_polygon.cpp
-  resolve_texture_path.cpp advise_huge_pages.cpp internal/assimp_plugin_abi.h)
+  resolve_texture_path.cpp ../core/advise_huge_pages.cpp internal/assimp_plugin_abi.h)
 set_target_properties(hatch3d_assimp PROPERTIES PREFIX "" OUTPUT_NAME hatch3d_assimp
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/hatch3d CXX_VISIBILITY_PRESET hidden)
 target_include_directories(hatch3d_assimp PRIVATE $<TARGET_PROPERTY:hatch3d_mesh,INTERFACE_INCLUDE_DIRECTORIES>
@@ -31,7 +31,6 @@ add_library(hatch3d_mesh STATIC
   sorted_edge_uses.cpp
   vertex_corners.cpp
   pair_opposite_corners.cpp
-  advise_huge_pages.cpp
   use_texture.cpp
   move_on_plate.cpp
   merge_meshes.cpp

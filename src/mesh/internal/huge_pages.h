@@ -1,18 +1,15 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Internal to src/mesh: large arrays on transparent huge pages. The first touch of every fresh
-// 4 KiB page is a page fault, and on the 2-CPU VM the benchmarks run on one costs about 9 us:
-// a 48 MB array took 0.11 s to fill the first time, 0.003 s on 2 MiB pages. Fresh memory was
-// the largest cost of the loading steps at a million triangles.
+// Internal to src/mesh: large arrays on transparent huge pages (core/huge_pages.h says why) and
+// faulted in by every core.
 #pragma once
 #include <cstddef>
 #include <vector>
 
+#include "core/huge_pages.h"
+
 namespace hatch3d::mesh::detail {
 
-// Input: memory of this process not yet touched (or touched: then nothing changes for it).
-// Output: the whole 2 MiB pages inside [data, data + bytes) advised MADV_HUGEPAGE; nothing
-// when the kernel has no transparent huge pages or the range holds no whole huge page.
-void advise_huge_pages(void* data, std::size_t bytes);
+using core::advise_huge_pages;
 
 // Input: a vector (best empty, so that its memory is fresh) and how many elements it is to
 // hold. Output: capacity for at least n elements, advised as above. Call it before resize,
