@@ -3,6 +3,8 @@
 // tests/gcode_read.py) agrees with the plan and with the summary; the time estimate agrees with
 // hand-worked motion; bad machines and plans are refused without leaving a file behind.
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -343,6 +345,52 @@ TEST(Gcode, IdenticalInputGivesAByteIdenticalFile) {
   gcode::write_gcode(c, moved, m, {});
   const auto uuid = [](const std::string& text) { return text.substr(text.find(";SLICE_UUID:"), 49); };
   EXPECT_NE(uuid(slurp(a)), uuid(slurp(c))) << "the UUID follows the body";
+}
+
+// The UUID as the header states it: two FNV-1a runs (64-bit, two start values) over every byte
+// after the header, mixed into version 8, variant 10xx form. Written here from that statement.
+std::string uuid_of_body(const std::string& body) {
+  std::uint64_t a = 14695981039346656037ull, b = 0x84222325cbf29ce4ull;
+  for (const char c : body) {
+    a = (a ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+    b = (b ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  }
+  b ^= a >> 29;
+  char digits[33];
+  std::snprintf(digits, sizeof digits, "%016llx%016llx", static_cast<unsigned long long>(a), static_cast<unsigned long long>(b));
+  std::string d(digits);
+  d[12] = '8';
+  d[16] = "0123456789abcdef"[0x8 | ((b >> 60) & 0x3)];
+  return d.substr(0, 8) + "-" + d.substr(8, 4) + "-" + d.substr(12, 4) + "-" + d.substr(16, 4) + "-" + d.substr(20, 12);
+}
+
+TEST(Gcode, TheUuidIsTheDigestOfAllAfterTheHeaderHoweverTheLayersEnd) {
+  // The writer begins the digest while the layers come, from the start code the first layers
+  // make likely: it must come out the same when the end proves that guess wrong (empty layers
+  // at the top change the layer count, a tool first used late changes the start code) and when
+  // the print is too short to guess.
+  std::vector<std::pair<std::string, std::vector<int>>> cases;
+  cases.emplace_back("every layer prints", alternating(40));
+  std::vector<int> empty_top = alternating(40);
+  empty_top[38] = empty_top[39] = -1;
+  cases.emplace_back("empty layers at the top", empty_top);
+  std::vector<int> late_tool(40, 0);
+  late_tool[30] = 1;
+  cases.emplace_back("the second tool from layer 30", late_tool);
+  cases.emplace_back("five layers", alternating(5));
+  for (const auto& [name, tools] : cases) {
+    Machine m = dual_machine();
+    m.flavour = gcode::Flavour::griffin;
+    const std::string path = temp_file("u.gcode");
+    gcode::write_gcode(path, tower(tools), m, {});
+    const std::string text = slurp(path);
+    const std::size_t uuid_at = text.find(";SLICE_UUID:");
+    const std::size_t generated = text.find(";Generated with hatch3d ");
+    ASSERT_NE(uuid_at, std::string::npos) << name;
+    ASSERT_NE(generated, std::string::npos) << name;
+    const std::size_t body = text.find('\n', generated) + 1;  // the job had no sources: nothing else in the header
+    EXPECT_EQ(text.substr(uuid_at + 12, 36), uuid_of_body(text.substr(body))) << name;
+  }
 }
 
 TEST(Gcode, EstimateEqualsTheWrittenSummary) {

@@ -106,7 +106,10 @@ struct BlackTexture {
     mesh.triangle_material = {0};
     mesh.triangle_part = {0};
     mesh.materials.resize(1);
-    tones.material_images = {texture::ToneImage{1, 1, {0.0f}}};
+    texture::ToneImage black;
+    black.width = black.height = 1;
+    black.tone = {0.0f};
+    tones.material_images = {black};
     tones.material_tone = {1.0};
     tones.origin = {texture::ToneOrigin::texture};
   }

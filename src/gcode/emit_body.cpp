@@ -631,6 +631,25 @@ struct Emitter::State {
     flush();
   }
 
+  // The tools used and the common layer height of the layers so far, with the first tool.
+  BodyInfo body_info() const {
+    BodyInfo i = info;
+    i.used.assign(machine.extruders.size(), false);
+    for (std::size_t t = 0; t < machine.extruders.size(); ++t) i.used[t] = checker.first_layer[t] >= 0;
+    i.layer_height = checker.common_layer_height();
+    return i;
+  }
+
+  // The text before the layers: start code, extrusion mode, first tool, layer count.
+  std::string prefix(const BodyInfo& i, std::size_t written) const {
+    std::string p = start_code(machine, i);
+    p += machine.relative_e ? "M83 ;relative extrusion mode\n" : "M82 ;absolute extrusion mode\n";
+    if (!has_tool_command(p)) p += "T" + std::to_string(i.first_tool) + "\n";
+    p += ";LAYER_COUNT:" + std::to_string(written) + "\n";
+    if (machine.flavour == Flavour::klipper) p += "SET_PRINT_STATS_INFO TOTAL_LAYER=" + std::to_string(written) + "\n";
+    return p;
+  }
+
   void write_empty(int with_tool) {
     for (const auto& [index, layer] : empty) write(layer, index, with_tool, nullptr, false);
     empty.clear();
@@ -684,15 +703,8 @@ void Emitter::finish(std::string& prefix, std::string& suffix) {
   st.summary.layers = written;
 
   const Machine& m = st.machine;
-  st.info.used.assign(m.extruders.size(), false);
-  for (std::size_t t = 0; t < m.extruders.size(); ++t) st.info.used[t] = st.checker.first_layer[t] >= 0;
-  st.info.layer_height = st.checker.common_layer_height();
-
-  prefix = start_code(m, st.info);
-  prefix += m.relative_e ? "M83 ;relative extrusion mode\n" : "M82 ;absolute extrusion mode\n";
-  if (!has_tool_command(prefix)) prefix += "T" + std::to_string(st.info.first_tool) + "\n";
-  prefix += ";LAYER_COUNT:" + std::to_string(written) + "\n";
-  if (m.flavour == Flavour::klipper) prefix += "SET_PRINT_STATS_INFO TOTAL_LAYER=" + std::to_string(written) + "\n";
+  st.info = st.body_info();
+  prefix = st.prefix(st.info, written);
 
   st.writer.finish();
   suffix = std::move(st.writer.out);
@@ -712,5 +724,10 @@ void Emitter::finish(std::string& prefix, std::string& suffix) {
 
 EmitSummary& Emitter::summary() { return state_->summary; }
 const BodyInfo& Emitter::info() const { return state_->info; }
+
+std::string Emitter::likely_prefix() const {
+  const State& st = *state_;
+  return st.have_pending ? st.prefix(st.body_info(), st.layer_count) : std::string();
+}
 
 }  // namespace hatch3d::gcode::detail

@@ -3,8 +3,12 @@
 // that summarises them, the start code, the layers and the end code into a temporary that is
 // renamed over the target. estimate_print runs the same code and keeps only the numbers, so
 // the two always agree.
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -36,6 +40,32 @@ struct GcodeWriter::State {
   std::FILE* layers = nullptr;
   std::unique_ptr<detail::Emitter> emitter;
   bool finished = false;
+
+  // The header names the file by a digest of all that follows it, which begins with the prefix
+  // known only at the end. So that the digest need not pass over the layers then (one core
+  // hashing 8 MB while the other waits), it is begun once some layers are in, from the prefix
+  // they make likely, and follows the layers as they come, on the thread that writes them.
+  // finish() keeps it only if the prefix came out as guessed; else it hashes the file anew, so
+  // the digest is always that of the file.
+  static constexpr std::size_t kGuessAfter = 16;  // layers: the common layer height is settled
+  std::size_t added = 0;
+  std::string guessed_prefix;
+  std::optional<detail::BodyDigest> running;
+  std::uint64_t digested = 0;  // bytes of the layers' file in `running`
+  std::vector<char> buffer;
+
+  // The layers' bytes written since the last call into `running`.
+  void follow_layers() {
+    if (std::fflush(layers) != 0) throw InputError(path, "cannot write the temporary file of the layers (disk full?)");
+    buffer.resize(std::size_t{1} << 16);
+    for (;;) {
+      const ssize_t n = ::pread(::fileno(layers), buffer.data(), buffer.size(), static_cast<off_t>(digested));
+      if (n < 0) throw InputError(path, "cannot read back the temporary file of the layers");
+      if (n == 0) return;
+      running->update(buffer.data(), static_cast<std::size_t>(n));
+      digested += static_cast<std::uint64_t>(n);
+    }
+  }
 };
 
 GcodeWriter::GcodeWriter(std::string path, Machine machine, JobInfo job, std::size_t layer_count)
@@ -44,8 +74,17 @@ GcodeWriter::GcodeWriter(std::string path, Machine machine, JobInfo job, std::si
 GcodeWriter::~GcodeWriter() = default;
 
 void GcodeWriter::add(toolpath::LayerPlan layer) {
-  if (state_->finished) throw InputError(state_->path, "a layer after the G-code was finished");
-  state_->emitter->add(std::move(layer));
+  State& st = *state_;
+  if (st.finished) throw InputError(st.path, "a layer after the G-code was finished");
+  st.emitter->add(std::move(layer));
+  if (!st.layers) return;
+  if (!st.running && ++st.added >= State::kGuessAfter) {
+    st.guessed_prefix = st.emitter->likely_prefix();
+    if (st.guessed_prefix.empty()) return;  // nothing printed yet
+    st.running.emplace();
+    st.running->update(st.guessed_prefix.data(), st.guessed_prefix.size());
+  }
+  if (st.running) st.follow_layers();
 }
 
 EmitSummary GcodeWriter::finish(const std::vector<Thumbnail>& thumbnails) {
@@ -56,7 +95,8 @@ EmitSummary GcodeWriter::finish(const std::vector<Thumbnail>& thumbnails) {
   st.emitter->finish(prefix, suffix);
   EmitSummary summary = std::move(st.emitter->summary());
 
-  // The header names the body by its digest: one pass over the layers for it, one to copy them.
+  // The header names the body by its digest (begun while the layers came, when the prefix was
+  // guessed right), then the layers are copied after it.
   std::vector<char> buffer(std::size_t(1) << 20);
   auto for_each_block = [&](auto&& use) {
     if (!st.layers) return;  // an estimate: no text was kept
@@ -68,8 +108,13 @@ EmitSummary GcodeWriter::finish(const std::vector<Thumbnail>& thumbnails) {
     if (std::ferror(st.layers)) throw InputError(st.path, "cannot read back the temporary file of the layers");
   };
   detail::BodyDigest digest;
-  digest.update(prefix.data(), prefix.size());
-  for_each_block([&](const char* data, std::size_t n) { digest.update(data, n); });
+  if (st.running && prefix == st.guessed_prefix) {
+    st.follow_layers();  // the last layer's text came with finish()
+    digest = *st.running;
+  } else {
+    digest.update(prefix.data(), prefix.size());
+    for_each_block([&](const char* data, std::size_t n) { digest.update(data, n); });
+  }
   digest.update(suffix.data(), suffix.size());
   const std::string header = detail::make_header(digest, st.machine, st.job, summary, st.emitter->info(), thumbnails);
   summary.lines += static_cast<std::size_t>(std::count(header.begin(), header.end(), '\n'));

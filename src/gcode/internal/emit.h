@@ -93,6 +93,10 @@ class Emitter {
   Emitter& operator=(const Emitter&) = delete;
   void add(toolpath::LayerPlan layer);
   void finish(std::string& prefix, std::string& suffix);
+  // The prefix finish() will give if every announced layer prints and the tools used and the
+  // common layer height stay those of the layers so far (empty before the first printing
+  // layer): a digest of the file can begin with it while the layers come (GcodeWriter).
+  std::string likely_prefix() const;
   EmitSummary& summary();
   const BodyInfo& info() const;
 
