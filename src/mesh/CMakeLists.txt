@@ -13,7 +13,6 @@ target_link_libraries(hatch3d_assimp PRIVATE assimp::assimp nlohmann_json::nlohm
 
 add_library(hatch3d_mesh STATIC
   load_mesh.cpp
-  populate_pages.cpp
   import_obj.cpp
   import_assimp_plugin.cpp
   import_off.cpp

@@ -13,6 +13,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
@@ -522,10 +523,12 @@ ObjFile read_obj(const std::string& path) {
     v += chunk.v;
     vt += chunk.vt;
   }
+  // Faulted in by every core, then zeroed side by side (each resize on one thread). Reserved
+  // one after the other, not side by side: an allocation waits for the memory lock that a
+  // population holds.
   reserve_faulted_in(file.positions, v);
   reserve_faulted_in(file.texcoords, vt);
-  file.positions.resize(v);
-  file.texcoords.resize(vt);
+  tbb::parallel_invoke([&] { file.positions.resize(v); }, [&] { file.texcoords.resize(vt); });
 
   each_chunk(file.chunks, [&](Chunk& chunk) {
     LineReader reader(fd.get(), size);
@@ -664,16 +667,16 @@ FileConventions import_obj(const std::string& path, TexturedMesh& out) {
   }
 
   // Every face's triangles have their place (n - 2 per n-gon), so chunks fill them in parallel.
-  reserve_faulted_in(out.triangles, file.triangles);
-  reserve_faulted_in(out.corner_uv, file.triangles);
-  reserve_faulted_in(out.has_uv, file.triangles);
-  reserve_faulted_in(out.triangle_material, file.triangles);
-  reserve_faulted_in(out.triangle_part, file.triangles);
-  out.triangles.resize(file.triangles);
-  out.corner_uv.resize(file.triangles);
-  out.has_uv.resize(file.triangles);
-  out.triangle_material.resize(file.triangles);
-  out.triangle_part.resize(file.triangles);
+  // As the positions above: faulted in by every core, one array after the other, then zeroed
+  // side by side.
+  const std::size_t n = file.triangles;
+  reserve_faulted_in(out.corner_uv, n);
+  reserve_faulted_in(out.triangles, n);
+  reserve_faulted_in(out.triangle_material, n);
+  reserve_faulted_in(out.triangle_part, n);
+  reserve_faulted_in(out.has_uv, n);
+  tbb::parallel_invoke([&] { out.corner_uv.resize(n); }, [&] { out.triangles.resize(n); },
+                       [&] { out.triangle_material.resize(n), out.triangle_part.resize(n), out.has_uv.resize(n); });
   each_chunk(file.chunks, [&](Chunk& chunk) { triangulate_chunk(path, file, chunk, out); });
   std::size_t huge_polygons = 0;
   for (const Chunk& chunk : file.chunks) {

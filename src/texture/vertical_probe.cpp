@@ -12,6 +12,7 @@
 #include <cmath>
 #include <utility>
 
+#include "core/huge_pages.h"
 #include "polygon/polygon.h"
 #include "texture/texture.h"
 
@@ -62,7 +63,11 @@ VerticalProbe::VerticalProbe(const mesh::TexturedMesh& mesh) : mesh_(&mesh) {
   // serial pass would: first_hit breaks ties by that order.
   const std::size_t cells = nx_ * ny_;
   const std::size_t blocks = n < 65536 ? 1 : 4;
-  std::vector<std::uint32_t> slot(blocks * cells, 0);  // block k's next slot in cell c: slot[k * cells + c]
+  // Fresh arrays are faulted in by both cores first (the first touch of fresh memory is most
+  // of their cost); then one thread zeroes them.
+  std::vector<std::uint32_t> slot;  // block k's next slot in cell c: slot[k * cells + c]
+  core::reserve_faulted_in(slot, blocks * cells);
+  slot.resize(blocks * cells, 0);
   auto block_range = [&](std::size_t k) { return std::pair{n * k / blocks, n * (k + 1) / blocks}; };
   tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t k) {
     std::uint32_t* count = slot.data() + k * cells;
@@ -76,6 +81,7 @@ VerticalProbe::VerticalProbe(const mesh::TexturedMesh& mesh) : mesh_(&mesh) {
     for (std::size_t k = 0; k < blocks; ++k) total += std::exchange(slot[k * cells + c], total);
   }
   cell_begin_[cells] = total;
+  core::reserve_faulted_in(cell_triangles_, total);
   cell_triangles_.resize(total);
   tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t k) {
     std::uint32_t* next = slot.data() + k * cells;

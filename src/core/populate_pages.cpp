@@ -11,16 +11,16 @@
 #include <algorithm>
 #include <cstdint>
 
-#include "internal/huge_pages.h"
+#include "core/huge_pages.h"
 
-namespace hatch3d::mesh::detail {
+namespace hatch3d::core {
 
 void populate_pages(void* data, std::size_t bytes) {
 #ifndef MADV_POPULATE_WRITE
   constexpr int MADV_POPULATE_WRITE = 23;  // Linux 5.14
 #endif
   constexpr std::uintptr_t kChunk = std::uintptr_t{2} << 20;
-  if (data == nullptr || bytes < 4 * kChunk) return;  // small: not worth a task
+  if (data == nullptr || bytes <= kChunk) return;  // one chunk: no second core to share it
   const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + 4095) & ~std::uintptr_t{4095};
   const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~std::uintptr_t{4095};
   if (end <= begin) return;
@@ -31,4 +31,4 @@ void populate_pages(void* data, std::size_t bytes) {
   });
 }
 
-}  // namespace hatch3d::mesh::detail
+}  // namespace hatch3d::core
