@@ -10,6 +10,8 @@
 // and the Surface_mesh builder rely on every vertex having at most one border fan. A split
 // that would add an edge m-d that already exists (giving it three faces) is not made.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <cmath>
 #include <numeric>
@@ -93,14 +95,19 @@ std::size_t remove_collinear_triangles(TexturedMesh& m, bool repair) {
   std::size_t removed = 0, split = 0;
   std::vector<std::uint8_t> alive(m.triangles.size(), 1);
   std::vector<std::uint32_t> needles;
-  auto find_needles = [&m, &alive, &needles]() {
+  // Each face tested on any core, the needles then listed in face order.
+  std::vector<std::uint8_t> is_needle;
+  auto find_needles = [&m, &alive, &needles, &is_needle]() {
     needles.clear();
-    for (std::size_t t = 0; t < m.triangles.size(); ++t) {
-      const auto& v = m.triangles[t];
-      if (alive[t] && K::Collinear_3()(point(m, v[0]), point(m, v[1]), point(m, v[2]))) {
-        needles.push_back(static_cast<std::uint32_t>(t));
+    is_needle.assign(m.triangles.size(), 0);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m.triangles.size(), 1 << 14), [&](const auto& r) {
+      for (std::size_t t = r.begin(); t < r.end(); ++t) {
+        const auto& v = m.triangles[t];
+        is_needle[t] = alive[t] && K::Collinear_3()(point(m, v[0]), point(m, v[1]), point(m, v[2]));
       }
-    }
+    });
+    for (std::size_t t = 0; t < m.triangles.size(); ++t)
+      if (is_needle[t]) needles.push_back(static_cast<std::uint32_t>(t));
   };
   find_needles();
   for (int round = 0; repair && round < 8 && !needles.empty(); ++round) {

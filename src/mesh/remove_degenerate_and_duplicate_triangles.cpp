@@ -2,6 +2,9 @@
 // Combinatorial repairs that cannot change the printed solid: a triangle with a repeated vertex
 // has no area; of two identical triangles one is redundant; a back-to-back pair (same corners,
 // opposite orientation) adds zero to the winding number everywhere, so both go.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
 #include <algorithm>
 #include <functional>
 
@@ -51,16 +54,27 @@ void keep_triangles(TexturedMesh& mesh, const std::vector<std::uint8_t>& keep) {
 void remove_degenerate_and_duplicate_triangles(TexturedMesh& mesh, bool repair) {
   const std::size_t n = mesh.triangles.size();
   std::vector<std::uint8_t> keep(n, 1);
-  std::size_t repeated = 0;
-  std::uint32_t top = 0;  // the highest vertex: the buckets below
-  for (std::size_t t = 0; t < n; ++t) {
-    const auto& v = mesh.triangles[t];
-    top = std::max({top, v[0], v[1], v[2]});
-    if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) {
-      keep[t] = 0;
-      ++repeated;
-    }
-  }
+  // The highest vertex (the buckets below) and the faces with a repeated vertex, on every core.
+  struct Scan {
+    std::uint32_t top = 0;
+    std::size_t repeated = 0;
+  };
+  const Scan scan = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, n, 1 << 14), Scan{},
+      [&](const tbb::blocked_range<std::size_t>& r, Scan s) {
+        for (std::size_t t = r.begin(); t < r.end(); ++t) {
+          const auto& v = mesh.triangles[t];
+          s.top = std::max({s.top, v[0], v[1], v[2]});
+          if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) {
+            keep[t] = 0;
+            ++s.repeated;
+          }
+        }
+        return s;
+      },
+      [](Scan a, const Scan& b) { return Scan{std::max(a.top, b.top), a.repeated + b.repeated}; });
+  const std::size_t repeated = scan.repeated;
+  const std::uint32_t top = scan.top;
   // Sort by the corner set, then the triangle (a bucket sort by the smallest corner, on every
   // core); inside a group compare orientations.
   const std::vector<CornerSet> sorted = bucket_sort<CornerSet>(
@@ -71,28 +85,44 @@ void remove_degenerate_and_duplicate_triangles(TexturedMesh& mesh, bool repair) 
         return s;
       },
       [](const CornerSet& s) { return s.key[0]; }, std::less<CornerSet>());
-  std::size_t identical = 0, back_to_back = 0;
-  for (std::size_t i = 0; i < n;) {
-    std::size_t j = i + 1;
-    while (j < n && sorted[j].key == sorted[i].key) ++j;
-    if (j - i > 1 && keep[sorted[i].triangle]) {
-      // Net count per orientation: k copies one way, m the other leave |k - m| copies.
-      std::vector<std::uint32_t> forward, backward;
-      const auto reference = canonical(mesh.triangles[sorted[i].triangle]);
-      for (std::size_t k = i; k < j; ++k) {
-        (canonical(mesh.triangles[sorted[k].triangle]) == reference ? forward : backward).push_back(sorted[k].triangle);
-      }
-      const std::size_t pairs = std::min(forward.size(), backward.size());
-      back_to_back += pairs;
-      for (std::size_t k = 0; k < pairs; ++k) keep[forward[k]] = keep[backward[k]] = 0;
-      auto& rest = forward.size() > backward.size() ? forward : backward;
-      for (std::size_t k = pairs + 1; k < rest.size(); ++k) {
-        keep[rest[k]] = 0;
-        ++identical;
-      }
-    }
-    i = j;
-  }
+  // Groups of equal corner sets, in slices of the sorted list that start and end at group
+  // boundaries, on every core (each face is in one group: its keep flag has one writer).
+  auto group_start_at_or_after = [&sorted, n](std::size_t i) {
+    while (i > 0 && i < n && sorted[i].key == sorted[i - 1].key) ++i;
+    return std::min(i, n);
+  };
+  struct Counts {
+    std::size_t identical = 0, back_to_back = 0;
+  };
+  const Counts counts = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, n, 1 << 14), Counts{},
+      [&](const tbb::blocked_range<std::size_t>& r, Counts c) {
+        const std::size_t to = group_start_at_or_after(r.end());
+        for (std::size_t i = group_start_at_or_after(r.begin()); i < to;) {
+          std::size_t j = i + 1;
+          while (j < n && sorted[j].key == sorted[i].key) ++j;
+          if (j - i > 1 && keep[sorted[i].triangle]) {
+            // Net count per orientation: k copies one way, m the other leave |k - m| copies.
+            std::vector<std::uint32_t> forward, backward;
+            const auto reference = canonical(mesh.triangles[sorted[i].triangle]);
+            for (std::size_t k = i; k < j; ++k) {
+              (canonical(mesh.triangles[sorted[k].triangle]) == reference ? forward : backward).push_back(sorted[k].triangle);
+            }
+            const std::size_t pairs = std::min(forward.size(), backward.size());
+            c.back_to_back += pairs;
+            for (std::size_t k = 0; k < pairs; ++k) keep[forward[k]] = keep[backward[k]] = 0;
+            auto& rest = forward.size() > backward.size() ? forward : backward;
+            for (std::size_t k = pairs + 1; k < rest.size(); ++k) {
+              keep[rest[k]] = 0;
+              ++c.identical;
+            }
+          }
+          i = j;
+        }
+        return c;
+      },
+      [](Counts a, const Counts& b) { return Counts{a.identical + b.identical, a.back_to_back + b.back_to_back}; });
+  std::size_t identical = counts.identical, back_to_back = counts.back_to_back;
   MeshReport& r = mesh.report;
   if (!repair) {
     // A halfedge mesh cannot hold a triangle with a repeated vertex: those go even now.
