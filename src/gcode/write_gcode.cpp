@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <optional>
@@ -60,6 +61,7 @@ struct GcodeWriter::State {
     buffer.resize(std::size_t{1} << 16);
     for (;;) {
       const ssize_t n = ::pread(::fileno(layers), buffer.data(), buffer.size(), static_cast<off_t>(digested));
+      if (n < 0 && errno == EINTR) continue;
       if (n < 0) throw InputError(path, "cannot read back the temporary file of the layers");
       if (n == 0) return;
       running->update(buffer.data(), static_cast<std::size_t>(n));
