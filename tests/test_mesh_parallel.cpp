@@ -18,9 +18,12 @@
 #include <map>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "core/error.h"
 
 #include "mesh/internal/edge_pairs.h"
 #include "mesh/internal/import.h"
@@ -490,6 +493,48 @@ TEST(MeshParallel, ThePairingOrientSoupLeavesIsDroppedWhenTrianglesChange) {
   EXPECT_EQ(m.opposite_corner, mesh::opposite_corners(m));
   EXPECT_TRUE(m.report.closed);
   EXPECT_EQ(m.report.objects, 1u);
+}
+
+// A file with several bad coordinates: the error names the first bad face's first bad vertex,
+// whichever core finds which, and unused bad vertices do not count.
+TEST(MeshParallel, TheFirstNonFiniteVertexOfTheFirstBadFaceIsNamed) {
+  TexturedMesh m;
+  const std::uint32_t side = 300;  // 178,802 faces: many slices of the scan
+  for (std::uint32_t j = 0; j < side; ++j)
+    for (std::uint32_t i = 0; i < side; ++i) m.positions.push_back({double(i), double(j), 0.0});
+  for (std::uint32_t j = 0; j + 1 < side; ++j)
+    for (std::uint32_t i = 0; i + 1 < side; ++i) {
+      const std::uint32_t a = j * side + i;
+      m.triangles.push_back({a, a + 1, a + side + 1});
+      m.triangles.push_back({a, a + side + 1, a + side});
+    }
+  m.positions.push_back({std::nan(""), 0, 0});  // used by no face
+  const std::size_t late = 150000, early = 60001;
+  m.positions[m.triangles[late][0]][2] = std::nan("");
+  m.positions[m.triangles[early][2]][1] = INFINITY;  // the face's third corner
+  m.positions[m.triangles[early + 7][0]][0] = std::nan("");
+  // The sequential reference: faces in order, each face's corners in order.
+  std::string want;
+  for (std::size_t t = 0; t < m.triangles.size() && want.empty(); ++t)
+    for (const std::uint32_t v : m.triangles[t]) {
+      const Vec3& p = m.positions[v];
+      if (std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])) continue;
+      want = "vertex " + std::to_string(v) + " has a coordinate that is " + (std::isnan(p[0] + p[1] + p[2]) ? "NaN" : "infinite");
+      break;
+    }
+  ASSERT_FALSE(want.empty());
+  on_any_thread_count([&] {
+    try {
+      mesh::detail::require_finite_positions(m);
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
+    }
+  });
+  m.positions[m.triangles[early][2]][1] = 0;
+  m.positions[m.triangles[early + 7][0]][0] = 0;
+  m.positions[m.triangles[late][0]][2] = 0;
+  on_any_thread_count([&] { EXPECT_NO_THROW(mesh::detail::require_finite_positions(m)); });
 }
 
 }  // namespace

@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Units, up axis, turns, size and placement. Runs before welding and validation, so that every
 // later decision is taken on the coordinates the slicer will see.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,6 +13,7 @@
 
 #include "core/error.h"
 #include "core/setting_table.h"
+#include "internal/atomics.h"
 #include "internal/import.h"
 
 namespace hatch3d::mesh::detail {
@@ -84,25 +89,57 @@ struct Box {
   }
 };
 
+// Every step below visits each vertex or face once, on every core: minima, maxima and the
+// first bad face do not depend on the order.
+constexpr std::size_t kGrain = std::size_t{1} << 14;
+
+template <class Body>
+void each_position(TexturedMesh& mesh, Body body) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.positions.size(), kGrain), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) body(mesh.positions[i]);
+  });
+}
+
 Box used_box(const TexturedMesh& mesh, const std::vector<std::uint8_t>& used) {
-  Box b;
-  for (std::size_t i = 0; i < mesh.positions.size(); ++i)
-    if (used[i]) b.add(mesh.positions[i]);
-  return b;
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, mesh.positions.size(), kGrain), Box{},
+      [&](const tbb::blocked_range<std::size_t>& r, Box b) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i)
+          if (used[i]) b.add(mesh.positions[i]);
+        return b;
+      },
+      [](Box a, const Box& b) {
+        a.add(b.lo), a.add(b.hi);
+        return a;
+      });
 }
 
 }  // namespace
 
 void require_finite_positions(const TexturedMesh& mesh) {
-  // Only referenced vertices matter; an unused NaN vertex is dropped by welding.
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    for (std::uint32_t v : mesh.triangles[t]) {
-      const Vec3& p = mesh.positions[v];
-      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
-        throw InputError(mesh.source_path, "vertex " + std::to_string(v) + " has a coordinate that is " +
-                                               (std::isnan(p[0] + p[1] + p[2]) ? "NaN" : "infinite"));
-      }
-    }
+  // Only referenced vertices matter; an unused NaN vertex is dropped by welding. The message
+  // names the first bad face's first bad vertex, as a scan in face order would.
+  auto finite = [&mesh](std::uint32_t v) {
+    const Vec3& p = mesh.positions[v];
+    return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+  };
+  const std::size_t n = mesh.triangles.size();
+  const std::size_t first_bad = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, n, kGrain), n,
+      [&](const tbb::blocked_range<std::size_t>& r, std::size_t found) {
+        for (std::size_t t = r.begin(); t < std::min(r.end(), found); ++t) {
+          const auto& f = mesh.triangles[t];
+          if (!finite(f[0]) || !finite(f[1]) || !finite(f[2])) return t;
+        }
+        return found;
+      },
+      [](std::size_t a, std::size_t b) { return std::min(a, b); });
+  if (first_bad == n) return;
+  for (std::uint32_t v : mesh.triangles[first_bad]) {
+    if (finite(v)) continue;
+    const Vec3& p = mesh.positions[v];
+    throw InputError(mesh.source_path, "vertex " + std::to_string(v) + " has a coordinate that is " +
+                                           (std::isnan(p[0] + p[1] + p[2]) ? "NaN" : "infinite"));
   }
 }
 
@@ -120,12 +157,14 @@ void place(TexturedMesh& mesh, const FileConventions& file, const LoadOptions& o
   double factor = millimetres_per(unit) * (sized ? 1.0 : options.scale);
 
   std::vector<std::uint8_t> used(mesh.positions.size(), 0);
-  for (const auto& t : mesh.triangles)
-    for (std::uint32_t v : t) used[v] = 1;
-  for (Vec3& p : mesh.positions) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.triangles.size(), kGrain), [&](const auto& r) {
+    for (std::size_t t = r.begin(); t < r.end(); ++t)
+      for (std::uint32_t v : mesh.triangles[t]) atomic_store(used[v], std::uint8_t{1});
+  });
+  each_position(mesh, [&](Vec3& p) {
     p = turn_up(p, up);
     if (factor != 1.0) p = {p[0] * factor, p[1] * factor, p[2] * factor};
-  }
+  });
   Box box = used_box(mesh, used);
   if (options.rotate_deg != std::array<double, 3>{0, 0, 0}) {
     // About the box's centre c: p -> R p + (c - R c). For quarter turns R p is exact and the box
@@ -137,10 +176,10 @@ void place(TexturedMesh& mesh, const FileConventions& file, const LoadOptions& o
     // none, so a quarter turn gives the same coordinates as the matching --up, bit for bit).
     const Vec3 back{options.center ? 0 : c[0] - rc[0], options.center ? 0 : c[1] - rc[1],
                     options.place_on_plate ? 0 : c[2] - rc[2]};
-    for (Vec3& p : mesh.positions) {
+    each_position(mesh, [&](Vec3& p) {
       const Vec3 q = transform(r, p);
       p = {q[0] + back[0], q[1] + back[1], q[2] + back[2]};
-    }
+    });
     box = used_box(mesh, used);
   }
   if (sized) {
@@ -152,7 +191,7 @@ void place(TexturedMesh& mesh, const FileConventions& file, const LoadOptions& o
                                    settings::format_number(options.fit_mm > 0 ? options.fit_mm : options.height_mm) + " mm");
     }
     const double to_size = (options.fit_mm > 0 ? options.fit_mm : options.height_mm) / side;
-    for (Vec3& p : mesh.positions) p = {p[0] * to_size, p[1] * to_size, p[2] * to_size};
+    each_position(mesh, [&](Vec3& p) { p = {p[0] * to_size, p[1] * to_size, p[2] * to_size}; });
     factor *= to_size;
     box = used_box(mesh, used);
   }
@@ -169,7 +208,7 @@ void place(TexturedMesh& mesh, const FileConventions& file, const LoadOptions& o
   }
   if (options.place_on_plate) shift[2] = -lo[2];
   if (shift[0] != 0 || shift[1] != 0 || shift[2] != 0) {
-    for (Vec3& p : mesh.positions) p = {p[0] + shift[0], p[1] + shift[1], p[2] + shift[2]};
+    each_position(mesh, [&](Vec3& p) { p = {p[0] + shift[0], p[1] + shift[1], p[2] + shift[2]}; });
   }
   // Coordinates near the double range overflow when shifted (and in every later product).
   constexpr double kLargest = 1e12;  // mm: a million kilometres

@@ -12,10 +12,11 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cstring>
+#include <memory>
 
 #include "internal/atomics.h"
-#include "internal/huge_pages.h"
 #include "internal/import.h"
 
 namespace hatch3d::mesh::detail {
@@ -53,13 +54,13 @@ std::size_t weld_exact(TexturedMesh& mesh) {
   });
   std::size_t capacity = 16;
   while (capacity < 2 * n) capacity *= 2;
-  std::vector<std::uint32_t> table;
-  reserve_faulted_in(table, capacity);
-  table.resize(capacity, kEmpty);
+  // Left unset by new[] and filled on every core: a vector's fill would be one core's, and its
+  // first touches of fresh memory most of the fill's cost.
+  const std::unique_ptr<std::uint32_t[]> table(new std::uint32_t[capacity]);
   // slot[i]: where vertex i's position sits in the table; later its new index.
-  std::vector<std::uint32_t> slot;
-  reserve_faulted_in(slot, n);
-  slot.resize(n, kEmpty);
+  const std::unique_ptr<std::uint32_t[]> slot(new std::uint32_t[std::max<std::size_t>(n, 1)]);
+  each_index(capacity, [&](std::size_t s) { table[s] = kEmpty; });
+  each_index(n, [&](std::size_t i) { slot[i] = kEmpty; });
   each_index(n, [&](std::size_t k) {
     if (!used[k]) return;
     const std::uint32_t i = static_cast<std::uint32_t>(k);
