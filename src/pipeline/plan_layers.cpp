@@ -31,8 +31,8 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
       }
     }
   };
-  // Unless given, the skins' ray index is built (serially) beside the first window's slicing and
-  // hatching, which do not need it; the first planning waits for it.
+  // Unless given, the skins' ray index is built beside the first window's slicing and hatching,
+  // which do not need it; the first planning waits for it.
   std::optional<texture::VerticalProbe> own_probe;
   const texture::VerticalProbe* probe = given_probe;
   tbb::task_group probing;
