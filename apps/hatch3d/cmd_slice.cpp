@@ -23,6 +23,7 @@
 #include "apps/hatch3d/settings_options.h"
 #include "apps/hatch3d/slice_command.h"
 #include "core/atomic_file.h"
+#include "core/wait_on_unwind.h"
 #include "core/error.h"
 #include "gcode/gcode.h"
 #include "hatch/hatch.h"
@@ -86,25 +87,18 @@ int run_slice(const std::vector<MeshOptions>& parts, const SliceCommandOptions& 
     slice::SliceOptions s = setup.slicing;
     s.progress = bar.callback();
     // The shared part of slicing (planes, normals, faces per layer), set up while the textures
-    // are decoded and the skins' ray index is built: all three are serial, side by side neither
-    // core waits. The layers come a window at a time in plan_layers.
+    // are decoded and the skins' ray index is built: side by side, neither core waits for the
+    // serial parts. The layers come a window at a time in plan_layers.
     std::optional<slice::Slicer> slicing;
     std::optional<texture::VerticalProbe> probe;
     {
       if (const ProgressCallback progress = bar.callback()) progress("reading textures", 1.0);
       tbb::task_group decoding;
+      const core::WaitOnUnwind guard{decoding};
       decoding.run([&] { probe.emplace(m); });
       decoding.run([&] { plate.tones = texture::prepare_tones(m, tone); });
-      try {
-        tower = pipeline::place_prime_tower(setup, m, m.source_path);
-        slicing.emplace(m, s);
-      } catch (...) {
-        try {
-          decoding.wait();
-        } catch (...) {  // the first error is the one reported
-        }
-        throw;
-      }
+      tower = pipeline::place_prime_tower(setup, m, m.source_path);
+      slicing.emplace(m, s);
       decoding.wait();
     }
     const slice::Slicer& slicer = *slicing;

@@ -4,7 +4,7 @@
 // (core/huge_pages.h), so that their first touch is one fault per 2 MiB, not 512. The skins' ray
 // index, the slicer's per-layer face lists, the stages' large vectors: at a million triangles the
 // planning took 0.945 -> 0.91 s and the slicer's set-up 33 -> 24 ms on two CPUs, peak memory
-// within 0.3 MB on the samples, the real models and the spheres. The standard operator delete
+// up by at most about 0.3 MB on the samples, the real models and the spheres. The standard operator delete
 // (free) still releases every block; the array and nothrow forms of libstdc++ call this one.
 // Linked into executables only (the object library hatch3d_large_blocks): a library must not
 // choose its users' allocator.

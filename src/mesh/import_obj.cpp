@@ -524,8 +524,8 @@ ObjFile read_obj(const std::string& path) {
     vt += chunk.vt;
   }
   // Faulted in by every core, then zeroed side by side (each resize on one thread). Reserved
-  // one after the other, not side by side: an allocation waits for the memory lock that a
-  // population holds.
+  // one after the other, not side by side: so, one core populated for 80 ms while the other
+  // slept (as if an allocation waits for the memory-map lock a population holds).
   reserve_faulted_in(file.positions, v);
   reserve_faulted_in(file.texcoords, vt);
   tbb::parallel_invoke([&] { file.positions.resize(v); }, [&] { file.texcoords.resize(vt); });

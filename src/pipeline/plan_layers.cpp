@@ -3,12 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <optional>
 #include <utility>
 #include <vector>
 
+#include "core/wait_on_unwind.h"
 #include "pipeline/pipeline.h"
 
 namespace hatch3d::pipeline {
@@ -18,26 +18,13 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
                        const PlanSink& plain_sink, slice::SliceReport& slice_report, const ProgressCallback& progress,
                        const texture::VerticalProbe* given_probe) {
   const hatch::LightnessAt lightness = white_share_on_outlines(m, tones, tone_map);
-  // Before an exception leaves, a task group's work must stop using this frame.
-  struct WaitOnUnwind {
-    tbb::task_group& group;
-    ~WaitOnUnwind() {
-      if (std::uncaught_exceptions() > 0) {
-        group.cancel();
-        try {
-          group.wait();
-        } catch (...) {  // the first exception is already on its way
-        }
-      }
-    }
-  };
   // Unless given, the skins' ray index is built beside the first window's slicing and hatching,
   // which do not need it; the first planning waits for it.
   std::optional<texture::VerticalProbe> own_probe;
   const texture::VerticalProbe* probe = given_probe;
   tbb::task_group probing;
   if (!probe) probing.run([&] { probe = &own_probe.emplace(m); });
-  WaitOnUnwind probe_guard{probing};
+  const core::WaitOnUnwind probe_guard{probing};
   const toolpath::SkinLightness skin = [&](double x, double y, double z, bool upward) -> std::optional<double> {
     const texture::SurfaceHit hit = probe->first_hit(x, y, z, upward);
     if (hit.triangle == texture::kNoTriangle) return std::nullopt;
@@ -115,7 +102,7 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
   // one window at a time and in order, so neither core waits for the writing.
   tbb::task_group writing;
   std::vector<toolpath::LayerPlan> to_write, plain_to_write;
-  WaitOnUnwind guard{writing};
+  const core::WaitOnUnwind guard{writing};
   for (std::size_t a = 0; a < n; a += window) {
     if (progress) progress("slicing, hatching, planning", static_cast<double>(a) / static_cast<double>(n));
     const std::size_t b = std::min(n, a + window);

@@ -228,8 +228,8 @@ std::vector<Contact> BoundaryIndex::contacts(const Vec2& a, const Vec2& b) const
   for (const std::uint32_t k : near) {
     const Vec2 &ea = points_[k], &eb = points_[k + 1];
     auto add = [&](double t, const Vec2& p) {
-      const std::uint32_t r = ring_of_[k];
-      found.push_back({t, p, r, k - ring_start_[r]});
+      const Location at = edge_location(k);
+      found.push_back({t, p, at.ring, at.edge});
     };
     if (a == b) {
       if (segments_meet(a, b, ea, eb)) add(0, a);
