@@ -52,6 +52,17 @@ std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& laye
     std::call_once(built[j], [&] { indices[j] = std::make_shared<const geometry::BoundaryIndex>(layers[j].regions); });
     return indices[j];
   };
+  // Each outline's runs of edges, for the tests of one outline inside another, made once when first wanted.
+  std::vector<geometry::InnerRuns> runs(n);
+  std::vector<std::once_flag> runs_made(n);
+  auto outline_runs = [&](std::size_t j) -> const geometry::InnerRuns& {
+    std::call_once(runs_made[j], [&] { runs[j] = geometry::inner_runs(layers[j].regions); });
+    return runs[j];
+  };
+  // Whether layer j's outline holds layer m's with no boundary contact.
+  auto holds = [&](std::size_t j, std::size_t m) {
+    return geometry::covers_apart(*outline_index(j), layers[j].regions, layers[m].regions, outline_runs(m));
+  };
   tbb::parallel_for(begin, end, [&](std::size_t i) {
     LayerAreas& a = areas[i];
     a.outline_index = outline_index(i);
@@ -76,8 +87,24 @@ std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& laye
       next = (above ? i + 1 < n : i > 0) ? uncovered_by(above ? i + 1 : i - 1) : a.inner;
       if (count == 0) return {};
       if (above ? i + count >= n : i < count) return a.inner;
-      Regions all = next;
-      for (std::size_t j = 2; j <= count; ++j) all = polygon::unite(all, uncovered_by(above ? i + j : i - j));
+      // inner - (L1 n ... n Lk) is the union of inner - Lj over the layers j whose outline does
+      // not cover inner; of those, one whose outline holds another's adds nothing (where Lj holds
+      // Lm, inner - Lj lies in inner - Lm). So only the innermost outlines are subtracted and
+      // united: on a dome's flanks mostly one, where the chain of k - 1 unions of nearly equal
+      // crescents took most of the skin rule's time (a sixth of a 0.05 mm sphere's whole run).
+      auto layer = [&](std::size_t j) { return above ? i + j : i - j; };
+      std::vector<std::size_t> innermost;  // distances j, increasing; no outline of one holds another's
+      for (std::size_t j = next.empty() ? 2 : 1; j <= count; ++j) {
+        if (j > 1 && geometry::covers_apart(*outline_index(layer(j)), layers[layer(j)].regions, a.inner, inner_runs)) continue;
+        if (std::any_of(innermost.begin(), innermost.end(), [&](std::size_t m) { return holds(layer(j), layer(m)); })) continue;
+        innermost.erase(std::remove_if(innermost.begin(), innermost.end(), [&](std::size_t m) { return holds(layer(m), layer(j)); }),
+                        innermost.end());
+        innermost.push_back(j);
+      }
+      Regions all;
+      for (const std::size_t j : innermost) {
+        all = polygon::unite(all, j == 1 ? next : polygon::subtract(a.inner, layers[layer(j)].regions));
+      }
       return all;
     };
     Regions solid = polygon::unite(exposed(up, true, next_up), exposed(down, false, next_down));
