@@ -30,8 +30,8 @@
 //                insets, infill, tower, skirt, travel; the skin probe is built before timing)
 //   BM_ToolpathWindowed  the same plans as the pipeline makes them: plan_toolpaths on windows of
 //                kLayerWindow layers, each call given its window plus skin_context_layers() on each side
-//                (pipeline::plan_layers; the windows' copies of the hatched layers are made
-//                before timing), with one OutlineIndexCache from window to window as there
+//                (pipeline::plan_layers; the windows' copies of the
+//                hatched layers are made before timing)
 //   BM_Emit      gcode::GcodeWriter: every layer plan added, then finish(), to a file in $TMPDIR
 //                (or /tmp), removed after each iteration; copying the plans is not timed
 // Times are wall clock (UseRealTime); cpu_time is the whole process's. After each iteration the
@@ -285,7 +285,6 @@ void BM_Toolpath(benchmark::State& state) {
 struct Window {
   std::vector<hatch::HatchedLayer> layers;  // [lo, hi)
   std::size_t begin = 0, end = 0;            // a - lo, b - lo
-  std::size_t context = 0;                   // the skins' context, in layers
 };
 
 std::vector<Window> pipeline_windows(const std::vector<hatch::HatchedLayer>& all, const toolpath::ToolpathSettings& planning) {
@@ -302,7 +301,6 @@ std::vector<Window> pipeline_windows(const std::vector<hatch::HatchedLayer>& all
     w.layers.assign(all.begin() + static_cast<std::ptrdiff_t>(lo), all.begin() + static_cast<std::ptrdiff_t>(hi));
     w.begin = a - lo;
     w.end = b - lo;
-    w.context = context;
     out.push_back(std::move(w));
   }
   return out;
@@ -316,11 +314,7 @@ void BM_ToolpathWindowed(benchmark::State& state) {
   for (auto _ : state) {
     std::vector<std::vector<toolpath::LayerPlan>> plans;
     plans.reserve(windows.size());
-    toolpath::OutlineIndexCache outlines;  // as the pipeline keeps them from window to window
-    for (const Window& w : windows) {
-      outlines.keep_from(w.layers.empty() ? 0 : w.layers.front().index + w.end - std::min(w.end, w.context));
-      plans.push_back(toolpath::plan_toolpaths(w.layers, g->skin, quiet, w.begin, w.end, nullptr, &outlines));
-    }
+    for (const Window& w : windows) plans.push_back(toolpath::plan_toolpaths(w.layers, g->skin, quiet, w.begin, w.end));
     benchmark::DoNotOptimize(plans.data());
     state.PauseTiming();
     paths = plans_made = 0;

@@ -9,7 +9,6 @@
 
 #include <cmath>
 #include <functional>
-#include <map>
 
 #include "toolpath/internal/areas.h"
 #include "toolpath/toolpath.h"
@@ -150,94 +149,17 @@ TEST(SkinRule, SwayingOutlinesThatCrossEachOtherAreSkinnedByAllOfThem) {
   expect_skin_by_the_rule(layers, thick_skins(), "sway");
 }
 
-// A bulge and a waist (outlines that grow, then shrink, then grow), a hole that widens by
-// hole_growth mm a layer and a second island that comes and goes.
-std::vector<hatch::HatchedLayer> bulging_stack(std::size_t count, double hole_growth) {
-  return stack(count, [hole_growth](std::size_t i) {
+// A bulge and a waist (outlines that grow, then shrink, then grow), a hole that widens and a
+// second island that comes and goes: nestings both ways, holes and islands in the tests.
+TEST(SkinRule, BulgesHolesAndIslandsAreSkinnedByTheRule) {
+  const auto layers = stack(48, [](std::size_t i) {
     const double t = static_cast<double>(i);
-    const double r = 10 + 2.5 * std::sin(0.3 * t), hole = 2 + hole_growth * t;
+    const double r = 10 + 2.5 * std::sin(0.3 * t), hole = 2 + 0.09 * t;
     std::vector<hatch::Region> regions{{circle(0, 0, r, 90), {circle(0.3 * std::cos(0.5 * t), 0, hole, 40, true)}}};
     if (i % 16 < 9) regions.push_back({circle(20 + 0.1 * t, 0, 3 + 0.15 * static_cast<double>(i % 16), 48), {}});
     return regions;
   });
-}
-
-// Nestings both ways, holes and islands in the tests.
-TEST(SkinRule, BulgesHolesAndIslandsAreSkinnedByTheRule) {
-  expect_skin_by_the_rule(bulging_stack(48, 0.09), thick_skins(), "bulge");
-}
-
-bool same_plans(const LayerPlan& a, const LayerPlan& b) {
-  if (a.index != b.index || a.extruder != b.extruder || a.paths.size() != b.paths.size()) return false;
-  for (std::size_t k = 0; k < a.paths.size(); ++k) {
-    const Path &p = a.paths[k], &q = b.paths[k];
-    if (p.feature != q.feature || p.closed != q.closed || p.points != q.points || p.width != q.width ||
-        p.speed != q.speed || p.retract != q.retract || p.travel_via != q.travel_via)
-      return false;
-  }
-  return true;
-}
-
-// The pipeline's way: windows of a rolling stack (layers forgotten below, appended above), each
-// planned with its context around it and one outline cache for all.
-TEST(OutlineIndexCache, WindowsPlanAsTheWholeStackAndBuildEachOutlineOnce) {
-  ToolpathSettings s = thick_skins();
-  s.prime_tower = true;  // travels to and from the tower ask the outline indices too
-  const std::vector<hatch::HatchedLayer> all = bulging_stack(48, 0.09);
-  const std::vector<LayerPlan> whole = plan_toolpaths(all, nullptr, s);
-  const std::size_t context = skin_context_layers(s, 0.1), window = 8, n = all.size();
-  std::vector<hatch::HatchedLayer> rolling;
-  std::size_t first = 0;
-  OutlineIndexCache cache;
-  std::size_t reused = 0;
-  for (std::size_t a = 0; a < n; a += window) {
-    const std::size_t b = std::min(n, a + window), lo = a > context ? a - context : 0, hi = std::min(n, b + context);
-    const std::size_t gone = lo - first;
-    rolling.erase(rolling.begin(), rolling.begin() + static_cast<std::ptrdiff_t>(gone));
-    first = lo;
-    for (std::size_t i = first + rolling.size(); i < hi; ++i) rolling.push_back(all[i]);
-    // The areas' outline indices of layers an earlier window kept are that window's very objects.
-    const auto kept = cache.entries().by_layer;  // before this window
-    cache.keep_from(b > context ? b - context : 0);
-    const std::vector<LayerAreas> areas = layer_areas(rolling, s, a - first, b - first, &cache);
-    for (std::size_t i = a; i < b; ++i) {
-      const auto it = kept.find(i);
-      if (it == kept.end()) continue;
-      EXPECT_EQ(areas[i - first].outline_index.get(), it->second.get()) << "layer " << i;
-      ++reused;
-    }
-    for (const auto& kept_layer : cache.entries().by_layer)
-      EXPECT_GE(kept_layer.first, b > context ? b - context : 0) << "kept for no later window";
-    const std::vector<LayerPlan> plans = plan_toolpaths(rolling, nullptr, s, a - first, b - first, nullptr, &cache);
-    ASSERT_EQ(plans.size(), b - a);
-    for (std::size_t i = a; i < b; ++i) EXPECT_TRUE(same_plans(plans[i - a], whole[i])) << "layer " << i;
-  }
-  // Every window after the first finds the outlines of its lowest layers (the context above the
-  // window before) already built.
-  EXPECT_GE(reused, (n / window - 1) * std::min(context, window));
-}
-
-// A cache given another stack whose layers have the same indices (the print without hatching,
-// planned beside the hatched one) builds that stack's own indices: its areas are those of a
-// planning with no cache at all.
-TEST(OutlineIndexCache, AnotherStacksLayerIsNotTakenForTheCachedOne) {
-  const ToolpathSettings s = thick_skins();
-  const std::vector<hatch::HatchedLayer> one = bulging_stack(24, 0.09), other = bulging_stack(24, 0.02);
-  OutlineIndexCache cache;
-  cache.keep_from(0);
-  (void)layer_areas(one, s, 0, one.size(), &cache);
-  ASSERT_FALSE(cache.entries().by_layer.empty());
-  const std::vector<LayerAreas> with = layer_areas(other, s, 0, other.size(), &cache);
-  const std::vector<LayerAreas> without = layer_areas(other, s, 0, other.size());
-  for (std::size_t i = 1; i < other.size(); ++i) {  // the holes differ from layer 1 on
-    const auto hole = with[i].outline_index->ring(1);
-    EXPECT_EQ(std::vector<Vec2>(hole.begin(), hole.end()), other[i].regions[0].holes[0]) << "layer " << i;
-    EXPECT_EQ(area_of(with[i].skin), area_of(without[i].skin)) << "layer " << i;
-    EXPECT_EQ(area_of(with[i].infill), area_of(without[i].infill)) << "layer " << i;
-  }
-  const std::vector<LayerPlan> planned = plan_toolpaths(other, nullptr, s, 0, other.size(), nullptr, &cache);
-  const std::vector<LayerPlan> fresh = plan_toolpaths(other, nullptr, s);
-  for (std::size_t i = 0; i < other.size(); ++i) EXPECT_TRUE(same_plans(planned[i], fresh[i])) << "layer " << i;
+  expect_skin_by_the_rule(layers, thick_skins(), "bulge");
 }
 
 }  // namespace

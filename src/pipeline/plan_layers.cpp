@@ -102,18 +102,15 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
   // one window at a time and in order, so neither core waits for the writing.
   tbb::task_group writing;
   std::vector<toolpath::LayerPlan> to_write, plain_to_write;
-  toolpath::OutlineIndexCache outlines, plain_outlines;  // each layer's index built once, not per window reading it
   const core::WaitOnUnwind guard{writing};
   for (std::size_t a = 0; a < n; a += window) {
     if (progress) progress("slicing, hatching, planning", static_cast<double>(a) / static_cast<double>(n));
     const std::size_t b = std::min(n, a + window);
     const std::size_t lo = a > context ? a - context : 0, hi = std::min(n, b + context);
     advance(lo, hi);
-    outlines.keep_from(b > context ? b - context : 0);  // the next window's context below
-    plain_outlines.keep_from(b > context ? b - context : 0);
     if (a == 0) probing.wait();
     std::vector<toolpath::LayerPlan> plans =
-        toolpath::plan_toolpaths(rolling.layers, skin, quiet, a - rolling.first, b - rolling.first, shield_rings, &outlines);
+        toolpath::plan_toolpaths(rolling.layers, skin, quiet, a - rolling.first, b - rolling.first, shield_rings);
     for (const auto& plan : plans) {
       totals.hatched_skin_segments += plan.stats.hatched_skin_segments;
       totals.clamped_segments += plan.stats.clamped_segments;
@@ -121,7 +118,7 @@ PlanTotals plan_layers(const mesh::TexturedMesh& m, const texture::MeshTones& to
     std::vector<toolpath::LayerPlan> plain_plans;
     if (plain_sink) {
       plain_plans = toolpath::plan_toolpaths(plain_rolling.layers, skin, plain_planning, a - plain_rolling.first,
-                                             b - plain_rolling.first, shield_rings, &plain_outlines);
+                                             b - plain_rolling.first, shield_rings);
     }
     writing.wait();  // the window before is written (a sink's exception comes out here)
     to_write = std::move(plans);

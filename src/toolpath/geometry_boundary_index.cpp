@@ -134,22 +134,6 @@ BoundaryIndex::BoundaryIndex(const std::vector<polygon::Region>& regions) {
   });
 }
 
-bool BoundaryIndex::built_from(const std::vector<polygon::Region>& regions) const {
-  std::size_t r = 0;
-  auto same = [&](const std::vector<Vec2>& points) {
-    if (points.size() < 2) return true;  // not indexed (see the constructor)
-    if (r >= ring_count()) return false;
-    const Span<Vec2> kept = ring(r++);
-    return kept.size() == points.size() && std::equal(points.begin(), points.end(), kept.begin());
-  };
-  for (const polygon::Region& region : regions) {
-    if (!same(region.outer)) return false;
-    for (const auto& hole : region.holes)
-      if (!same(hole)) return false;
-  }
-  return r == ring_count();
-}
-
 Span<double> BoundaryIndex::ring_arc(std::size_t r) const {
   // Only comb routes ask, on few of the indices built: computed on the first question (once,
   // for every ring, so concurrent const queries stay safe).

@@ -257,7 +257,7 @@ constexpr double kOuterWallDeviationShare = 0.1;
 
 std::vector<LayerPlan> plan_toolpaths(const std::vector<hatch::HatchedLayer>& layers, const SkinLightness& lightness,
                                       const ToolpathSettings& settings, std::size_t begin, std::size_t end,
-                                      const OozeShields* shields, OutlineIndexCache* cache) {
+                                      const OozeShields* shields) {
   validate(settings);
   end = std::min(end, layers.size());
   begin = std::min(begin, end);
@@ -278,7 +278,7 @@ std::vector<LayerPlan> plan_toolpaths(const std::vector<hatch::HatchedLayer>& la
     return settings.ooze_shield && shields && index < shields->size() ? &(*shields)[index] : nullptr;
   };
   if (settings.progress) settings.progress("planning toolpaths", 0.0);
-  std::vector<LayerAreas> areas = layer_areas(layers, settings, begin, end, cache);
+  std::vector<LayerAreas> areas = layer_areas(layers, settings, begin, end);
   if (settings.progress) settings.progress("planning toolpaths", 0.5);
   std::vector<LayerPlan> plans(end - begin);
   // The skirt goes around the first layer and the tower.

@@ -20,13 +20,8 @@ std::size_t skin_context_layers(const ToolpathSettings& s, double thinnest_layer
   return std::max<std::size_t>(count, 1);  // horizontal hatching looks at the next layer
 }
 
-OutlineIndexCache::OutlineIndexCache() : entries_(std::make_unique<Entries>()) {}
-OutlineIndexCache::~OutlineIndexCache() = default;
-
-void OutlineIndexCache::keep_from(std::size_t index) { entries_->keep_from = index; }
-
 std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& layers, const ToolpathSettings& s,
-                                    std::size_t begin, std::size_t end, OutlineIndexCache* cache) {
+                                    std::size_t begin, std::size_t end) {
   const std::size_t n = layers.size();
   end = std::min(end, n);
   begin = std::min(begin, end);
@@ -50,21 +45,11 @@ std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& laye
     if (s.horizontal_hatching && s.dense_under_hatched_skin) count = std::max<std::size_t>(count, 2);
     return count;
   };
-  // Each outline's boundary index, built once when first wanted (by any layer's skin test), or
-  // kept from an earlier window.
+  // Each outline's boundary index, built once when first wanted (by any layer's skin test).
   std::vector<std::shared_ptr<const geometry::BoundaryIndex>> indices(n);
-  if (cache) {
-    const auto& kept = cache->entries().by_layer;
-    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t j) {
-      const auto it = kept.find(layers[j].index);
-      if (it != kept.end() && it->second->built_from(layers[j].regions)) indices[j] = it->second;
-    });
-  }
   std::vector<std::once_flag> built(n);
   auto outline_index = [&](std::size_t j) -> const std::shared_ptr<const geometry::BoundaryIndex>& {
-    std::call_once(built[j], [&] {
-      if (!indices[j]) indices[j] = std::make_shared<const geometry::BoundaryIndex>(layers[j].regions);
-    });
+    std::call_once(built[j], [&] { indices[j] = std::make_shared<const geometry::BoundaryIndex>(layers[j].regions); });
     return indices[j];
   };
   // Each outline's runs of edges, for the tests of one outline inside another, made once when first wanted.
@@ -134,13 +119,6 @@ std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& laye
     Regions not_infill = polygon::unite(a.skin, polygon::unite(a.hatched_top, a.hatched_bottom));
     a.infill = polygon::subtract(a.inner, not_infill);
   });
-  if (cache) {
-    auto& kept = cache->entries().by_layer;
-    kept.clear();
-    for (std::size_t j = 0; j < n; ++j) {
-      if (indices[j] && layers[j].index >= cache->entries().keep_from) kept[layers[j].index] = indices[j];
-    }
-  }
   return areas;
 }
 

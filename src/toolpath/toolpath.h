@@ -12,7 +12,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
-#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -126,40 +125,16 @@ using SkinLightness = std::function<std::optional<double>(double x, double y, do
 // Per layer index: the ooze shield's ring (convex, counter-clockwise; empty: none).
 using OozeShields = std::vector<std::vector<Vec2>>;
 
-// Kept by a caller that plans one stack window by window, across its calls of plan_toolpaths:
-// the windows overlap by the skins' context, and each layer's outline index (the grid its skin
-// tests and travels ask) is then built once for the stack, not once per window that reads the
-// layer. Keyed by layer index and checked against the layer's regions (a layer of another stack
-// gets its own index). One thread at a time.
-class OutlineIndexCache {
- public:
-  OutlineIndexCache();
-  ~OutlineIndexCache();
-  OutlineIndexCache(const OutlineIndexCache&) = delete;
-  OutlineIndexCache& operator=(const OutlineIndexCache&) = delete;
-  // What the next plan_toolpaths keeps for the window after it: the layers whose index is at
-  // least `index` (that window's context below, and above). The rest is dropped when its skins
-  // are known, so only what a later window reads again outlives its own planning.
-  void keep_from(std::size_t index);
-  struct Entries;  // the stage's own (toolpath/internal/areas.h)
-  Entries& entries() { return *entries_; }
-
- private:
-  std::unique_ptr<Entries> entries_;
-};
-
 // Plans layers [begin, end) of `layers` (all of them by default), in parallel after the skin
 // areas are known, and returns their plans. A layer's skin depends on the layers around it:
 // for the plans of a range to equal those of the whole stack, `layers` must hold at least
 // skin_context_layers() layers on each side of the range, wherever the stack has them. The
 // skirt goes on the layer whose index is 0 (around the shield too). With settings.ooze_shield,
 // `shields` gives every layer's shield (ooze_shields over the whole stack); if null, they are
-// made from `layers` alone, which is right only when `layers` is the whole stack. `cache`, if
-// given, keeps outline indices from one call to the next (same plans, less work).
+// made from `layers` alone, which is right only when `layers` is the whole stack.
 std::vector<LayerPlan> plan_toolpaths(const std::vector<hatch::HatchedLayer>& layers, const SkinLightness& lightness,
                                       const ToolpathSettings& settings, std::size_t begin = 0,
-                                      std::size_t end = static_cast<std::size_t>(-1), const OozeShields* shields = nullptr,
-                                      OutlineIndexCache* cache = nullptr);
+                                      std::size_t end = static_cast<std::size_t>(-1), const OozeShields* shields = nullptr);
 
 // The ooze shield of every layer of a stack from the points of each layer's outlines
 // (layer_points[i], layer i's, bottom up) and the layers' heights: each shield holds its

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Internal to the toolpath stage: what each layer's area is used for.
 #pragma once
-#include <map>
 #include <memory>
 #include <vector>
 
@@ -24,20 +23,10 @@ struct LayerAreas {
   std::shared_ptr<const geometry::BoundaryIndex> outline_index;
 };
 
-// The outline indices kept across windows (toolpath.h), per layer index. One is taken for a
-// layer only if it was built from the very same points (BoundaryIndex::built_from), so a layer
-// of another stack, or a changed one, gets its own.
-struct OutlineIndexCache::Entries {
-  std::map<std::size_t, std::shared_ptr<const geometry::BoundaryIndex>> by_layer;
-  std::size_t keep_from = 0;
-};
-
 // Walls by constant insets of each layer's (hatched) outline; skin where the layers within the
 // skin thicknesses above or below do not all cover; infill in the rest. In parallel.
 // Only layers [begin, end) get areas (the others, context for their skins, stay empty).
-// `cache`: outline indices from earlier calls on the same stack, and for later ones.
 std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& layers, const ToolpathSettings& settings,
-                                    std::size_t begin = 0, std::size_t end = static_cast<std::size_t>(-1),
-                                    OutlineIndexCache* cache = nullptr);
+                                    std::size_t begin = 0, std::size_t end = static_cast<std::size_t>(-1));
 
 }  // namespace hatch3d::toolpath

@@ -56,8 +56,6 @@ class Span {
 class BoundaryIndex {
  public:
   explicit BoundaryIndex(const std::vector<polygon::Region>& regions);
-  // Whether the index holds exactly these regions' rings (as built from them): then it answers for them.
-  bool built_from(const std::vector<polygon::Region>& regions) const;
 
   // Whether the closed segment a-b shares a point with any boundary edge (exact).
   bool meets(const Vec2& a, const Vec2& b) const;
