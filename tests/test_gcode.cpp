@@ -2,6 +2,10 @@
 // Stage 6, G-code: the written file read back by an independent parser (printrun's gcoder, via
 // tests/gcode_read.py) agrees with the plan and with the summary; the time estimate agrees with
 // hand-worked motion; bad machines and plans are refused without leaving a file behind.
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -18,6 +22,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "gcode/gcode.h"
 #include "gcoder.h"
@@ -847,6 +852,54 @@ TEST(Gcode, AFailedWriteLeavesNothingAndKeepsAnOldFile) {
   bad[1].extruder = 7;
   EXPECT_THROW(gcode::write_gcode(old, bad, m, {}), InputError);
   EXPECT_EQ(slurp(old), before);
+}
+
+// The layers' text waits in a temporary file (std::tmpfile, in /tmp) and is copied after the
+// header by the kernel; where the target is on another file system, which the kernel's copy
+// refuses, read and written back. Either way the same bytes.
+TEST(Gcode, TheFileIsTheSameOnEveryFileSystem) {
+  Machine m = dual_machine();
+  const auto layers = tower(alternating(40));
+  const std::string here = temp_file("here.gcode");
+  gcode::write_gcode(here, layers, m, {});
+  const std::string text = slurp(here);
+  ASSERT_GT(text.size(), 10000u);
+  EXPECT_EQ(text.substr(0, 1), ";");
+  EXPECT_NE(text.find(";LAYER:39"), std::string::npos);
+  struct stat tmp {}, shm {};
+  if (::stat("/tmp", &tmp) != 0 || ::stat("/dev/shm", &shm) != 0 || ::access("/dev/shm", W_OK) != 0 || tmp.st_dev == shm.st_dev)
+    GTEST_SKIP() << "no writable /dev/shm on a file system of its own";
+  const std::string there = "/dev/shm/hatch3d_test_" + std::to_string(::getpid()) + ".gcode";
+  gcode::write_gcode(there, layers, m, {});
+  EXPECT_EQ(slurp(there), text);
+  fs::remove(there);
+}
+
+// copy_all: the whole source from its start, whatever its position, after what the target had.
+TEST(AtomicFile, CopyAllAppendsTheWholeSourceAfterWhatIsWritten) {
+  std::string body;
+  for (int i = 0; i < 300000; ++i) body += static_cast<char>('a' + i % 23);
+  auto check = [&](const std::string& source_dir, const char* what) {
+    const std::string source = source_dir + "/hatch3d_copy_source_" + std::to_string(::getpid());
+    { std::ofstream(source, std::ios::binary) << body; }
+    const int from = ::open(source.c_str(), O_RDONLY);
+    ASSERT_GE(from, 0);
+    ::lseek(from, 1234, SEEK_SET);  // not at the start
+    const std::string target = temp_file(std::string("copy_") + what);
+    write_fd_atomically(target, [&](int to) {
+      write_all(target, to, "head", 4);
+      copy_all(target, from, to);
+      write_all(target, to, "tail", 4);
+    });
+    ::close(from);
+    fs::remove(source);
+    EXPECT_EQ(slurp(target), "head" + body + "tail") << what;
+  };
+  check(fs::path(temp_file("x")).parent_path().string(), "same file system");
+  struct stat tmp {}, shm {};
+  if (::stat(fs::path(temp_file("x")).parent_path().c_str(), &tmp) == 0 && ::stat("/dev/shm", &shm) == 0 &&
+      ::access("/dev/shm", W_OK) == 0 && tmp.st_dev != shm.st_dev)
+    check("/dev/shm", "another file system");
 }
 
 TEST(Gcode, ProgressGoesUpToOne) {

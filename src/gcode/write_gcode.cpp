@@ -98,10 +98,10 @@ EmitSummary GcodeWriter::finish(const std::vector<Thumbnail>& thumbnails) {
   EmitSummary summary = std::move(st.emitter->summary());
 
   // The header names the body by its digest (begun while the layers came, when the prefix was
-  // guessed right), then the layers are copied after it.
-  std::vector<char> buffer(std::size_t(1) << 20);
+  // guessed right), then the layers are copied after it (by the kernel: copy_all).
   auto for_each_block = [&](auto&& use) {
     if (!st.layers) return;  // an estimate: no text was kept
+    std::vector<char> buffer(std::size_t(1) << 20);
     if (std::fflush(st.layers) != 0 || std::fseek(st.layers, 0, SEEK_SET) != 0) {
       throw InputError(st.path, "cannot read back the temporary file of the layers");
     }
@@ -123,11 +123,14 @@ EmitSummary GcodeWriter::finish(const std::vector<Thumbnail>& thumbnails) {
   summary.bytes += header.size();
   if (st.path.empty()) return summary;
 
-  write_file_atomically(st.path, [&](std::ostream& out) {
-    out.write(header.data(), static_cast<std::streamsize>(header.size()));
-    out.write(prefix.data(), static_cast<std::streamsize>(prefix.size()));
-    for_each_block([&](const char* data, std::size_t n) { out.write(data, static_cast<std::streamsize>(n)); });
-    out.write(suffix.data(), static_cast<std::streamsize>(suffix.size()));
+  write_fd_atomically(st.path, [&](int fd) {
+    write_all(st.path, fd, header.data(), header.size());
+    write_all(st.path, fd, prefix.data(), prefix.size());
+    if (st.layers) {
+      if (std::fflush(st.layers) != 0) throw InputError(st.path, "cannot read back the temporary file of the layers");
+      copy_all(st.path, fileno(st.layers), fd);
+    }
+    write_all(st.path, fd, suffix.data(), suffix.size());
   });
   return summary;
 }
