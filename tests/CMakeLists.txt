@@ -65,7 +65,7 @@ hatch3d_test(test_settings SOURCES test_settings.cpp LIBS hatch3d_pipeline nlohm
 add_dependencies(test_settings hatch3d)
 hatch3d_test(test_toolpath_lines SOURCES test_toolpath_lines.cpp LIBS hatch3d_toolpath hatch3d_polygon)
 target_include_directories(test_toolpath_lines PRIVATE ${PROJECT_SOURCE_DIR}/src)  # white-box: toolpath/internal
-hatch3d_test(test_toolpath_skin SOURCES test_toolpath_skin.cpp LIBS hatch3d_toolpath hatch3d_polygon PkgConfig::CLIPPER)
+hatch3d_test(test_toolpath_skin SOURCES test_toolpath_skin.cpp hatched_prism.h LIBS hatch3d_toolpath hatch3d_polygon PkgConfig::CLIPPER)
 target_include_directories(test_toolpath_skin PRIVATE ${PROJECT_SOURCE_DIR}/src)  # white-box: toolpath/internal
 # G-code: read back with printrun's gcoder (scripts/setup unpacks it into .deps/printrun).
 set(HATCH3D_PRINTRUN_DIR "${PROJECT_SOURCE_DIR}/.deps/printrun/usr/lib/python3/dist-packages" CACHE PATH

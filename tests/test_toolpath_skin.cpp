@@ -8,14 +8,15 @@
 #include <clipper.hpp>
 
 #include <cmath>
-#include <functional>
 
+#include "hatched_prism.h"
 #include "toolpath/internal/areas.h"
 #include "toolpath/toolpath.h"
 
 namespace hatch3d::toolpath {
 namespace {
 
+using test::stack;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kScale = 1 << 20;  // Clipper's integer units per mm
 
@@ -26,20 +27,6 @@ std::vector<Vec2> circle(double cx, double cy, double r, int sides, bool clockwi
     ring.push_back({cx + r * std::cos(t), cy + r * std::sin(t)});
   }
   return ring;
-}
-
-// `count` layers of 0.1 mm whose outline is shape(i).
-std::vector<hatch::HatchedLayer> stack(std::size_t count, const std::function<std::vector<hatch::Region>(std::size_t)>& shape) {
-  std::vector<hatch::HatchedLayer> layers(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    layers[i].index = i;
-    layers[i].z_bottom = 0.1 * static_cast<double>(i);
-    layers[i].z_top = layers[i].z_bottom + 0.1;
-    layers[i].z = layers[i].z_bottom + 0.05;
-    layers[i].colour = i % 2 == 0 ? hatch::Colour::black : hatch::Colour::white;
-    layers[i].regions = shape(i);
-  }
-  return layers;
 }
 
 ClipperLib::Paths paths_of(const std::vector<polygon::Region>& regions) {
