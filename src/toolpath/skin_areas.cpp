@@ -59,8 +59,29 @@ std::vector<LayerAreas> layer_areas(const std::vector<hatch::HatchedLayer>& laye
     std::call_once(runs_made[j], [&] { runs[j] = geometry::inner_runs(layers[j].regions); });
     return runs[j];
   };
-  // Whether layer j's outline holds layer m's with no boundary contact.
+  // Each outline's box, made once when first wanted.
+  struct Box {
+    Vec2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
+  };
+  std::vector<Box> boxes(n);
+  std::vector<std::once_flag> boxes_made(n);
+  auto outline_box = [&](std::size_t j) -> const Box& {
+    std::call_once(boxes_made[j], [&] {
+      Box& b = boxes[j];
+      for (const auto& region : layers[j].regions) {
+        for (const Vec2& p : region.outer) {
+          b.lo = {std::min(b.lo[0], p[0]), std::min(b.lo[1], p[1])};
+          b.hi = {std::max(b.hi[0], p[0]), std::max(b.hi[1], p[1])};
+        }
+      }
+    });
+    return boxes[j];
+  };
+  // Whether layer j's outline holds layer m's with no boundary contact. Then m's box lies strictly
+  // inside j's (exact comparisons of input coordinates): most pairs that do not nest fail there.
   auto holds = [&](std::size_t j, std::size_t m) {
+    const Box &bj = outline_box(j), &bm = outline_box(m);
+    if (!(bj.lo[0] < bm.lo[0] && bj.lo[1] < bm.lo[1] && bm.hi[0] < bj.hi[0] && bm.hi[1] < bj.hi[1])) return false;
     return geometry::covers_apart(*outline_index(j), layers[j].regions, layers[m].regions, outline_runs(m));
   };
   tbb::parallel_for(begin, end, [&](std::size_t i) {
