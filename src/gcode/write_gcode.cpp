@@ -97,26 +97,16 @@ EmitSummary GcodeWriter::finish(const std::vector<Thumbnail>& thumbnails) {
   st.emitter->finish(prefix, suffix);
   EmitSummary summary = std::move(st.emitter->summary());
 
-  // The header names the body by its digest (begun while the layers came, when the prefix was
-  // guessed right), then the layers are copied after it (by the kernel: copy_all).
-  auto for_each_block = [&](auto&& use) {
-    if (!st.layers) return;  // an estimate: no text was kept
-    std::vector<char> buffer(std::size_t(1) << 20);
-    if (std::fflush(st.layers) != 0 || std::fseek(st.layers, 0, SEEK_SET) != 0) {
-      throw InputError(st.path, "cannot read back the temporary file of the layers");
-    }
-    std::size_t n;
-    while ((n = std::fread(buffer.data(), 1, buffer.size(), st.layers)) > 0) use(buffer.data(), n);
-    if (std::ferror(st.layers)) throw InputError(st.path, "cannot read back the temporary file of the layers");
-  };
-  detail::BodyDigest digest;
-  if (st.running && prefix == st.guessed_prefix) {
-    st.follow_layers();  // the last layer's text came with finish()
-    digest = *st.running;
-  } else {
-    digest.update(prefix.data(), prefix.size());
-    for_each_block([&](const char* data, std::size_t n) { digest.update(data, n); });
+  // The header names the body by its digest: the one begun while the layers came if the prefix
+  // was guessed right, else one made now from the prefix and the layers' file. Then the layers
+  // are copied after the header (by the kernel: copy_all).
+  if (!st.running || prefix != st.guessed_prefix) {
+    st.running.emplace();
+    st.digested = 0;
+    st.running->update(prefix.data(), prefix.size());
   }
+  if (st.layers) st.follow_layers();  // the last layer's text came with finish()
+  detail::BodyDigest digest = *st.running;
   digest.update(suffix.data(), suffix.size());
   const std::string header = detail::make_header(digest, st.machine, st.job, summary, st.emitter->info(), thumbnails);
   summary.lines += static_cast<std::size_t>(std::count(header.begin(), header.end(), '\n'));
@@ -126,10 +116,7 @@ EmitSummary GcodeWriter::finish(const std::vector<Thumbnail>& thumbnails) {
   write_fd_atomically(st.path, [&](int fd) {
     write_all(st.path, fd, header.data(), header.size());
     write_all(st.path, fd, prefix.data(), prefix.size());
-    if (st.layers) {
-      if (std::fflush(st.layers) != 0) throw InputError(st.path, "cannot read back the temporary file of the layers");
-      copy_all(st.path, fileno(st.layers), fd);
-    }
+    if (st.layers) copy_all(st.path, ::fileno(st.layers), fd);  // flushed by follow_layers
     write_all(st.path, fd, suffix.data(), suffix.size());
   });
   return summary;
